@@ -1,0 +1,121 @@
+// `sweep bench`: particle-steps per second of the full crowd model (contact, thrust,
+// Gaussian alignment with walls, integration, bin upkeep, sampling) from a disordered state.
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "commands.hpp"
+#include "sweep/engine/circular_arena.hpp"
+#include "sweep/engine/observables.hpp"
+#include "sweep/engine/simulation.hpp"
+
+namespace sweep::apps {
+namespace {
+
+struct BenchOptions {
+  int N = 0;  // 0: the thesis configuration, R/d = 45.1
+  int threads = 1;
+  long steps = 2000;
+  long warmup = 2000;
+  bool json = false;
+  bool scan = false;
+};
+
+struct BenchResult {
+  int N = 0;
+  double R = 0;
+  int threads = 1;
+  double particle_steps_per_s = 0;
+  double neighbours = 0;
+  long rebuilds = 0;
+};
+
+BenchResult measure(int N, int threads, long steps, long warmup) {
+  engine::SimulationParams params;
+  params.model.Cv = 0.34;  // thesis hysteresis point, disordered branch
+  params.arena.density = 4.0;
+  params.arena.R = N > 0 ? std::sqrt(N / (params.arena.density * std::numbers::pi))
+                         : 45.1 * params.model.d;
+  params.arena.v0 = 0.3;
+  engine::validate(params);
+  engine::Simulation simulation(params.model, params.time_step(), engine::initial_state(params),
+                                threads);
+  simulation.advance(warmup);
+  const double U = params.model.characteristic_speed(params.arena.R);
+  const long per_sample = std::lround(0.5 / params.time_step());  // the default 0.5 s
+  const long rebuilds_before = simulation.rebuilds();
+  const auto start = std::chrono::steady_clock::now();
+  for (long done = 0; done < steps;) {
+    const long chunk = std::min(per_sample, steps - done);
+    simulation.advance(chunk);
+    done += chunk;
+    if (chunk == per_sample) engine::measure_sample(simulation.state(), U);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  BenchResult r;
+  r.N = static_cast<int>(simulation.n_agents());
+  r.R = params.arena.R;
+  r.threads = threads;
+  r.particle_steps_per_s = static_cast<double>(r.N) * static_cast<double>(steps) / wall;
+  double total = 0;
+  for (int n : simulation.last_forces().neighbours) total += n;
+  r.neighbours = total / r.N;
+  r.rebuilds = simulation.rebuilds() - rebuilds_before;
+  return r;
+}
+
+void print(const BenchResult& r) {
+  std::cout << std::setw(8) << r.N << std::setw(10) << std::fixed << std::setprecision(2) << r.R
+            << std::setw(9) << r.threads << std::setw(14) << std::scientific << std::setprecision(3)
+            << r.particle_steps_per_s << std::setw(12) << std::fixed << std::setprecision(1)
+            << r.neighbours << std::setw(10) << r.rebuilds << '\n';
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Measure particle-steps/s of the crowd model (thesis size by default)");
+  cmd->add_option("--N", options->N, "Agents at density 4/m^2 (default: R/d = 45.1, N ~ 6400)");
+  cmd->add_option("--threads", options->threads, "Threads inside the run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--steps", options->steps, "Timed steps")->capture_default_str();
+  cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();
+  cmd->add_flag("--json", options->json, "Print one JSON object");
+  cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
+  cmd->callback([options] {
+    try {
+      const BenchResult main = measure(options->N, options->threads, options->steps, options->warmup);
+      if (options->json) {
+        std::cout << nlohmann::json{{"N", main.N},
+                                    {"R_m", main.R},
+                                    {"threads", main.threads},
+                                    {"steps", options->steps},
+                                    {"particle_steps_per_s", main.particle_steps_per_s},
+                                    {"neighbours_per_agent", main.neighbours}}
+                         .dump()
+                  << '\n';
+        return;
+      }
+      std::cout << "       N       R_m  threads  p-steps/s    neighbours  rebuilds\n";
+      print(main);
+      if (!options->scan) return;
+      for (int N : {1000, 3000, 10000, 30000, 100000})
+        for (int threads : {1, 2}) {
+          const long steps = std::max(50L, options->steps * 6000 / N);
+          print(measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N)));
+        }
+    } catch (const std::exception& error) {
+      std::cerr << "sweep bench: " << error.what() << '\n';
+      throw CLI::RuntimeError(kExitBadInput);
+    }
+  });
+}
+
+}  // namespace sweep::apps

@@ -1,0 +1,170 @@
+// `sweep simulate CONFIG.json [--initial STATE.csv] [--out DIR]`: one run, written to files.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "sweep/engine/circular_arena.hpp"
+#include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/state_io.hpp"
+#include "sweep/orchestrator/run_config.hpp"
+
+namespace sweep::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using engine::RunResult;
+
+struct SimulateOptions {
+  std::string config;
+  std::string initial;
+  std::string out = "out";
+  int threads = 1;
+};
+
+void write_text(const fs::path& path, const std::string& text) {
+  engine::write_file_atomically(path.string(), std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
+std::string series_csv(const RunResult& r) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "t,V,vr_over_U,vtheta_over_U,speed_over_U,polarization\n";
+  for (const engine::Sample& s : r.series)
+    out << s.t << ',' << s.V << ',' << s.vr << ',' << s.vtheta << ',' << s.speed << ','
+        << s.polarization << '\n';
+  return out.str();
+}
+
+std::string profiles_csv(const RunResult& r) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "r_over_R,vr_over_U,vtheta_over_U,speed_over_U,density_over_mean,panic\n";
+  const engine::RadialProfile& p = r.profile;
+  for (std::size_t k = 0; k < p.r_over_R.size(); ++k)
+    out << p.r_over_R[k] << ',' << p.vr[k] << ',' << p.vtheta[k] << ',' << p.speed[k] << ','
+        << p.density[k] << ',' << p.panic[k] << '\n';
+  return out.str();
+}
+
+std::string histograms_csv(const RunResult& r) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "v_over_U,pdf_vr,pdf_vtheta\n";
+  for (std::size_t k = 0; k < r.hist_vr.density.size(); ++k)
+    out << r.hist_vr.bin_centre(k) << ',' << r.hist_vr.density[k] << ','
+        << r.hist_vtheta.density[k] << '\n';
+  return out.str();
+}
+
+std::string msd_csv(const RunResult& r) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "lag_s,msd_m2\n";
+  for (std::size_t k = 0; k < r.msd.lag.size(); ++k) out << r.msd.lag[k] << ',' << r.msd.msd[k] << '\n';
+  return out.str();
+}
+
+nlohmann::json summary_json(const RunResult& r, const orchestrator::RunConfig& config,
+                            double wall_seconds) {
+  return {{"Vavg", r.Vavg},
+          {"Vavg_err", r.Vavg_err},
+          {"G", r.G},
+          {"speed_over_U", r.speed},
+          {"vtheta_over_U", r.vtheta},
+          {"polarization", r.polarization},
+          {"rotation_sense", r.rotation_sense},
+          {"phase", engine::phase_name(r.phase)},
+          {"converged", r.converged},
+          {"steady_time_s", r.steady_time},
+          {"measure_start_s", r.measure_start},
+          {"measure_end_s", r.measure_end},
+          {"steps", r.steps},
+          {"wall_seconds", wall_seconds},
+          {"N", r.final_state.n_agents},
+          {"particle_steps_per_s",
+           wall_seconds > 0 ? static_cast<double>(r.steps) * static_cast<double>(r.final_state.n_agents) / wall_seconds : 0.0},
+          {"config", orchestrator::canonical_json(config)}};
+}
+
+int simulate(const SimulateOptions& options) {
+  const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
+  engine::ParticleState initial = options.initial.empty()
+                                      ? engine::initial_state(config.sim)
+                                      : engine::read_state_csv(options.initial);
+  engine::SimulationParams sim = config.sim;
+  if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
+  engine::RunProtocol run(sim, config.control, std::move(initial), options.threads);
+
+  const bool terminal = ::isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  while (!run.advance(1)) {
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_report).count();
+    if (since < (terminal ? 0.5 : 10.0)) continue;
+    last_report = now;
+    const engine::RunProgress p = run.progress();
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const double eta = p.fraction > 0 ? elapsed * (1 - p.fraction) / p.fraction : 0;
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(1) << "t = " << p.time << " s ("
+         << (p.measuring ? "measuring" : "reaching steady state") << "), "
+         << std::setprecision(0) << static_cast<double>(p.steps) / elapsed << " steps/s, ETA <= "
+         << eta << " s";
+    if (terminal)
+      std::cerr << '\r' << line.str() << "\033[K" << std::flush;
+    else
+      std::cerr << line.str() << '\n';
+  }
+  if (terminal) std::cerr << '\r' << "\033[K";
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const RunResult result = run.result();
+
+  const fs::path out(options.out);
+  fs::create_directories(out);
+  engine::write_state_csv((out / "state.csv").string(), result.final_state);
+  write_text(out / "series.csv", series_csv(result));
+  write_text(out / "profiles.csv", profiles_csv(result));
+  write_text(out / "histograms.csv", histograms_csv(result));
+  write_text(out / "msd.csv", msd_csv(result));
+  write_text(out / "summary.json", summary_json(result, config, wall).dump(2) + "\n");
+  std::cout << std::setprecision(4) << "Vavg = " << result.Vavg << " +- " << result.Vavg_err
+            << ", G = " << result.G << ", speed/U = " << result.speed
+            << ", phase = " << engine::phase_name(result.phase)
+            << (result.converged ? ", steady at t = " + std::to_string(result.steady_time) + " s"
+                                 : ", NOT converged (cap reached)")
+            << "; wrote " << out.string() << "/{state,series,profiles,histograms,msd}.csv and summary.json\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run one simulation from a run config (JSON)");
+  cmd->add_option("config", options->config, "Run config: {\"model\": {...}, \"run\": {...}}")
+      ->required();
+  cmd->add_option("--initial", options->initial,
+                  "Start from this state file (CSV kind,x,y,vx,vy; walls define the arena)");
+  cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
+  cmd->add_option("--threads", options->threads, "Threads inside the run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([options] {
+    try {
+      simulate(*options);
+    } catch (const std::exception& error) {
+      std::cerr << "sweep simulate: " << error.what() << '\n';
+      throw CLI::RuntimeError(kExitBadInput);
+    }
+  });
+}
+
+}  // namespace sweep::apps

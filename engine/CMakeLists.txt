@@ -1,0 +1,15 @@
+add_library(sweep_engine
+  src/parameters.cpp
+  src/circular_arena.cpp
+  src/crowd_kernel.cpp
+  src/worker_team.cpp
+  src/simulation.cpp
+  src/observables.cpp
+  src/impulse.cpp
+  src/state_io.cpp
+  src/run_protocol.cpp
+)
+target_include_directories(sweep_engine PUBLIC include PRIVATE src)
+target_link_libraries(sweep_engine PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+# The pair loop vectorizes only with OpenMP's simd pragma and sqrt free of errno.
+target_compile_options(sweep_engine PRIVATE -fopenmp-simd -fno-math-errno)

@@ -1,0 +1,71 @@
+#pragma once
+// State files (CSV, for people) and checkpoints (binary, for machines).
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sweep/engine/particle_state.hpp"
+
+namespace sweep::engine {
+
+/// Malformed input file; what() names the file and the line.
+class StateFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// CSV with header `kind,x,y,vx,vy`, one row per particle, kind `agent` or `wall`, SI units.
+/// Walls are included: a state file fully defines the geometry.
+void write_state_csv(const std::string& path, const ParticleState& state);
+/// Reads a state file; agents keep their file order, walls follow.
+ParticleState read_state_csv(const std::string& path);
+
+/// Little-endian binary stream for checkpoints.
+class BinaryWriter {
+ public:
+  void u32(std::uint32_t x);
+  void u64(std::uint64_t x);
+  void i64(std::int64_t x);
+  void f64(double x);
+  void str(const std::string& s);
+  void f64s(const std::vector<double>& xs);
+  void vec2s(const std::vector<Vec2>& xs);
+  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+class BinaryReader {
+ public:
+  explicit BinaryReader(const std::vector<std::uint8_t>& bytes) : bytes_(bytes) {}
+  std::uint32_t u32();
+  std::uint64_t u64();
+  std::int64_t i64();
+  double f64();
+  std::string str();
+  std::vector<double> f64s();
+  std::vector<Vec2> vec2s();
+  bool at_end() const { return pos_ == bytes_.size(); }
+
+ private:
+  void take(void* out, std::size_t n);
+  const std::vector<std::uint8_t>& bytes_;
+  std::size_t pos_ = 0;
+};
+
+/// Versioned checkpoint of a particle state: magic "SWEEPCKP", format version, particles
+/// (r, v, a), step, time. Round trip is bitwise.
+constexpr std::uint32_t kCheckpointVersion = 1;
+void write_particles(BinaryWriter& out, const ParticleState& state);
+ParticleState read_particles(BinaryReader& in);
+std::vector<std::uint8_t> encode_checkpoint(const ParticleState& state);
+ParticleState decode_checkpoint(const std::vector<std::uint8_t>& bytes);
+
+/// Writes bytes to `path` atomically (temporary file, fsync, rename).
+void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
+std::vector<std::uint8_t> read_file_bytes(const std::string& path);
+
+}  // namespace sweep::engine

@@ -1,0 +1,42 @@
+#pragma once
+// exp(x) for x <= 0 written so that the compiler can vectorize it inside the pair loop
+// (the Gaussian weight is the kernel's one transcendental). Cody-Waite reduction
+// x = k ln2 + f, |f| <= ln2/2, and a degree-13 Taylor polynomial: error below 2 ulp
+// of std::exp over [-700, 0] (tests/engine/fast_exp_test.cpp checks it).
+
+#include <bit>
+#include <cstdint>
+
+namespace sweep::engine {
+
+inline double exp_nonpositive(double x) {
+  x = x < -700.0 ? -700.0 : x;
+  constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  double kd = x * kLog2e + kShifter;
+  const std::uint64_t kbits = std::bit_cast<std::uint64_t>(kd);
+  kd -= kShifter;
+  double f = x - kd * kLn2Hi;
+  f = f - kd * kLn2Lo;
+  double p = 1.0 / 6227020800.0;  // 1/13!
+  p = p * f + 1.0 / 479001600.0;
+  p = p * f + 1.0 / 39916800.0;
+  p = p * f + 1.0 / 3628800.0;
+  p = p * f + 1.0 / 362880.0;
+  p = p * f + 1.0 / 40320.0;
+  p = p * f + 1.0 / 5040.0;
+  p = p * f + 1.0 / 720.0;
+  p = p * f + 1.0 / 120.0;
+  p = p * f + 1.0 / 24.0;
+  p = p * f + 1.0 / 6.0;
+  p = p * f + 0.5;
+  p = p * f + 1.0;
+  p = p * f + 1.0;
+  // The low 12 bits of kbits hold k mod 4096, so this is the biased exponent of 2^k.
+  const double scale = std::bit_cast<double>((kbits + 1023) << 52);
+  return p * scale;
+}
+
+}  // namespace sweep::engine

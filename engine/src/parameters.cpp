@@ -1,0 +1,78 @@
+#include "sweep/engine/parameters.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace sweep::engine {
+namespace {
+
+std::string format_value(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+void require(bool ok, const std::string& name, double value, const std::string& allowed) {
+  if (!ok) throw ParameterError(name, value, allowed);
+}
+
+}  // namespace
+
+ParameterError::ParameterError(const std::string& parameter, double value,
+                               const std::string& allowed)
+    : std::invalid_argument(parameter + " = " + format_value(value) + ": " + allowed),
+      parameter_(parameter) {}
+
+double ModelParams::contact_time() const { return std::numbers::pi * std::sqrt(m / (2.0 * kn)); }
+
+double ModelParams::characteristic_speed(double R) const { return std::sqrt(beta * R); }
+
+int ArenaParams::agent_count() const {
+  if (N > 0) return N;
+  return static_cast<int>(std::lround(density * std::numbers::pi * R * R));
+}
+
+double ArenaParams::area_fraction(double d) const {
+  return agent_count() * (d / 2) * (d / 2) / (R * R);
+}
+
+void validate(const ModelParams& m) {
+  require(m.d > 0, "d", m.d, "must be > 0 m");
+  require(m.m > 0, "m", m.m, "must be > 0 kg");
+  require(m.kn > 0, "kn", m.kn, "must be > 0 N/m");
+  require(m.alpha >= 0, "alpha", m.alpha, "must be >= 0 1/s");
+  require(m.beta >= 0, "beta", m.beta, "must be >= 0 m/s^2");
+  require(m.Cv >= 0, "Cv", m.Cv, "must be >= 0 Pa s");
+  require(m.eta >= 0, "eta", m.eta, "must be >= 0");
+  require(m.h >= m.d, "h", m.h, "must be >= d = " + format_value(m.d) + " m");
+  require(std::isfinite(m.gx), "g", m.gx, "must be finite");
+  require(std::isfinite(m.gy), "g", m.gy, "must be finite");
+}
+
+void validate(const SimulationParams& p) {
+  validate(p.model);
+  const ArenaParams& a = p.arena;
+  require(a.R > 0, "R", a.R, "must be > 0 m");
+  require(a.R >= p.model.d, "R", a.R, "must be >= d = " + format_value(p.model.d) + " m");
+  require(a.N >= 0, "N", a.N, "must be >= 1 (or 0 to derive it from density)");
+  if (a.N == 0) require(a.density > 0, "density", a.density, "must be > 0 agents/m^2");
+  require(a.agent_count() >= 1, "N", a.agent_count(), "must be >= 1 agent");
+  const double phi = a.area_fraction(p.model.d);
+  require(phi <= 0.9, a.N > 0 ? "N" : "density", a.N > 0 ? a.N : a.density,
+          "area fraction " + format_value(phi) +
+              " exceeds 0.9 (at most ~0.9 R^2/(d/2)^2 agents fit, ~0.9 densest packing)");
+  require(a.wall_spacing >= 0 && a.wall_spacing <= p.model.d, "wall_spacing", a.wall_spacing,
+          "must be in (0, d] m, or 0 for d/2");
+  require(a.v0 >= 0, "v0", a.v0, "must be >= 0 m/s");
+  require(p.dt >= 0, "dt", p.dt, "must be > 0 s (or absent for t_contact/dt_per_contact)");
+  require(p.dt_per_contact >= 10, "dt_per_contact", p.dt_per_contact, "must be >= 10");
+  const double t_contact = p.model.contact_time();
+  require(p.time_step() <= t_contact / 10, "dt", p.time_step(),
+          "must be <= t_contact/10 = " + format_value(t_contact / 10) +
+              " s (t_contact = pi sqrt(m/(2 kn)) = " + format_value(t_contact) + " s)");
+  require(p.skin > 0 && p.skin <= p.model.h, "skin", p.skin, "must be in (0, h] m");
+}
+
+}  // namespace sweep::engine

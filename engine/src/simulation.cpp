@@ -1,0 +1,178 @@
+#include "sweep/engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "crowd_kernel.hpp"
+#include "worker_team.hpp"
+
+namespace sweep::engine {
+
+struct Simulation::Impl {
+  ModelParams model;
+  double dt;
+  double skin;
+  std::size_t n_agents;
+  double time;
+  long step_count;
+  long rebuild_count = 0;
+  double ring_radius = 0;  // wall centres' largest radius; 0 if there are no walls
+  CrowdParticles particles;
+  CellGrid grid;
+  std::unique_ptr<WorkerTeam> team;
+
+  Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
+       double skin_in)
+      : model(model_in),
+        dt(dt_in),
+        skin(skin_in),
+        n_agents(state.n_agents),
+        time(state.time),
+        step_count(state.step),
+        team(std::make_unique<WorkerTeam>(std::max(1, threads))) {
+    particles.load(state, model);
+    for (std::size_t k = state.n_agents; k < state.size(); ++k)
+      ring_radius = std::max(ring_radius, state.r[k].norm());
+    bin();  // by the state's binning positions, if it has them
+    const bool has_accelerations = std::any_of(
+        state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
+        [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
+    if (!has_accelerations) evaluate_forces();
+  }
+
+  void bin() {
+    check_arena();
+    grid.build(particles, (model.h + skin) / 2);
+    ++rebuild_count;
+  }
+
+  void rebuild() {
+    particles.bx = particles.x;
+    particles.by = particles.y;
+    bin();
+  }
+
+  void check_arena() const {
+    const std::size_t n = particles.size();
+    for (std::size_t s = 0; s < n; ++s) {
+      const double x = particles.x[s], y = particles.y[s];
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(particles.vx[s]) ||
+          !std::isfinite(particles.vy[s]))
+        throw std::runtime_error("blow-up at t = " + std::to_string(time) +
+                                 " s: particle " + std::to_string(particles.id[s]) +
+                                 " has a non-finite position or velocity (is dt too large?)");
+      if (ring_radius > 0 && particles.id[s] < n_agents &&
+          x * x + y * y > std::pow(ring_radius + model.d / 2, 2))
+        throw std::runtime_error("agent " + std::to_string(particles.id[s]) +
+                                 " left the arena at t = " + std::to_string(time) +
+                                 " s (r = " + std::to_string(std::hypot(x, y)) +
+                                 " m): contacts too soft for its speed, or dt too large");
+    }
+  }
+
+  void evaluate_forces() {
+    const CrowdKernel kernel(model);
+    team->run(grid.cells(), [&](int, std::size_t begin, std::size_t end) {
+      kernel.evaluate(particles, grid, begin, end);
+    });
+  }
+
+  // Half kick and drift; returns the largest squared displacement since the last rebuild.
+  double kick_drift(std::size_t begin, std::size_t end) {
+    double* __restrict x = particles.x.data();
+    double* __restrict y = particles.y.data();
+    double* __restrict vx = particles.vx.data();
+    double* __restrict vy = particles.vy.data();
+    const double* __restrict ax = particles.ax.data();
+    const double* __restrict ay = particles.ay.data();
+    const double* __restrict x0 = particles.bx.data();
+    const double* __restrict y0 = particles.by.data();
+    const double half = 0.5 * dt;
+    double largest = 0;
+    for (std::size_t s = begin; s < end; ++s) {
+      vx[s] += half * ax[s];
+      vy[s] += half * ay[s];
+      x[s] += dt * vx[s];
+      y[s] += dt * vy[s];
+      const double dx = x[s] - x0[s], dy = y[s] - y0[s];
+      largest = std::max(largest, dx * dx + dy * dy);
+    }
+    return largest;
+  }
+
+  void kick(std::size_t begin, std::size_t end) {
+    double* __restrict vx = particles.vx.data();
+    double* __restrict vy = particles.vy.data();
+    const double* __restrict ax = particles.ax.data();
+    const double* __restrict ay = particles.ay.data();
+    const double half = 0.5 * dt;
+    for (std::size_t s = begin; s < end; ++s) {
+      vx[s] += half * ax[s];
+      vy[s] += half * ay[s];
+    }
+  }
+
+  void advance(long steps) {
+    const double trigger = 0.25 * skin * skin;  // (skin/2)^2
+    std::vector<double> largest(static_cast<std::size_t>(team->size()));
+    for (long k = 0; k < steps; ++k) {
+      // Walls have a = 0 and keep their velocity; fixed walls have v = 0 and stay put.
+      team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
+        largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
+      });
+      const double moved = *std::max_element(largest.begin(), largest.end());
+      if (!(moved <= trigger)) rebuild();  // also catches NaN
+      evaluate_forces();
+      team->run(particles.size(),
+                [&](int, std::size_t begin, std::size_t end) { kick(begin, end); });
+      ++step_count;
+      time = static_cast<double>(step_count) * dt;
+    }
+  }
+};
+
+Simulation::Simulation(const ModelParams& model, double dt, ParticleState state, int threads,
+                       double skin)
+    : impl_(std::make_unique<Impl>(model, dt, state, threads, skin)) {}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+void Simulation::advance(long steps) { impl_->advance(steps); }
+
+ParticleState Simulation::state() const {
+  ParticleState out;
+  impl_->particles.store(out);
+  out.n_agents = impl_->n_agents;
+  out.time = impl_->time;
+  out.step = impl_->step_count;
+  return out;
+}
+
+ForceField Simulation::last_forces() const {
+  return impl_->particles.force_field(impl_->n_agents, impl_->model.m);
+}
+
+double Simulation::time() const { return impl_->time; }
+long Simulation::step() const { return impl_->step_count; }
+double Simulation::dt() const { return impl_->dt; }
+const ModelParams& Simulation::model() const { return impl_->model; }
+std::size_t Simulation::n_agents() const { return impl_->n_agents; }
+int Simulation::threads() const { return impl_->team->size(); }
+void Simulation::set_threads(int threads) {
+  if (threads != impl_->team->size()) impl_->team = std::make_unique<WorkerTeam>(threads);
+}
+long Simulation::rebuilds() const { return impl_->rebuild_count; }
+
+ForceField compute_forces(const ModelParams& model, const ParticleState& state) {
+  ParticleState fresh = state;
+  fresh.a.assign(state.size(), Vec2::Zero());  // forces at the velocities as given
+  Simulation simulation(model, 1.0, fresh, 1);
+  return simulation.last_forces();
+}
+
+}  // namespace sweep::engine

@@ -1,0 +1,244 @@
+#include "sweep/engine/state_io.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace sweep::engine {
+namespace {
+
+// "SWEEPCKP" as a little-endian 64-bit word.
+constexpr std::uint64_t kMagic = 0x504B435045455753ULL;
+
+bool parse_double(const std::string& field, double& out) {
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  while (begin < end && *begin == ' ') ++begin;
+  while (end > begin && (end[-1] == ' ' || end[-1] == '\r')) --end;
+  const auto [ptr, ec] = std::from_chars(begin, end, out);
+  return ec == std::errc() && ptr == end && std::isfinite(out);
+}
+
+}  // namespace
+
+void write_state_csv(const std::string& path, const ParticleState& state) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "kind,x,y,vx,vy\n";
+  for (std::size_t k = 0; k < state.size(); ++k)
+    out << (k < state.n_agents ? "agent" : "wall") << ',' << state.r[k].x() << ','
+        << state.r[k].y() << ',' << state.v[k].x() << ',' << state.v[k].y() << '\n';
+  const std::string text = out.str();
+  write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
+ParticleState read_state_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw StateFileError(path + ": cannot open the state file for reading");
+  std::string line;
+  if (!std::getline(in, line))
+    throw StateFileError(path + ": empty file; expected the header 'kind,x,y,vx,vy'");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "kind,x,y,vx,vy")
+    throw StateFileError(path + ":1: header is '" + line + "'; expected 'kind,x,y,vx,vy'");
+  std::vector<Vec2> agents_r, agents_v, walls_r, walls_v;
+  int number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    std::string field;
+    while (std::getline(row, field, ',')) fields.push_back(field);
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    if (fields.size() != 5)
+      throw StateFileError(where + "expected 5 fields (kind,x,y,vx,vy), got " +
+                           std::to_string(fields.size()));
+    double values[4];
+    for (int c = 0; c < 4; ++c)
+      if (!parse_double(fields[c + 1], values[c]))
+        throw StateFileError(where + "field " + std::to_string(c + 2) + " ('" + fields[c + 1] +
+                             "') is not a finite number");
+    const std::string& kind = fields[0];
+    if (kind == "agent") {
+      agents_r.emplace_back(values[0], values[1]);
+      agents_v.emplace_back(values[2], values[3]);
+    } else if (kind == "wall") {
+      walls_r.emplace_back(values[0], values[1]);
+      walls_v.emplace_back(values[2], values[3]);
+    } else {
+      throw StateFileError(where + "kind is '" + kind + "'; allowed: agent, wall");
+    }
+  }
+  if (agents_r.empty()) throw StateFileError(path + ": no agent rows");
+  ParticleState state;
+  state.n_agents = agents_r.size();
+  state.r = agents_r;
+  state.r.insert(state.r.end(), walls_r.begin(), walls_r.end());
+  state.v = agents_v;
+  state.v.insert(state.v.end(), walls_v.begin(), walls_v.end());
+  state.a.assign(state.r.size(), Vec2::Zero());
+  return state;
+}
+
+void BinaryWriter::u32(std::uint32_t x) {
+  for (int k = 0; k < 4; ++k) bytes_.push_back(static_cast<std::uint8_t>(x >> (8 * k)));
+}
+void BinaryWriter::u64(std::uint64_t x) {
+  for (int k = 0; k < 8; ++k) bytes_.push_back(static_cast<std::uint8_t>(x >> (8 * k)));
+}
+void BinaryWriter::i64(std::int64_t x) { u64(static_cast<std::uint64_t>(x)); }
+void BinaryWriter::f64(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  u64(bits);
+}
+void BinaryWriter::str(const std::string& s) {
+  u64(s.size());
+  bytes_.insert(bytes_.end(), s.begin(), s.end());
+}
+void BinaryWriter::f64s(const std::vector<double>& xs) {
+  u64(xs.size());
+  for (double x : xs) f64(x);
+}
+void BinaryWriter::vec2s(const std::vector<Vec2>& xs) {
+  u64(xs.size());
+  for (const Vec2& x : xs) f64(x.x()), f64(x.y());
+}
+
+void BinaryReader::take(void* out, std::size_t n) {
+  if (bytes_.size() - pos_ < n) throw StateFileError("checkpoint is truncated");
+  std::memcpy(out, bytes_.data() + pos_, n);
+  pos_ += n;
+}
+std::uint32_t BinaryReader::u32() {
+  std::uint8_t b[4];
+  take(b, 4);
+  std::uint32_t x = 0;
+  for (int k = 0; k < 4; ++k) x |= static_cast<std::uint32_t>(b[k]) << (8 * k);
+  return x;
+}
+std::uint64_t BinaryReader::u64() {
+  std::uint8_t b[8];
+  take(b, 8);
+  std::uint64_t x = 0;
+  for (int k = 0; k < 8; ++k) x |= static_cast<std::uint64_t>(b[k]) << (8 * k);
+  return x;
+}
+std::int64_t BinaryReader::i64() { return static_cast<std::int64_t>(u64()); }
+double BinaryReader::f64() {
+  const std::uint64_t bits = u64();
+  double x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+std::string BinaryReader::str() {
+  const std::uint64_t n = u64();
+  if (bytes_.size() - pos_ < n) throw StateFileError("checkpoint is truncated");
+  std::string s(reinterpret_cast<const char*>(bytes_.data() + pos_), n);
+  pos_ += n;
+  return s;
+}
+std::vector<double> BinaryReader::f64s() {
+  const std::uint64_t n = u64();
+  if ((bytes_.size() - pos_) / 8 < n) throw StateFileError("checkpoint is truncated");
+  std::vector<double> xs(n);
+  for (double& x : xs) x = f64();
+  return xs;
+}
+std::vector<Vec2> BinaryReader::vec2s() {
+  const std::uint64_t n = u64();
+  if ((bytes_.size() - pos_) / 16 < n) throw StateFileError("checkpoint is truncated");
+  std::vector<Vec2> xs(n);
+  for (Vec2& x : xs) {
+    const double a = f64();
+    x = Vec2(a, f64());
+  }
+  return xs;
+}
+
+void write_particles(BinaryWriter& out, const ParticleState& state) {
+  out.u64(state.n_agents);
+  out.i64(state.step);
+  out.f64(state.time);
+  out.vec2s(state.r);
+  out.vec2s(state.v);
+  out.vec2s(state.a);
+  out.vec2s(state.r_binned);
+}
+
+ParticleState read_particles(BinaryReader& in) {
+  ParticleState state;
+  state.n_agents = in.u64();
+  state.step = in.i64();
+  state.time = in.f64();
+  state.r = in.vec2s();
+  state.v = in.vec2s();
+  state.a = in.vec2s();
+  state.r_binned = in.vec2s();
+  if (state.v.size() != state.r.size() || state.a.size() != state.r.size() ||
+      (!state.r_binned.empty() && state.r_binned.size() != state.r.size()) ||
+      state.n_agents > state.r.size())
+    throw StateFileError("checkpoint is inconsistent (array sizes differ)");
+  return state;
+}
+
+std::vector<std::uint8_t> encode_checkpoint(const ParticleState& state) {
+  BinaryWriter out;
+  out.u64(kMagic);
+  out.u32(kCheckpointVersion);
+  write_particles(out, state);
+  return out.bytes();
+}
+
+ParticleState decode_checkpoint(const std::vector<std::uint8_t>& bytes) {
+  BinaryReader in(bytes);
+  if (bytes.size() < 12 || in.u64() != kMagic)
+    throw StateFileError("not a sweep checkpoint (bad magic)");
+  const std::uint32_t version = in.u32();
+  if (version != kCheckpointVersion)
+    throw StateFileError("checkpoint format version " + std::to_string(version) +
+                         " is not supported (this build reads version " +
+                         std::to_string(kCheckpointVersion) + ")");
+  ParticleState state = read_particles(in);
+  if (!in.at_end()) throw StateFileError("checkpoint has trailing bytes");
+  return state;
+}
+
+void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw StateFileError(path + ": cannot write: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      throw StateFileError(path + ": write failed: " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    ::unlink(temporary.c_str());
+    throw StateFileError(path + ": rename failed: " + std::strerror(errno));
+  }
+}
+
+std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StateFileError(path + ": cannot open for reading");
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in),
+                                   std::istreambuf_iterator<char>());
+}
+
+}  // namespace sweep::engine

@@ -1,0 +1,42 @@
+#pragma once
+// A fixed team of threads that runs one function over [0, n) in equal contiguous chunks.
+// Used inside one simulation step, so hand-off must be cheap: workers spin briefly on an
+// atomic generation counter before they block.
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace sweep::engine {
+
+class WorkerTeam {
+ public:
+  explicit WorkerTeam(int threads);
+  ~WorkerTeam();
+  WorkerTeam(const WorkerTeam&) = delete;
+  WorkerTeam& operator=(const WorkerTeam&) = delete;
+
+  int size() const { return static_cast<int>(workers_.size()) + 1; }
+
+  /// Calls body(chunk, begin, end) for size() chunks of [0, n); the caller runs chunk 0.
+  /// Returns when every chunk is done.
+  void run(std::size_t n, const std::function<void(int, std::size_t, std::size_t)>& body);
+
+ private:
+  void work(int index);
+  void run_chunk(int index);
+
+  std::vector<std::thread> workers_;
+  const std::function<void(int, std::size_t, std::size_t)>* body_ = nullptr;
+  std::size_t n_ = 0;
+  std::atomic<unsigned long> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+};
+
+}  // namespace sweep::engine

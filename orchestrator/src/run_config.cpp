@@ -1,0 +1,286 @@
+#include "sweep/orchestrator/run_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+
+std::string join_path(const std::string& base, const std::string& key) {
+  return base + "/" + key;
+}
+
+std::string type_name(const json& value) { return value.type_name(); }
+
+double number_at(const json& object, const std::string& key, double fallback,
+                 const std::string& file, const std::string& path) {
+  if (!object.contains(key)) return fallback;
+  const json& value = object.at(key);
+  if (!value.is_number())
+    fail(file, join_path(path, key),
+         std::string("expected a number, got ") + type_name(value) + " " + value.dump());
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) fail(file, join_path(path, key), "must be a finite number");
+  return x;
+}
+
+bool bool_at(const json& object, const std::string& key, bool fallback, const std::string& file,
+             const std::string& path) {
+  if (!object.contains(key)) return fallback;
+  const json& value = object.at(key);
+  if (!value.is_boolean())
+    fail(file, join_path(path, key),
+         std::string("expected true or false, got ") + type_name(value) + " " + value.dump());
+  return value.get<bool>();
+}
+
+long integer_at(const json& object, const std::string& key, long fallback, long lo,
+                const std::string& file, const std::string& path) {
+  if (!object.contains(key)) return fallback;
+  const json& value = object.at(key);
+  if (!value.is_number() || std::floor(value.get<double>()) != value.get<double>())
+    fail(file, join_path(path, key),
+         std::string("expected a whole number, got ") + type_name(value) + " " + value.dump());
+  const double x = value.get<double>();
+  if (x < static_cast<double>(lo))
+    fail(file, join_path(path, key),
+         "= " + value.dump() + ": must be >= " + std::to_string(lo));
+  return static_cast<long>(x);
+}
+
+void require_object(const json& value, const std::string& file, const std::string& path) {
+  if (!value.is_object())
+    fail(file, path, std::string("expected a JSON object, got ") + type_name(value));
+}
+
+void reject_both(const json& object, const std::string& a, const std::string& b,
+                 const std::string& file, const std::string& path) {
+  if (object.contains(a) && object.contains(b))
+    fail(file, join_path(path, b), "give either '" + a + "' or '" + b + "', not both");
+}
+
+engine::ModelParams parse_model(const json& j, const std::string& file, const std::string& path,
+                                engine::SimulationParams& sim) {
+  engine::ModelParams model;
+  model.d = number_at(j, "d", model.d, file, path);
+  model.m = number_at(j, "m", model.m, file, path);
+  model.kn = number_at(j, "kn", model.kn, file, path);
+  model.alpha = number_at(j, "alpha", model.alpha, file, path);
+  model.beta = number_at(j, "beta", model.beta, file, path);
+  model.Cv = number_at(j, "Cv", model.Cv, file, path);
+  model.eta = number_at(j, "eta", model.eta, file, path);
+  reject_both(j, "h", "h_over_d", file, path);
+  model.h = j.contains("h_over_d") ? number_at(j, "h_over_d", 5.0, file, path) * model.d
+                                   : number_at(j, "h", 5.0 * model.d, file, path);
+  model.walls_in_average = bool_at(j, "walls_in_average", model.walls_in_average, file, path);
+  if (j.contains("g")) {
+    const json& g = j.at("g");
+    if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number())
+      fail(file, join_path(path, "g"), "expected [gx, gy] in m/s^2, got " + g.dump());
+    model.gx = g[0].get<double>();
+    model.gy = g[1].get<double>();
+  }
+
+  engine::ArenaParams& arena = sim.arena;
+  reject_both(j, "R", "R_over_d", file, path);
+  arena.R = j.contains("R_over_d") ? number_at(j, "R_over_d", 0, file, path) * model.d
+                                   : number_at(j, "R", arena.R, file, path);
+  reject_both(j, "N", "density", file, path);
+  arena.N = static_cast<int>(integer_at(j, "N", 0, 1, file, path));
+  arena.density = number_at(j, "density", arena.density, file, path);
+  arena.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
+  arena.v0 = number_at(j, "v0", arena.v0, file, path);
+  arena.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
+
+  reject_both(j, "dt", "dt_per_contact", file, path);
+  sim.dt = number_at(j, "dt", 0.0, file, path);
+  if (j.contains("dt") && sim.dt <= 0)
+    fail(file, join_path(path, "dt"), "= " + j.at("dt").dump() + ": must be > 0 s");
+  sim.dt_per_contact = number_at(j, "dt_per_contact", sim.dt_per_contact, file, path);
+  sim.skin = number_at(j, "skin", sim.skin, file, path);
+  return model;
+}
+
+engine::RunControl parse_run(const json& j, const std::string& file, const std::string& path) {
+  engine::RunControl c;
+  c.sample_interval = number_at(j, "sample_interval", c.sample_interval, file, path);
+  if (j.contains("steady_state")) {
+    const json& s = j.at("steady_state");
+    const std::string sp = join_path(path, "steady_state");
+    if (s.is_boolean()) {
+      c.wait_for_steady = s.get<bool>();
+    } else {
+      require_object(s, file, sp);
+      reject_unknown_keys(s, {"min_time", "window", "z", "abs_tol", "max_time"}, file, sp);
+      c.steady.min_time = number_at(s, "min_time", c.steady.min_time, file, sp);
+      c.steady.window = number_at(s, "window", c.steady.window, file, sp);
+      c.steady.z = number_at(s, "z", c.steady.z, file, sp);
+      c.steady.abs_tol = number_at(s, "abs_tol", c.steady.abs_tol, file, sp);
+      c.steady.max_time = number_at(s, "max_time", c.steady.max_time, file, sp);
+    }
+  }
+  c.equilibration_time = number_at(j, "equilibration_time", c.equilibration_time, file, path);
+  if (j.contains("equilibration_time") && !j.contains("steady_state")) c.wait_for_steady = false;
+  c.measurement_time = number_at(j, "measurement_time", c.measurement_time, file, path);
+  c.profile_bins = static_cast<int>(integer_at(j, "profile_bins", c.profile_bins, 1, file, path));
+  c.histogram_bins =
+      static_cast<int>(integer_at(j, "histogram_bins", c.histogram_bins, 1, file, path));
+  c.histogram_range = number_at(j, "histogram_range", c.histogram_range, file, path);
+  c.msd_frames = static_cast<int>(integer_at(j, "msd_frames", c.msd_frames, 2, file, path));
+  return c;
+}
+
+// Engine messages read "name = value: allowed"; map the name back to the JSON key.
+std::string json_key_of_parameter(const std::string& parameter) {
+  if (parameter.rfind("run.", 0) == 0) return "run/" + parameter.substr(4);
+  if (parameter.rfind("steady.", 0) == 0) return "run/steady_state/" + parameter.substr(7);
+  return "model/" + parameter;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+const std::vector<std::string>& model_keys() {
+  static const std::vector<std::string> keys = {
+      "d",       "m",     "kn", "alpha",   "beta",         "Cv",   "eta",
+      "h",       "h_over_d", "walls_in_average", "g",     "R",    "R_over_d",
+      "N",       "density", "wall_spacing", "v0", "seed", "dt", "dt_per_contact", "skin"};
+  return keys;
+}
+
+const std::vector<std::string>& run_keys() {
+  static const std::vector<std::string> keys = {
+      "sample_interval", "steady_state",   "equilibration_time", "measurement_time",
+      "profile_bins",    "histogram_bins", "histogram_range",    "msd_frames"};
+  return keys;
+}
+
+void fail(const std::string& file, const std::string& json_path, const std::string& message) {
+  throw ConfigError(file + ": " + (json_path.empty() ? "/" : json_path) + ": " + message);
+}
+
+std::string closest_key(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const std::string& candidate : known) {
+    const std::size_t distance = edit_distance(key, candidate);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+void reject_unknown_keys(const json& object, const std::vector<std::string>& known,
+                         const std::string& file, const std::string& json_path) {
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string message = "unknown key '" + key + "'";
+    const std::string suggestion = closest_key(key, known);
+    if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+    std::string allowed;
+    for (const std::string& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+    fail(file, join_path(json_path, key), message + "; allowed keys: " + allowed);
+  }
+}
+
+RunConfig parse_run_config(const json& config, const std::string& file,
+                           const std::string& json_path) {
+  require_object(config, file, json_path);
+  reject_unknown_keys(config, {"model", "run", "description"}, file, json_path);
+  RunConfig result;
+  const json empty = json::object();
+  const json& model = config.contains("model") ? config.at("model") : empty;
+  const json& run = config.contains("run") ? config.at("run") : empty;
+  const std::string model_path = join_path(json_path, "model");
+  const std::string run_path = join_path(json_path, "run");
+  require_object(model, file, model_path);
+  require_object(run, file, run_path);
+  reject_unknown_keys(model, model_keys(), file, model_path);
+  reject_unknown_keys(run, run_keys(), file, run_path);
+  result.sim.model = parse_model(model, file, model_path, result.sim);
+  result.control = parse_run(run, file, run_path);
+  try {
+    engine::validate(result.sim);
+    engine::validate(result.control);
+  } catch (const engine::ParameterError& error) {
+    throw ConfigError(file + ": " + join_path(json_path, json_key_of_parameter(error.parameter())) +
+                      ": " + error.what());
+  }
+  return result;
+}
+
+json read_json_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file + ": cannot open the file for reading");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& error) {
+    throw ConfigError(file + ": not valid JSON: " + error.what());
+  }
+}
+
+RunConfig load_run_config(const std::string& file) {
+  return parse_run_config(read_json_file(file), file);
+}
+
+json canonical_json(const RunConfig& config) {
+  const engine::SimulationParams& s = config.sim;
+  const engine::ModelParams& m = s.model;
+  const engine::RunControl& c = config.control;
+  // nlohmann::json objects keep keys sorted, so dump() is canonical.
+  json model = {{"d", m.d},
+                {"m", m.m},
+                {"kn", m.kn},
+                {"alpha", m.alpha},
+                {"beta", m.beta},
+                {"Cv", m.Cv},
+                {"eta", m.eta},
+                {"h", m.h},
+                {"walls_in_average", m.walls_in_average},
+                {"g", {m.gx, m.gy}},
+                {"R", s.arena.R},
+                {"N", s.arena.agent_count()},
+                {"wall_spacing", s.arena.wall_spacing > 0 ? s.arena.wall_spacing : m.d / 2},
+                {"v0", s.arena.v0},
+                {"seed", s.arena.seed},
+                {"dt", s.time_step()},
+                {"skin", s.skin}};
+  json steady = c.wait_for_steady ? json{{"min_time", c.steady.min_time},
+                                          {"window", c.steady.window},
+                                          {"z", c.steady.z},
+                                          {"abs_tol", c.steady.abs_tol},
+                                          {"max_time", c.steady.max_time}}
+                                    : json(false);
+  json run = {{"sample_interval", c.sample_interval},
+              {"steady_state", steady},
+              {"equilibration_time", c.wait_for_steady ? 0.0 : c.equilibration_time},
+              {"measurement_time", c.measurement_time},
+              {"profile_bins", c.profile_bins},
+              {"histogram_bins", c.histogram_bins},
+              {"histogram_range", c.histogram_range},
+              {"msd_frames", c.msd_frames}};
+  return {{"model", model}, {"run", run}};
+}
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,29 @@
+#include "fast_exp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+TEST(FastExp, MatchesStdExpWithinTwoUlpOverTheKernelRange) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> small(-2.0, 0.0), large(-700.0, 0.0);
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double x = k % 2 ? small(rng) : large(rng);
+    const double exact = std::exp(x);
+    const double relative = std::abs(sweep::engine::exp_nonpositive(x) - exact) / exact;
+    worst = std::max(worst, relative);
+  }
+  EXPECT_LT(worst, 2 * 2.2204460492503131e-16);
+}
+
+TEST(FastExp, ExactAtZeroAndPositiveBelowTheClamp) {
+  EXPECT_EQ(sweep::engine::exp_nonpositive(0.0), 1.0);
+  EXPECT_GT(sweep::engine::exp_nonpositive(-800.0), 0.0);
+  EXPECT_LT(sweep::engine::exp_nonpositive(-800.0), 1e-300);
+}
+
+}  // namespace
