@@ -38,8 +38,8 @@ BenchResult measure(int N, int threads, long steps, long warmup) {
   engine::SimulationParams params;
   params.model.Cv = 0.34;  // thesis hysteresis point, disordered branch
   params.arena.density = 4.0;
-  params.arena.R = N > 0 ? std::sqrt(N / (params.arena.density * std::numbers::pi))
-                         : 45.1 * params.model.d;
+  params.arena.R =
+      N > 0 ? std::sqrt(N / (params.arena.density * std::numbers::pi)) : 45.1 * params.model.d;
   params.arena.v0 = 0.3;
   engine::validate(params);
   engine::Simulation simulation(params.model, params.time_step(), engine::initial_state(params),
@@ -55,7 +55,8 @@ BenchResult measure(int N, int threads, long steps, long warmup) {
     done += chunk;
     if (chunk == per_sample) engine::measure_sample(simulation.state(), U);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   BenchResult r;
   r.N = static_cast<int>(simulation.n_agents());
   r.R = params.arena.R;
@@ -91,7 +92,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
   cmd->callback([options] {
     try {
-      const BenchResult main = measure(options->N, options->threads, options->steps, options->warmup);
+      const BenchResult main =
+          measure(options->N, options->threads, options->steps, options->warmup);
       if (options->json) {
         std::cout << nlohmann::json{{"N", main.N},
                                     {"R_m", main.R},

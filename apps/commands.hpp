@@ -5,7 +5,9 @@
 
 namespace sweep::apps {
 
-/// Exit code for bad input (files, keys, values) across all subcommands.
+/// Exit codes across all subcommands: a run that failed (blow-up), and bad input (files,
+/// keys, values).
+constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
 void add_simulate_command(CLI::App& app);
@@ -14,5 +16,6 @@ void add_bench_command(CLI::App& app);
 void add_run_command(CLI::App& app);     // study_commands.cpp
 void add_status_command(CLI::App& app);  // study_commands.cpp
 void add_query_command(CLI::App& app);   // study_commands.cpp
+void add_plot_command(CLI::App& app);    // plot_command.cpp
 
 }  // namespace sweep::apps

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   sweep::apps::add_run_command(app);
   sweep::apps::add_status_command(app);
   sweep::apps::add_query_command(app);
+  sweep::apps::add_plot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& error) {

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/simulation.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 
@@ -58,8 +59,8 @@ std::string histograms_csv(const RunResult& r) {
   out.precision(10);
   out << "v_over_U,pdf_vr,pdf_vtheta\n";
   for (std::size_t k = 0; k < r.hist_vr.density.size(); ++k)
-    out << r.hist_vr.bin_centre(k) << ',' << r.hist_vr.density[k] << ','
-        << r.hist_vtheta.density[k] << '\n';
+    out << r.hist_vr.bin_centre(k) << ',' << r.hist_vr.density[k] << ',' << r.hist_vtheta.density[k]
+        << '\n';
   return out.str();
 }
 
@@ -67,7 +68,8 @@ std::string msd_csv(const RunResult& r) {
   std::ostringstream out;
   out.precision(10);
   out << "lag_s,msd_m2\n";
-  for (std::size_t k = 0; k < r.msd.lag.size(); ++k) out << r.msd.lag[k] << ',' << r.msd.msd[k] << '\n';
+  for (std::size_t k = 0; k < r.msd.lag.size(); ++k)
+    out << r.msd.lag[k] << ',' << r.msd.msd[k] << '\n';
   return out.str();
 }
 
@@ -89,15 +91,16 @@ nlohmann::json summary_json(const RunResult& r, const orchestrator::RunConfig& c
           {"wall_seconds", wall_seconds},
           {"N", r.final_state.n_agents},
           {"particle_steps_per_s",
-           wall_seconds > 0 ? static_cast<double>(r.steps) * static_cast<double>(r.final_state.n_agents) / wall_seconds : 0.0},
+           wall_seconds > 0 ? static_cast<double>(r.steps) *
+                                  static_cast<double>(r.final_state.n_agents) / wall_seconds
+                            : 0.0},
           {"config", orchestrator::canonical_json(config)}};
 }
 
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
-  engine::ParticleState initial = options.initial.empty()
-                                      ? engine::initial_state(config.sim)
-                                      : engine::read_state_csv(options.initial);
+  engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
+                                                          : engine::read_state_csv(options.initial);
   engine::SimulationParams sim = config.sim;
   if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
   engine::RunProtocol run(sim, config.control, std::move(initial), options.threads);
@@ -115,16 +118,16 @@ int simulate(const SimulateOptions& options) {
     const double eta = p.fraction > 0 ? elapsed * (1 - p.fraction) / p.fraction : 0;
     std::ostringstream line;
     line << std::fixed << std::setprecision(1) << "t = " << p.time << " s ("
-         << (p.measuring ? "measuring" : "reaching steady state") << "), "
-         << std::setprecision(0) << static_cast<double>(p.steps) / elapsed << " steps/s, ETA <= "
-         << eta << " s";
+         << (p.measuring ? "measuring" : "reaching steady state") << "), " << std::setprecision(0)
+         << static_cast<double>(p.steps) / elapsed << " steps/s, ETA <= " << eta << " s";
     if (terminal)
       std::cerr << '\r' << line.str() << "\033[K" << std::flush;
     else
       std::cerr << line.str() << '\n';
   }
   if (terminal) std::cerr << '\r' << "\033[K";
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const RunResult result = run.result();
 
   const fs::path out(options.out);
@@ -140,7 +143,8 @@ int simulate(const SimulateOptions& options) {
             << ", phase = " << engine::phase_name(result.phase)
             << (result.converged ? ", steady at t = " + std::to_string(result.steady_time) + " s"
                                  : ", NOT converged (cap reached)")
-            << "; wrote " << out.string() << "/{state,series,profiles,histograms,msd}.csv and summary.json\n";
+            << "; wrote " << out.string()
+            << "/{state,series,profiles,histograms,msd}.csv and summary.json\n";
   return 0;
 }
 
@@ -160,6 +164,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->callback([options] {
     try {
       simulate(*options);
+    } catch (const engine::BlowUpError& error) {
+      std::cerr << "sweep simulate: the run failed: " << error.what() << '\n';
+      throw CLI::RuntimeError(kExitRunFailed);
     } catch (const std::exception& error) {
       std::cerr << "sweep simulate: " << error.what() << '\n';
       throw CLI::RuntimeError(kExitBadInput);

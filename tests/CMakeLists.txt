@@ -24,6 +24,14 @@ target_link_libraries(engine_tests PRIVATE sweep_engine)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 add_dependencies(engine_tests sweep)
 
+sweep_test_binary(cli_tests cli/cli_test.cpp engine/reference_forces.cpp)
+target_link_libraries(cli_tests PRIVATE sweep_engine nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests sweep)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator/CMakeLists.txt)
   add_subdirectory(orchestrator)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/results/CMakeLists.txt)
+  add_subdirectory(results)
 endif()

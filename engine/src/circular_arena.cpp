@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <numeric>
 #include <random>
-#include <cstdint>
 
 namespace sweep::engine {
 namespace {
@@ -118,9 +118,9 @@ ParticleState initial_state(const SimulationParams& params) {
   // Small arenas and dense crowds do not fit a lattice: relax the overlaps away.
   if (a < model.d && remove_overlaps(sites, model.d, rc, 20000) >= 1e-6 * model.d)
     throw ParameterError(arena.N > 0 ? "N" : "density", arena.N > 0 ? arena.N : arena.density,
-                         "could not place " + std::to_string(n) + " agents without overlap in R = " +
-                             std::to_string(arena.R) + " m (area fraction " +
-                             std::to_string(arena.area_fraction(model.d)) +
+                         "could not place " + std::to_string(n) +
+                             " agents without overlap in R = " + std::to_string(arena.R) +
+                             " m (area fraction " + std::to_string(arena.area_fraction(model.d)) +
                              "); use fewer agents or a larger R");
 
   ParticleState state;

@@ -5,12 +5,14 @@
 #include <stdexcept>
 
 #include "fast_exp.hpp"
+#include "sweep/engine/simulation.hpp"
 
 namespace sweep::engine {
 namespace {
 
 template <typename T>
-void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order,
+             std::vector<T>& scratch) {
   scratch.resize(values.size());
   for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = values[order[k]];
   values.swap(scratch);
@@ -67,28 +69,33 @@ struct PairSums {
   double fx = 0, fy = 0;
   const std::size_t n = block.x.size();
   for (std::size_t base = 0; base < n; base += kLanes) {
+    double r2_lane[kLanes];
     double touching = 0;
-#pragma omp simd reduction(+ : touching)
+#pragma omp simd reduction(max : touching)
     for (std::size_t l = 0; l < kLanes; ++l) {
       const std::size_t j = base + l;
       const double dx = xi - x[j];
       const double dy = yi - y[j];
       const double r2 = dx * dx + dy * dy;
       const double mass = weight[j];
-      const double wj = (r2 <= h2 && r2 > 0) ? mass : 0.0;
-      const double w = wj * exp_nonpositive(-gauss * r2);
+      const double wj = ((r2 <= h2) & (r2 > 0)) ? mass : 0.0;
+      const double r2_in = r2 < h2 ? r2 : h2;  // keeps the exponent in [-eta, 0]
+      const double w = wj * exp_nonpositive(-gauss * r2_in);
       sw[l] += w;
       swx[l] += w * vx[j];
       swy[l] += w * vy[j];
       count[l] += wj > 0 ? 1.0 : 0.0;
-      touching += (r2 < d2 && r2 > 0) ? 1.0 : 0.0;
+      r2_lane[l] = r2;
+      const double overlap = ((r2 < d2) & (r2 > 0)) ? 1.0 : 0.0;
+      touching = touching > overlap ? touching : overlap;
     }
     if (touching == 0) continue;
-    for (std::size_t j = base; j < base + kLanes; ++j) {
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const double r2 = r2_lane[l];
+      if (!((r2 < d2) & (r2 > 0))) continue;
+      const std::size_t j = base + l;
       const double dx = xi - x[j];
       const double dy = yi - y[j];
-      const double r2 = dx * dx + dy * dy;
-      if (!(r2 < d2 && r2 > 0)) continue;
       const double r = std::sqrt(r2);
       const double f = k.kn * (k.d - r) / r;  // kn (d - r) along the unit vector (dx, dy)/r
       fx += f * dx;
@@ -108,9 +115,9 @@ struct PairSums {
 }
 
 // Compiled for AVX-512, AVX2 and baseline x86-64; the loader picks the best the CPU has.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void
-evaluate_cells(CrowdParticles& p, const CellGrid& grid, std::size_t cell_begin,
-               std::size_t cell_end, const KernelConstants& k) {
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void evaluate_cells(
+    CrowdParticles& p, const CellGrid& grid, std::size_t cell_begin, std::size_t cell_end,
+    const KernelConstants& k) {
   NeighbourBlock block;
   const std::uint32_t* start = grid.start.data();
   for (std::size_t c = cell_begin; c < cell_end; ++c) {
@@ -209,7 +216,7 @@ void CellGrid::build(CrowdParticles& particles, double min_side) {
   y0 = (n ? *ymin : 0.0) - 0.5 * side;
   const double width = (n ? *xmax : 0.0) - x0, height = (n ? *ymax : 0.0) - y0;
   if (!(width / side < 1e5 && height / side < 1e5))
-    throw std::runtime_error("blow-up: particles spread over more than 1e5 cells");
+    throw BlowUpError("blow-up: particles spread over more than 1e5 cells");
   nx = static_cast<int>(width / side) + 1;
   ny = static_cast<int>(height / side) + 1;
   const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
@@ -236,11 +243,12 @@ void CellGrid::build(CrowdParticles& particles, double min_side) {
 
 CrowdKernel::CrowdKernel(const ModelParams& model) : model_(model) {}
 
-void CrowdKernel::evaluate(CrowdParticles& particles, const CellGrid& grid,
-                           std::size_t cell_begin, std::size_t cell_end) const {
+void CrowdKernel::evaluate(CrowdParticles& particles, const CellGrid& grid, std::size_t cell_begin,
+                           std::size_t cell_end) const {
   const ModelParams& m = model_;
-  const KernelConstants k{m.d,  m.d * m.d, m.h * m.h, m.eta / (m.h * m.h), m.kn, m.m, m.beta,
-                          m.alpha, m.Cv * m.d, m.gx, m.gy};
+  const KernelConstants k{m.d,        m.d * m.d, m.h * m.h, m.eta / (m.h * m.h),
+                          m.kn,       m.m,       m.beta,    m.alpha,
+                          m.Cv * m.d, m.gx,      m.gy};
   evaluate_cells(particles, grid, cell_begin, cell_end, k);
 }
 

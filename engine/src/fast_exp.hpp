@@ -1,16 +1,17 @@
 #pragma once
-// exp(x) for x <= 0 written so that the compiler can vectorize it inside the pair loop
-// (the Gaussian weight is the kernel's one transcendental). Cody-Waite reduction
-// x = k ln2 + f, |f| <= ln2/2, and a degree-13 Taylor polynomial: error below 2 ulp
-// of std::exp over [-700, 0] (tests/engine/fast_exp_test.cpp checks it).
+// exp(x) for x in [-700, 0], written so that the compiler can vectorize it inside the pair
+// loop (the Gaussian weight is the kernel's one transcendental). Cody-Waite reduction
+// x = k ln2 + f, |f| <= ln2/2, and a degree-13 Taylor polynomial: error below 2 ulp of
+// std::exp (tests/engine/fast_exp_test.cpp checks it). No clamp inside: a select on a
+// constant makes GCC split the loop into branches and give up vectorizing; callers keep
+// x in range.
 
 #include <bit>
 #include <cstdint>
 
 namespace sweep::engine {
 
-inline double exp_nonpositive(double x) {
-  x = x < -700.0 ? -700.0 : x;
+[[gnu::always_inline]] inline double exp_nonpositive(double x) {
   constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;

@@ -94,10 +94,11 @@ std::string phase_name(Phase phase) {
 
 Phase classify_phase(double Vavg, double polarization, double speed, double central_density,
                      const PhaseThresholds& t) {
-  if (polarization >= t.oscillating_P && polarization > Vavg) return Phase::oscillating;
-  if (Vavg >= t.ordered_V)
+  if (speed < t.jammed_speed) return Phase::jammed;
+  if (polarization >= t.oscillating * speed && polarization > Vavg) return Phase::oscillating;
+  if (Vavg >= t.ordered * speed)
     return central_density < t.core_density ? Phase::rotary_core : Phase::rotary;
-  return speed < t.jammed_speed ? Phase::jammed : Phase::thermal_like;
+  return Phase::thermal_like;
 }
 
 }  // namespace sweep::engine

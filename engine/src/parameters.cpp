@@ -25,9 +25,13 @@ ParameterError::ParameterError(const std::string& parameter, double value,
     : std::invalid_argument(parameter + " = " + format_value(value) + ": " + allowed),
       parameter_(parameter) {}
 
-double ModelParams::contact_time() const { return std::numbers::pi * std::sqrt(m / (2.0 * kn)); }
+double ModelParams::contact_time() const {
+  return std::numbers::pi * std::sqrt(m / (2.0 * kn));
+}
 
-double ModelParams::characteristic_speed(double R) const { return std::sqrt(beta * R); }
+double ModelParams::characteristic_speed(double R) const {
+  return std::sqrt(beta * R);
+}
 
 int ArenaParams::agent_count() const {
   if (N > 0) return N;
@@ -45,7 +49,7 @@ void validate(const ModelParams& m) {
   require(m.alpha >= 0, "alpha", m.alpha, "must be >= 0 1/s");
   require(m.beta >= 0, "beta", m.beta, "must be >= 0 m/s^2");
   require(m.Cv >= 0, "Cv", m.Cv, "must be >= 0 Pa s");
-  require(m.eta >= 0, "eta", m.eta, "must be >= 0");
+  require(m.eta >= 0 && m.eta <= 700, "eta", m.eta, "must be in [0, 700]");
   require(m.h >= m.d, "h", m.h, "must be >= d = " + format_value(m.d) + " m");
   require(std::isfinite(m.gx), "g", m.gx, "must be finite");
   require(std::isfinite(m.gy), "g", m.gy, "must be finite");

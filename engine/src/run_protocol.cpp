@@ -106,7 +106,8 @@ struct RunProtocol::Impl {
 
   // Consecutive windows of V and mean speed agree within z combined standard errors.
   bool steady() const {
-    const auto per_window = static_cast<std::size_t>(std::lround(control.steady.window / sample_time()));
+    const auto per_window =
+        static_cast<std::size_t>(std::lround(control.steady.window / sample_time()));
     if (per_window < 4 || series.size() < 2 * per_window) return false;
     const std::size_t first = series.size() - 2 * per_window;
     for (double Sample::*field : {&Sample::V, &Sample::speed}) {
@@ -153,8 +154,14 @@ struct RunProtocol::Impl {
       const double denominator = mb + cd * forces.crowd_velocity[k].norm();
       acc.panic[bin] += denominator > 0 ? mb / denominator : 1.0;
       const int hr = hist_bin(vr), ht = hist_bin(vt);
-      if (hr >= 0 && hr < hbins) acc.hist_vr[hr] += 1; else acc.hist_outside_vr += 1;
-      if (ht >= 0 && ht < hbins) acc.hist_vtheta[ht] += 1; else acc.hist_outside_vtheta += 1;
+      if (hr >= 0 && hr < hbins)
+        acc.hist_vr[hr] += 1;
+      else
+        acc.hist_outside_vr += 1;
+      if (ht >= 0 && ht < hbins)
+        acc.hist_vtheta[ht] += 1;
+      else
+        acc.hist_outside_vtheta += 1;
       acc.hist_total += 1;
     }
     acc.samples += 1;
@@ -171,19 +178,21 @@ struct RunProtocol::Impl {
       const ParticleState state = simulation.state();
       const Sample sample = measure_sample(state, U);
       series.push_back(sample);
-      const double t = simulation.time();
+      // Sample times are whole steps, a little off the requested interval: half a sample of
+      // slack keeps a 2 s window 2 s long.
+      const double t = simulation.time() + 0.5 * sample_time();
       if (stage == Stage::equilibrating) {
         if (!control.wait_for_steady) {
-          if (t >= control.equilibration_time - 1e-9) start_measuring(false);
+          if (t >= control.equilibration_time) start_measuring(false);
         } else if (t >= control.steady.min_time && steady()) {
           start_measuring(true);
-        } else if (t >= control.steady.max_time - 1e-9) {
+        } else if (t >= control.steady.max_time) {
           start_measuring(false);
         }
         continue;  // the sample that ends equilibration is not measured
       }
       accumulate(state, sample);
-      if (t >= measure_start + control.measurement_time - 1e-9) stage = Stage::done;
+      if (t >= measure_start + control.measurement_time) stage = Stage::done;
     }
     return stage == Stage::done;
   }
@@ -351,12 +360,24 @@ RunProtocol::~RunProtocol() = default;
 RunProtocol::RunProtocol(RunProtocol&&) noexcept = default;
 RunProtocol& RunProtocol::operator=(RunProtocol&&) noexcept = default;
 
-bool RunProtocol::advance(int samples) { return impl_->advance(samples); }
-bool RunProtocol::finished() const { return impl_->stage == Stage::done; }
-RunProgress RunProtocol::progress() const { return impl_->progress(); }
-RunResult RunProtocol::result() const { return impl_->result(); }
-std::vector<std::uint8_t> RunProtocol::checkpoint() const { return impl_->checkpoint(); }
-void RunProtocol::set_threads(int threads) { impl_->simulation.set_threads(threads); }
+bool RunProtocol::advance(int samples) {
+  return impl_->advance(samples);
+}
+bool RunProtocol::finished() const {
+  return impl_->stage == Stage::done;
+}
+RunProgress RunProtocol::progress() const {
+  return impl_->progress();
+}
+RunResult RunProtocol::result() const {
+  return impl_->result();
+}
+std::vector<std::uint8_t> RunProtocol::checkpoint() const {
+  return impl_->checkpoint();
+}
+void RunProtocol::set_threads(int threads) {
+  impl_->simulation.set_threads(threads);
+}
 
 RunProtocol RunProtocol::resume(const SimulationParams& params, const RunControl& control,
                                 const std::vector<std::uint8_t>& bytes, int threads) {

@@ -37,9 +37,9 @@ struct Simulation::Impl {
     for (std::size_t k = state.n_agents; k < state.size(); ++k)
       ring_radius = std::max(ring_radius, state.r[k].norm());
     bin();  // by the state's binning positions, if it has them
-    const bool has_accelerations = std::any_of(
-        state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
-        [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
+    const bool has_accelerations =
+        std::any_of(state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
+                    [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
     if (!has_accelerations) evaluate_forces();
   }
 
@@ -61,15 +61,14 @@ struct Simulation::Impl {
       const double x = particles.x[s], y = particles.y[s];
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(particles.vx[s]) ||
           !std::isfinite(particles.vy[s]))
-        throw std::runtime_error("blow-up at t = " + std::to_string(time) +
-                                 " s: particle " + std::to_string(particles.id[s]) +
-                                 " has a non-finite position or velocity (is dt too large?)");
+        throw BlowUpError("blow-up at t = " + std::to_string(time) + " s: particle " +
+                          std::to_string(particles.id[s]) +
+                          " has a non-finite position or velocity (is dt too large?)");
       if (ring_radius > 0 && particles.id[s] < n_agents &&
           x * x + y * y > std::pow(ring_radius + model.d / 2, 2))
-        throw std::runtime_error("agent " + std::to_string(particles.id[s]) +
-                                 " left the arena at t = " + std::to_string(time) +
-                                 " s (r = " + std::to_string(std::hypot(x, y)) +
-                                 " m): contacts too soft for its speed, or dt too large");
+        throw BlowUpError("agent " + std::to_string(particles.id[s]) + " left the arena at t = " +
+                          std::to_string(time) + " s (r = " + std::to_string(std::hypot(x, y)) +
+                          " m): contacts too soft for its speed, or dt too large");
     }
   }
 
@@ -142,7 +141,9 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-void Simulation::advance(long steps) { impl_->advance(steps); }
+void Simulation::advance(long steps) {
+  impl_->advance(steps);
+}
 
 ParticleState Simulation::state() const {
   ParticleState out;
@@ -157,16 +158,30 @@ ForceField Simulation::last_forces() const {
   return impl_->particles.force_field(impl_->n_agents, impl_->model.m);
 }
 
-double Simulation::time() const { return impl_->time; }
-long Simulation::step() const { return impl_->step_count; }
-double Simulation::dt() const { return impl_->dt; }
-const ModelParams& Simulation::model() const { return impl_->model; }
-std::size_t Simulation::n_agents() const { return impl_->n_agents; }
-int Simulation::threads() const { return impl_->team->size(); }
+double Simulation::time() const {
+  return impl_->time;
+}
+long Simulation::step() const {
+  return impl_->step_count;
+}
+double Simulation::dt() const {
+  return impl_->dt;
+}
+const ModelParams& Simulation::model() const {
+  return impl_->model;
+}
+std::size_t Simulation::n_agents() const {
+  return impl_->n_agents;
+}
+int Simulation::threads() const {
+  return impl_->team->size();
+}
 void Simulation::set_threads(int threads) {
   if (threads != impl_->team->size()) impl_->team = std::make_unique<WorkerTeam>(threads);
 }
-long Simulation::rebuilds() const { return impl_->rebuild_count; }
+long Simulation::rebuilds() const {
+  return impl_->rebuild_count;
+}
 
 ForceField compute_forces(const ModelParams& model, const ParticleState& state) {
   ParticleState fresh = state;

@@ -33,8 +33,8 @@ void write_state_csv(const std::string& path, const ParticleState& state) {
   out.precision(17);
   out << "kind,x,y,vx,vy\n";
   for (std::size_t k = 0; k < state.size(); ++k)
-    out << (k < state.n_agents ? "agent" : "wall") << ',' << state.r[k].x() << ','
-        << state.r[k].y() << ',' << state.v[k].x() << ',' << state.v[k].y() << '\n';
+    out << (k < state.n_agents ? "agent" : "wall") << ',' << state.r[k].x() << ',' << state.r[k].y()
+        << ',' << state.v[k].x() << ',' << state.v[k].y() << '\n';
   const std::string text = out.str();
   write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
 }
@@ -94,7 +94,9 @@ void BinaryWriter::u32(std::uint32_t x) {
 void BinaryWriter::u64(std::uint64_t x) {
   for (int k = 0; k < 8; ++k) bytes_.push_back(static_cast<std::uint8_t>(x >> (8 * k)));
 }
-void BinaryWriter::i64(std::int64_t x) { u64(static_cast<std::uint64_t>(x)); }
+void BinaryWriter::i64(std::int64_t x) {
+  u64(static_cast<std::uint64_t>(x));
+}
 void BinaryWriter::f64(double x) {
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof bits);
@@ -132,7 +134,9 @@ std::uint64_t BinaryReader::u64() {
   for (int k = 0; k < 8; ++k) x |= static_cast<std::uint64_t>(b[k]) << (8 * k);
   return x;
 }
-std::int64_t BinaryReader::i64() { return static_cast<std::int64_t>(u64()); }
+std::int64_t BinaryReader::i64() {
+  return static_cast<std::int64_t>(u64());
+}
 double BinaryReader::f64() {
   const std::uint64_t bits = u64();
   double x;

@@ -1,25 +1,34 @@
 #include "worker_team.hpp"
 
 namespace sweep::engine {
+namespace {
+
+// Spins up to a few microseconds for `value` to leave `old`, then sleeps until it does.
+void await_change(const std::atomic<std::uint32_t>& value, std::uint32_t old) {
+  for (int spin = 0; spin < 4000; ++spin) {
+    if (value.load(std::memory_order_acquire) != old) return;
+    __builtin_ia32_pause();
+  }
+  while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);
+}
+
+}  // namespace
 
 WorkerTeam::WorkerTeam(int threads) {
   for (int k = 1; k < threads; ++k) workers_.emplace_back([this, k] { work(k); });
 }
 
 WorkerTeam::~WorkerTeam() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-    generation_.fetch_add(1);
-  }
-  wake_.notify_all();
+  stop_.store(true, std::memory_order_release);
+  generation_.fetch_add(1, std::memory_order_acq_rel);
+  generation_.notify_all();
   for (std::thread& worker : workers_) worker.join();
 }
 
 void WorkerTeam::run_chunk(int index) {
   const std::size_t parts = static_cast<std::size_t>(size());
-  const std::size_t begin = n_ * index / parts;
-  const std::size_t end = n_ * (index + 1) / parts;
+  const std::size_t begin = n_ * static_cast<std::size_t>(index) / parts;
+  const std::size_t end = n_ * static_cast<std::size_t>(index + 1) / parts;
   (*body_)(index, begin, end);
 }
 
@@ -31,31 +40,24 @@ void WorkerTeam::run(std::size_t n,
   }
   body_ = &body;
   n_ = n;
-  pending_.store(static_cast<int>(workers_.size()));
-  {
-    std::lock_guard lock(mutex_);
-    generation_.fetch_add(1);
-  }
-  wake_.notify_all();
+  pending_.store(static_cast<std::uint32_t>(workers_.size()), std::memory_order_release);
+  generation_.fetch_add(1, std::memory_order_acq_rel);
+  generation_.notify_all();
   run_chunk(0);
-  while (pending_.load(std::memory_order_acquire) > 0) std::this_thread::yield();
+  for (std::uint32_t left = pending_.load(std::memory_order_acquire); left > 0;
+       left = pending_.load(std::memory_order_acquire))
+    await_change(pending_, left);
 }
 
 void WorkerTeam::work(int index) {
-  unsigned long seen = 0;
+  std::uint32_t seen = 0;
   for (;;) {
-    // Spin a little: steps follow each other within microseconds.
-    for (int spin = 0; spin < 20000 && generation_.load(std::memory_order_acquire) == seen;
-         ++spin)
-      std::this_thread::yield();
-    if (generation_.load(std::memory_order_acquire) == seen) {
-      std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return generation_.load() != seen; });
-    }
+    await_change(generation_, seen);
     seen = generation_.load(std::memory_order_acquire);
-    if (stop_) return;
+    if (stop_.load(std::memory_order_acquire)) return;
     run_chunk(index);
-    pending_.fetch_sub(1, std::memory_order_release);
+    pending_.fetch_sub(1, std::memory_order_acq_rel);
+    pending_.notify_one();
   }
 }
 

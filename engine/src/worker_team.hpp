@@ -1,12 +1,12 @@
 #pragma once
 // A fixed team of threads that runs one function over [0, n) in equal contiguous chunks.
-// Used inside one simulation step, so hand-off must be cheap: workers spin briefly on an
-// atomic generation counter before they block.
+// Used inside one simulation step, so hand-off must be cheap: threads spin briefly on an
+// atomic counter, then sleep on it (futex), so that an idle team costs no CPU on a busy
+// machine.
 
 #include <atomic>
-#include <condition_variable>
+#include <cstdint>
 #include <functional>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -32,11 +32,9 @@ class WorkerTeam {
   std::vector<std::thread> workers_;
   const std::function<void(int, std::size_t, std::size_t)>* body_ = nullptr;
   std::size_t n_ = 0;
-  std::atomic<unsigned long> generation_{0};
-  std::atomic<int> pending_{0};
+  std::atomic<std::uint32_t> generation_{0};
+  std::atomic<std::uint32_t> pending_{0};
   std::atomic<bool> stop_{false};
-  std::mutex mutex_;
-  std::condition_variable wake_;
 };
 
 }  // namespace sweep::engine

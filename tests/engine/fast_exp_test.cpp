@@ -20,10 +20,9 @@ TEST(FastExp, MatchesStdExpWithinTwoUlpOverTheKernelRange) {
   EXPECT_LT(worst, 2 * 2.2204460492503131e-16);
 }
 
-TEST(FastExp, ExactAtZeroAndPositiveBelowTheClamp) {
+TEST(FastExp, ExactAtZeroAndAccurateAtTheEndOfItsRange) {
   EXPECT_EQ(sweep::engine::exp_nonpositive(0.0), 1.0);
-  EXPECT_GT(sweep::engine::exp_nonpositive(-800.0), 0.0);
-  EXPECT_LT(sweep::engine::exp_nonpositive(-800.0), 1e-300);
+  EXPECT_NEAR(sweep::engine::exp_nonpositive(-700.0) / std::exp(-700.0), 1.0, 1e-15);
 }
 
 }  // namespace

@@ -146,7 +146,6 @@ TEST_P(KernelVersusBruteForce, EqualToRoundOffOnRandomDenseStates) {
 
 INSTANTIATE_TEST_SUITE_P(Models, KernelVersusBruteForce,
                          ::testing::Values(std::tuple{true, 1.0, 5.0}, std::tuple{false, 1.0, 5.0},
-                                           std::tuple{true, 3.0, 3.0},
-                                           std::tuple{true, 0.5, 1.0}));
+                                           std::tuple{true, 3.0, 3.0}, std::tuple{true, 0.5, 1.0}));
 
 }  // namespace

@@ -1,8 +1,8 @@
+#include "sweep/engine/impulse.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "sweep/engine/impulse.hpp"
 
 namespace {
 
@@ -88,7 +88,7 @@ TEST(Impulse, KickIsTangentialWithMagnitudeUTimesSqrtBetaR) {
   const auto chosen = apply_impulse(s, spec, model, 10);
   for (std::size_t k : chosen) {
     EXPECT_NEAR(s.v[k].norm(), 2.0 * std::sqrt(0.4), 1e-12);
-    EXPECT_NEAR(s.v[k].dot(s.r[k]), 0.0, 1e-12);                               // tangential
+    EXPECT_NEAR(s.v[k].dot(s.r[k]), 0.0, 1e-12);                        // tangential
     EXPECT_LT(s.r[k].x() * s.v[k].y() - s.r[k].y() * s.v[k].x(), 0.0);  // clockwise
   }
   EXPECT_EQ(rotation_sense(s), -1);

@@ -44,26 +44,34 @@ TEST(VelocityVerlet, ConservesEnergyWithoutThrustAndDragOver1e5Steps) {
 }
 
 TEST(VelocityVerlet, EnergyErrorShrinksAsDtSquared) {
-  SimulationParams p = small_arena(4, 2.0);
+  // Over a short time (before chaos lets the trajectories part), summed over seeds.
+  SimulationParams p = small_arena(5, 2.0);
+  p.arena.density = 3.5;
   p.model.beta = 0;
   p.model.Cv = 0;
   auto error_at = [&](double dt) {
-    Simulation sim(p.model, dt, sweep::engine::initial_state(p));
-    const auto e = [&](const ParticleState& s) {
-      return sweep::test::kinetic_energy(p.model, s) + sweep::test::contact_energy(p.model, s);
-    };
-    const double e0 = e(sim.state());
-    double worst = 0;
-    const long steps = std::lround(2.0 / dt);
-    for (long k = 0; k < steps; k += 50) {
-      sim.advance(50);
-      worst = std::max(worst, std::abs(e(sim.state()) - e0) / e0);
+    double total = 0;
+    for (std::uint64_t seed : {1, 2, 3}) {
+      p.arena.seed = seed;
+      Simulation sim(p.model, dt, sweep::engine::initial_state(p));
+      const auto e = [&](const ParticleState& s) {
+        return sweep::test::kinetic_energy(p.model, s) + sweep::test::contact_energy(p.model, s);
+      };
+      const double e0 = e(sim.state());
+      double worst = 0;
+      const long steps = std::lround(0.3 / dt);
+      for (long k = 0; k < steps; k += 10) {
+        sim.advance(10);
+        worst = std::max(worst, std::abs(e(sim.state()) - e0) / e0);
+      }
+      total += worst;
     }
-    return worst;
+    return total;
   };
-  const double coarse = error_at(1e-3), fine = error_at(5e-4);
-  EXPECT_GT(coarse / fine, 3.0);  // second order: ~4
-  EXPECT_LT(coarse / fine, 8.0);
+  // A quarter of the step: 16x smaller if second order, 4x if only first order.
+  const double coarse = error_at(1e-3), fine = error_at(2.5e-4);
+  EXPECT_GT(coarse / fine, 9.0);
+  EXPECT_LT(coarse / fine, 25.0);
 }
 
 TEST(Confinement, NoAgentLeavesTheArenaAtHighSpeed) {

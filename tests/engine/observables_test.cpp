@@ -1,9 +1,9 @@
+#include "sweep/engine/observables.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "sweep/engine/observables.hpp"
 
 namespace {
 
@@ -65,7 +65,8 @@ TEST(BlockMean, ErrorOfIndependentSamplesIsSigmaOverRootN) {
 
 TEST(Phase, ThresholdsSeparateTheFiveLabels) {
   EXPECT_EQ(classify_phase(0.05, 0.02, 0.8, 1.0), Phase::thermal_like);
-  EXPECT_EQ(classify_phase(0.05, 0.02, 0.01, 1.0), Phase::jammed);
+  EXPECT_EQ(classify_phase(0.3, 0.1, 4.0, 1.0), Phase::thermal_like);  // fast, disordered
+  EXPECT_EQ(classify_phase(0.001, 0.001, 0.01, 1.0), Phase::jammed);
   EXPECT_EQ(classify_phase(0.6, 0.02, 0.8, 1.0), Phase::rotary);
   EXPECT_EQ(classify_phase(0.6, 0.02, 0.8, 0.1), Phase::rotary_core);
   EXPECT_EQ(classify_phase(0.1, 0.5, 0.6, 1.0), Phase::oscillating);

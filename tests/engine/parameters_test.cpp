@@ -1,19 +1,20 @@
 // Every rejection names the parameter, its value and what is allowed.
 
+#include "sweep/engine/parameters.hpp"
+
 #include <gtest/gtest.h>
 
 #include <functional>
 
 #include "sweep/engine/circular_arena.hpp"
-#include "sweep/engine/parameters.hpp"
 
 namespace {
 
 using sweep::engine::ParameterError;
 using sweep::engine::SimulationParams;
 
-void expect_rejected(const std::function<void(SimulationParams&)>& change,
-                     const std::string& name, const std::string& text) {
+void expect_rejected(const std::function<void(SimulationParams&)>& change, const std::string& name,
+                     const std::string& text) {
   SimulationParams p;
   change(p);
   try {
@@ -25,7 +26,9 @@ void expect_rejected(const std::function<void(SimulationParams&)>& change,
   }
 }
 
-TEST(Parameters, DefaultsAreValid) { EXPECT_NO_THROW(sweep::engine::validate(SimulationParams{})); }
+TEST(Parameters, DefaultsAreValid) {
+  EXPECT_NO_THROW(sweep::engine::validate(SimulationParams{}));
+}
 
 TEST(Parameters, RejectsNonPositiveSizesAndStiffness) {
   expect_rejected([](auto& p) { p.model.d = 0; }, "d", "d = 0: must be > 0 m");

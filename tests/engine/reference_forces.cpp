@@ -37,7 +37,8 @@ engine::ForceField brute_force_forces(const engine::ModelParams& p,
     const Vec2 vc = neighbours >= 2 ? Vec2(weighted / weights) : Vec2::Zero();
     const Vec2& v = s.v[i];
     const double speed = v.norm();
-    const Vec2 thrust = speed > 0 ? Vec2(p.m * (p.beta - p.alpha * speed) * v / speed) : Vec2::Zero();
+    const Vec2 thrust =
+        speed > 0 ? Vec2(p.m * (p.beta - p.alpha * speed) * v / speed) : Vec2::Zero();
     const Vec2 drag = -p.Cv * p.d * (v - vc);
     out.force[i] = contact + thrust + drag + p.m * Vec2(p.gx, p.gy);
     out.crowd_velocity[i] = vc;

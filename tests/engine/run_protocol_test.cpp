@@ -1,7 +1,8 @@
+#include "sweep/engine/run_protocol.hpp"
+
 #include <gtest/gtest.h>
 
 #include "sweep/engine/circular_arena.hpp"
-#include "sweep/engine/run_protocol.hpp"
 
 namespace {
 

@@ -1,10 +1,11 @@
+#include "sweep/engine/state_io.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "reference_forces.hpp"
-#include "sweep/engine/state_io.hpp"
 
 namespace {
 
@@ -15,7 +16,9 @@ fs::path temporary(const std::string& name) {
   return fs::temp_directory_path() / ("sweep_state_io_" + std::to_string(::getpid()) + name);
 }
 
-void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 std::string error_of(const fs::path& path) {
   try {
@@ -73,7 +76,8 @@ TEST(Checkpoint, RoundTripIsBitwise) {
 }
 
 TEST(Checkpoint, RejectsForeignTruncatedAndFutureFiles) {
-  const std::vector<std::uint8_t> bytes = encode_checkpoint(sweep::test::random_dense_state(4, 0.1, 1));
+  const std::vector<std::uint8_t> bytes =
+      encode_checkpoint(sweep::test::random_dense_state(4, 0.1, 1));
   std::vector<std::uint8_t> truncated(bytes.begin(), bytes.end() - 5);
   EXPECT_THROW(decode_checkpoint(truncated), StateFileError);
   std::vector<std::uint8_t> foreign = bytes;

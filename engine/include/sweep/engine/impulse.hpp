@@ -18,13 +18,13 @@ std::string impulse_mode_name(ImpulseMode mode);
 
 struct ImpulseSpec {
   ImpulseMode mode = ImpulseMode::dispersed;
-  double fraction = 0.1;     ///< fraction of agents kicked, in [0, 1]
-  double u = 1.0;            ///< kick speed in units of U = sqrt(beta R)
-  double r0_over_R = 0.7;    ///< stripe: radius of the annulus
-  double x0_over_R = 0.5;    ///< offcentre: pocket centre
+  double fraction = 0.1;   ///< fraction of agents kicked, in [0, 1]
+  double u = 1.0;          ///< kick speed in units of U = sqrt(beta R)
+  double r0_over_R = 0.7;  ///< stripe: radius of the annulus
+  double x0_over_R = 0.5;  ///< offcentre: pocket centre
   double y0_over_R = 0.0;
-  int sense = 0;             ///< +1 counter-clockwise, -1 clockwise, 0 against the rotation
-  std::uint64_t seed = 1;    ///< draws of the dispersed mode
+  int sense = 0;           ///< +1 counter-clockwise, -1 clockwise, 0 against the rotation
+  std::uint64_t seed = 1;  ///< draws of the dispersed mode
 };
 
 /// Indices of the round(f N) agents the mode picks: dispersed at random; stripe nearest to

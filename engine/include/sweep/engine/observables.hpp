@@ -61,14 +61,17 @@ struct MsdCurve {
 enum class Phase { thermal_like, jammed, rotary, rotary_core, oscillating };
 std::string phase_name(Phase phase);
 
-/// Thresholds of the phase label, documented in the README.
+/// Thresholds of the phase label, documented in the README. Order is judged relative to
+/// the mean speed, not to U: a disordered crowd of N agents moving at speed s has
+/// V ~ s / (U sqrt(N)), which exceeds any fixed threshold in U when the crowd runs fast.
 struct PhaseThresholds {
-  double ordered_V = 0.2;       ///< Vavg at or above: rotary
-  double core_density = 0.5;    ///< central density (r < 0.15 R) below this x mean: with core
-  double oscillating_P = 0.2;   ///< mean polarization at or above (and above Vavg): oscillating
-  double jammed_speed = 0.05;   ///< mean speed below this (in U): jammed
+  double ordered = 0.5;        ///< Vavg / speed at or above: rotary
+  double core_density = 0.5;   ///< central density (r < 0.15 R) below this x mean: with core
+  double oscillating = 0.5;    ///< polarization / speed at or above (and above Vavg): oscillating
+  double jammed_speed = 0.05;  ///< mean speed below this (in U): jammed
 };
 
+/// Vavg, polarization and speed in units of U; central density relative to the mean.
 Phase classify_phase(double Vavg, double polarization, double speed, double central_density,
                      const PhaseThresholds& thresholds = {});
 

@@ -21,17 +21,17 @@ class ParameterError : public std::invalid_argument {
 
 /// Force law of MODEL.md: m dv/dt = F_contact + F_thrust + F_drag + m g.
 struct ModelParams {
-  double d = 0.5;       ///< particle diameter [m]
-  double m = 60.0;      ///< particle mass [kg] (wall particles weigh the same in the average)
-  double kn = 2.8e6;    ///< contact stiffness [N/m]: F = kn (d - r) along the line of centres
-  double alpha = 0.0;   ///< thrust loss with speed [1/s]: F_sp = m (beta - alpha |v|) v/|v|
-  double beta = 0.01;   ///< thrust per unit mass [m/s^2]
-  double Cv = 0.3;      ///< coordination coefficient [Pa s]: F_D = -Cv d (v - v_c)
-  double eta = 1.0;     ///< Gaussian exponent [-]: W = exp(-eta r^2 / h^2) for r <= h
-  double h = 2.5;       ///< radius of the crowd average [m]
+  double d = 0.5;      ///< particle diameter [m]
+  double m = 60.0;     ///< particle mass [kg] (wall particles weigh the same in the average)
+  double kn = 2.8e6;   ///< contact stiffness [N/m]: F = kn (d - r) along the line of centres
+  double alpha = 0.0;  ///< thrust loss with speed [1/s]: F_sp = m (beta - alpha |v|) v/|v|
+  double beta = 0.01;  ///< thrust per unit mass [m/s^2]
+  double Cv = 0.3;     ///< coordination coefficient [Pa s]: F_D = -Cv d (v - v_c)
+  double eta = 1.0;    ///< Gaussian exponent [-]: W = exp(-eta r^2 / h^2) for r <= h
+  double h = 2.5;      ///< radius of the crowd average [m]
   bool walls_in_average = true;  ///< wall particles enter v_c with their own velocity
-  double gx = 0.0;      ///< body force per unit mass, x [m/s^2] (slurry; 0 for crowds)
-  double gy = 0.0;      ///< body force per unit mass, y [m/s^2]
+  double gx = 0.0;               ///< body force per unit mass, x [m/s^2] (slurry; 0 for crowds)
+  double gy = 0.0;               ///< body force per unit mass, y [m/s^2]
 
   /// Duration of a head-on agent-agent contact, pi sqrt(m_eff/kn) with m_eff = m/2 [s].
   double contact_time() const;
@@ -59,7 +59,7 @@ struct ArenaParams {
 struct SimulationParams {
   ModelParams model;
   ArenaParams arena;
-  double dt = 0.0;  ///< time step [s]; 0 = contact_time() / dt_per_contact
+  double dt = 0.0;               ///< time step [s]; 0 = contact_time() / dt_per_contact
   double dt_per_contact = 20.0;  ///< default steps per contact time when dt = 0
   double skin = 0.1;  ///< cell-list skin [m]: bins are rebuilt when an agent moved skin/2
 

@@ -19,8 +19,8 @@ struct ParticleState {
   /// checkpoints so that a resumed run sums pairs in the same order, bit for bit.
   std::vector<Vec2> r_binned;
   std::size_t n_agents = 0;
-  double time = 0.0;       ///< simulated time [s]
-  std::int64_t step = 0;   ///< steps taken since the run started
+  double time = 0.0;      ///< simulated time [s]
+  std::int64_t step = 0;  ///< steps taken since the run started
 
   std::size_t size() const { return r.size(); }
   std::size_t n_walls() const { return r.size() - n_agents; }

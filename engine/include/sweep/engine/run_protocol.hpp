@@ -35,18 +35,18 @@ struct RunControl {
 };
 
 struct RunResult {
-  double Vavg = 0, Vavg_err = 0;   ///< time mean of V and its standard error
-  double G = 0;                    ///< Binder cumulant of V over the window
-  double speed = 0;                ///< mean speed / U
-  double vtheta = 0;               ///< mean <v_theta> / U
-  double polarization = 0;         ///< mean |<v>| / U
-  int rotation_sense = 0;          ///< sign of the mean <v_theta>
+  double Vavg = 0, Vavg_err = 0;  ///< time mean of V and its standard error
+  double G = 0;                   ///< Binder cumulant of V over the window
+  double speed = 0;               ///< mean speed / U
+  double vtheta = 0;              ///< mean <v_theta> / U
+  double polarization = 0;        ///< mean |<v>| / U
+  int rotation_sense = 0;         ///< sign of the mean <v_theta>
   Phase phase = Phase::thermal_like;
-  bool converged = false;          ///< steady-state rule met before the cap
-  double steady_time = -1;         ///< [s] simulated time at which it was met (-1: never)
+  bool converged = false;   ///< steady-state rule met before the cap
+  double steady_time = -1;  ///< [s] simulated time at which it was met (-1: never)
   double measure_start = 0, measure_end = 0;  ///< [s] measurement window
   std::int64_t steps = 0;
-  std::vector<Sample> series;      ///< every sample, equilibration and measurement
+  std::vector<Sample> series;  ///< every sample, equilibration and measurement
   RadialProfile profile;
   Histogram hist_vr, hist_vtheta;
   MsdCurve msd;
@@ -55,8 +55,8 @@ struct RunResult {
 
 struct RunProgress {
   bool measuring = false;
-  double time = 0;           ///< simulated [s]
-  double fraction = 0;       ///< rough fraction of the run done, for ETA
+  double time = 0;      ///< simulated [s]
+  double fraction = 0;  ///< rough fraction of the run done, for ETA
   std::int64_t steps = 0;
 };
 

@@ -3,12 +3,19 @@
 // kernel and the modified velocity Verlet integrator.
 
 #include <memory>
+#include <stdexcept>
 
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
 
 namespace sweep::engine {
+
+/// The state became unphysical: non-finite values, or an agent outside the wall ring.
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Velocity Verlet with velocity-dependent forces (MODEL.md "Integration"):
 ///   v(t+dt/2) = v(t) + a(t) dt/2;   r(t+dt) = r(t) + v(t+dt/2) dt
@@ -25,8 +32,7 @@ class Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
-  /// Advances `steps` time steps. Throws std::runtime_error if the state blows up
-  /// (non-finite values, or an agent outside the wall ring).
+  /// Advances `steps` time steps. Throws BlowUpError if the state blows up.
   void advance(long steps);
 
   /// Current state, agents and walls in their original order.
