@@ -14,7 +14,9 @@ std::string join_path(const std::string& base, const std::string& key) {
   return base + "/" + key;
 }
 
-std::string type_name(const json& value) { return value.type_name(); }
+std::string type_name(const json& value) {
+  return value.type_name();
+}
 
 double number_at(const json& object, const std::string& key, double fallback,
                  const std::string& file, const std::string& path) {
@@ -47,8 +49,7 @@ long integer_at(const json& object, const std::string& key, long fallback, long 
          std::string("expected a whole number, got ") + type_name(value) + " " + value.dump());
   const double x = value.get<double>();
   if (x < static_cast<double>(lo))
-    fail(file, join_path(path, key),
-         "= " + value.dump() + ": must be >= " + std::to_string(lo));
+    fail(file, join_path(path, key), "= " + value.dump() + ": must be >= " + std::to_string(lo));
   return static_cast<long>(x);
 }
 
@@ -160,10 +161,17 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }  // namespace
 
 const std::vector<std::string>& model_keys() {
-  static const std::vector<std::string> keys = {
-      "d",       "m",     "kn", "alpha",   "beta",         "Cv",   "eta",
-      "h",       "h_over_d", "walls_in_average", "g",     "R",    "R_over_d",
-      "N",       "density", "wall_spacing", "v0", "seed", "dt", "dt_per_contact", "skin"};
+  static const std::vector<std::string> keys = {"d",        "m",
+                                                "kn",       "alpha",
+                                                "beta",     "Cv",
+                                                "eta",      "h",
+                                                "h_over_d", "walls_in_average",
+                                                "g",        "R",
+                                                "R_over_d", "N",
+                                                "density",  "wall_spacing",
+                                                "v0",       "seed",
+                                                "dt",       "dt_per_contact",
+                                                "skin"};
   return keys;
 }
 
@@ -267,11 +275,11 @@ json canonical_json(const RunConfig& config) {
                 {"dt", s.time_step()},
                 {"skin", s.skin}};
   json steady = c.wait_for_steady ? json{{"min_time", c.steady.min_time},
-                                          {"window", c.steady.window},
-                                          {"z", c.steady.z},
-                                          {"abs_tol", c.steady.abs_tol},
-                                          {"max_time", c.steady.max_time}}
-                                    : json(false);
+                                         {"window", c.steady.window},
+                                         {"z", c.steady.z},
+                                         {"abs_tol", c.steady.abs_tol},
+                                         {"max_time", c.steady.max_time}}
+                                  : json(false);
   json run = {{"sample_interval", c.sample_interval},
               {"steady_state", steady},
               {"equilibration_time", c.wait_for_steady ? 0.0 : c.equilibration_time},

@@ -1,0 +1,69 @@
+// `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator.
+
+#include "sweep/orchestrator/study_commands.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+
+namespace sweep::apps {
+namespace {
+
+const char* kDefaultDb = "results/sweep.db";
+
+// main() turns a RuntimeError into the exit code; 0 needs no throw.
+void exit_with(int code) {
+  if (code != 0) throw CLI::RuntimeError(code);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<orchestrator::RunStudyOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run a study (studies/*.json) into the database; resumes where it stopped");
+  cmd->add_option("study", options->study_file, "Study file (JSON)")->required();
+  cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
+  cmd->add_option("--jobs,-j", options->jobs, "Worker threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--dry-run", options->dry_run,
+                "Print the run graph and the estimated cost; run nothing, write nothing");
+  cmd->add_flag("--retry-failed", options->retry_failed,
+                "Run failed runs (and the runs they blocked) again");
+  cmd->add_option("--checkpoint-interval", options->checkpoint_interval_s,
+                  "Wall seconds between checkpoints of a run in flight")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([options] {
+    exit_with(orchestrator::run_study(*options, std::cout, std::cerr, isatty(STDOUT_FILENO)));
+  });
+}
+
+void add_status_command(CLI::App& app) {
+  auto db = std::make_shared<std::string>(kDefaultDb);
+  auto study = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("status", "Runs by status, progress and ETA per study");
+  cmd->add_option("study", *study, "Only this study (its name)");
+  cmd->add_option("--db", *db, "Results database")->capture_default_str();
+  cmd->callback(
+      [db, study] { exit_with(orchestrator::show_status(*db, *study, std::cout, std::cerr)); });
+}
+
+void add_query_command(CLI::App& app) {
+  auto db = std::make_shared<std::string>(kDefaultDb);
+  auto sql = std::make_shared<std::string>();
+  auto csv = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "query", "One SQL statement on the database, opened read-only (tables and views: README)");
+  cmd->add_option("sql", *sql, "SQL, e.g. \"SELECT * FROM hysteresis\"")->required();
+  cmd->add_option("--db", *db, "Results database")->capture_default_str();
+  cmd->add_flag("--csv", *csv, "CSV instead of an aligned table");
+  cmd->callback([db, sql, csv] {
+    exit_with(orchestrator::run_query(*db, *sql, *csv, std::cout, std::cerr));
+  });
+}
+
+}  // namespace sweep::apps

@@ -1,0 +1,26 @@
+add_library(sweep_orchestrator
+  src/run_config.cpp
+  src/content_hash.cpp
+  src/value_list.cpp
+  src/run_graph.cpp
+  src/study.cpp
+  src/hysteresis_study.cpp
+  src/grid_study.cpp
+  src/fraction_bisection.cpp
+  src/impulse_bisection_study.cpp
+  src/study_file.cpp
+  src/sqlite_connection.cpp
+  src/store.cpp
+  src/scheduler.cpp
+  src/engine_run_executor.cpp
+  src/cost_estimate.cpp
+  src/progress_display.cpp
+  src/stop_signal.cpp
+  src/study_commands.cpp
+)
+target_include_directories(sweep_orchestrator PUBLIC include)
+target_link_libraries(sweep_orchestrator
+  PUBLIC sweep_engine nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3 Threads::Threads)
+# Part of every run's identity, with engine::kEngineVersion (engine/include/sweep/engine/version.hpp).
+target_compile_definitions(sweep_orchestrator PRIVATE SWEEP_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,115 @@
+#pragma once
+// The results database (SQLite, WAL): studies, runs with their parameters and status, every
+// run's results, time series, profiles, histograms, MSD, final states, in-flight
+// checkpoints and bisection probes; views for hysteresis loops, critical points, phase maps
+// and impulse thresholds. The schema is in store.cpp and the README.
+//
+// One connection, one writer: every method takes the store's mutex, and each finished run
+// is written in one transaction (all of it, or none of it after a crash).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sweep/engine/particle_state.hpp"
+#include "sweep/engine/run_protocol.hpp"
+#include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/study.hpp"
+
+namespace sweep::orchestrator {
+
+/// The database cannot be opened, created, read or written; what() names the file.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class RunStatus { pending, running, done, failed, blocked };
+std::string status_name(RunStatus status);
+RunStatus status_from_name(const std::string& name);
+
+/// Schema version in the `meta` table; a database of another version is refused.
+constexpr int kSchemaVersion = 1;
+
+/// A query's answer, every value as text (nullopt for NULL, "<blob N bytes>" for blobs).
+struct QueryTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::optional<std::string>>> rows;
+};
+
+struct InFlightCheckpoint {
+  std::vector<std::uint8_t> blob;
+  double wall_s = 0;  ///< wall time the run had used when it was written
+};
+
+/// Per study: runs by status and the sums an ETA needs.
+struct StudyProgress {
+  std::string name, kind, updated;
+  std::map<std::string, long> runs_by_status;  ///< status name -> runs
+  long total = 0;
+  double remaining_particle_steps = 0;  ///< estimated, over runs not done
+  double done_particle_steps = 0;       ///< measured, over done runs
+  double done_wall_s = 0;               ///< summed wall time of done runs
+  double done_thread_s = 0;             ///< wall time x threads of done runs
+};
+
+class Store {
+ public:
+  enum class Access { read_write, read_only };
+
+  /// read_write creates the file (and its folder) and the schema if missing; read_only never
+  /// creates or writes anything. Throws StoreError for a missing, unwritable or corrupt file.
+  Store(const std::string& path, Access access);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const;
+
+  // ---- the writer's side (`sweep run`) ----
+  /// Records the study and all of the graph's runs (new ones as pending) in one transaction;
+  /// the study's membership is replaced by this graph's runs.
+  void register_study(const StudyDefinition& study, const RunGraph& graph);
+  /// Adds runs created later (bisection probes) to the study.
+  void add_runs(const StudyDefinition& study, const RunGraph& graph,
+                const std::vector<std::size_t>& indices);
+
+  std::optional<RunStatus> status(const std::string& run_id);
+  void set_status(const std::string& run_id, RunStatus status, const std::string& reason = "");
+  void mark_running(const std::string& run_id, int threads);
+  void save_checkpoint(const std::string& run_id, const std::vector<std::uint8_t>& blob,
+                       double sim_time_s, double wall_s);
+  std::optional<InFlightCheckpoint> checkpoint(const std::string& run_id);
+
+  /// The whole of a finished run in one transaction: status, results, the series the
+  /// output options ask for, the final state when kept, the probe outcome; drops the
+  /// checkpoint.
+  void record_done(const RunNode& node, const engine::RunResult& result, double wall_s, int threads,
+                   const OutputOptions& output, bool keep_final_state,
+                   const std::optional<ProbeOutcome>& probe);
+  void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
+
+  std::optional<engine::ParticleState> final_state(const std::string& run_id);
+  std::optional<RunSummary> summary(const std::string& run_id);
+  /// The config of a done run that has a final state (a base for another study).
+  std::optional<RunConfig> done_run_config(const std::string& run_id);
+  std::vector<ProbeRecord> probes(const std::string& study);
+
+  // ---- the reader's side ----
+  /// One SQL statement; its rows as text.
+  QueryTable query(const std::string& sql);
+  /// All studies, or the one named (empty if unknown).
+  std::vector<StudyProgress> progress(const std::string& study = "");
+  /// "ok" or SQLite's list of problems.
+  std::string integrity_check();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,32 @@
+#pragma once
+// What `sweep run`, `sweep status` and `sweep query` do, behind their command lines (apps/
+// only parses arguments and calls these).
+//
+// Exit codes: 0 everything done; 1 some runs failed or were blocked; 2 bad input or an
+// unusable database (nothing written); 130 stopped by SIGINT/SIGTERM (runs checkpointed).
+
+#include <iosfwd>
+#include <string>
+
+namespace sweep::orchestrator {
+
+struct RunStudyOptions {
+  std::string study_file;
+  std::string db_path = "results/sweep.db";
+  int jobs = 0;                        ///< 0: all cores
+  bool dry_run = false;                ///< print the graph and the cost; touch nothing
+  bool retry_failed = false;           ///< run failed runs (and their blocked dependants) again
+  double checkpoint_interval_s = 300;  ///< wall seconds between checkpoints of a run
+};
+
+int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& err, bool terminal);
+
+/// Runs by status, progress and ETA of every study in the database, or of one.
+int show_status(const std::string& db_path, const std::string& study, std::ostream& out,
+                std::ostream& err);
+
+/// One SQL statement on the database opened read-only; an aligned table or CSV.
+int run_query(const std::string& db_path, const std::string& sql, bool csv, std::ostream& out,
+              std::ostream& err);
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,47 @@
+#include "sweep/orchestrator/cost_estimate.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "sweep/engine/circular_arena.hpp"
+#include "sweep/engine/simulation.hpp"
+
+namespace sweep::orchestrator {
+
+RunCost run_cost(const RunConfig& config) {
+  const engine::RunControl& c = config.control;
+  RunCost cost;
+  cost.agents = config.sim.arena.agent_count();
+  cost.dt_s = config.sim.time_step();
+  if (c.wait_for_steady) {
+    // The rule compares two windows after min_time: the earliest it can pass.
+    cost.expected_sim_time_s =
+        std::max(c.steady.min_time, 2 * c.steady.window) + c.measurement_time;
+    cost.max_sim_time_s =
+        std::max(c.steady.max_time, cost.expected_sim_time_s - c.measurement_time) +
+        c.measurement_time;
+  } else {
+    cost.expected_sim_time_s = cost.max_sim_time_s = c.equilibration_time + c.measurement_time;
+  }
+  return cost;
+}
+
+double measure_throughput(const RunConfig& config, double seconds) {
+  using clock = std::chrono::steady_clock;
+  engine::Simulation simulation(config.sim.model, config.sim.time_step(),
+                                engine::initial_state(config.sim), 1);
+  simulation.advance(5);  // first force evaluation and cell build out of the timing
+  const auto start = clock::now();
+  long steps = 0;
+  double elapsed = 0;
+  long chunk = 10;
+  while (elapsed < seconds) {
+    simulation.advance(chunk);
+    steps += chunk;
+    elapsed = std::chrono::duration<double>(clock::now() - start).count();
+    if (elapsed < seconds / 10) chunk *= 2;
+  }
+  return static_cast<double>(simulation.n_agents()) * static_cast<double>(steps) / elapsed;
+}
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,173 @@
+#include "sweep/orchestrator/grid_study.hpp"
+
+#include <algorithm>
+
+#include "sweep/orchestrator/value_list.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+
+// The grid's size is the product of its axes; beyond this it is a typo, not a study.
+constexpr std::size_t kMaxRuns = 100000;
+
+std::string list_of(const std::vector<std::string>& keys) {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& GridStudy::keys() {
+  static const std::vector<std::string> keys = {"axes", "chain_along", "chain_direction"};
+  return keys;
+}
+
+const std::vector<std::string>& GridStudy::axis_keys() {
+  static const std::vector<std::string> keys = {"d",
+                                                "m",
+                                                "kn",
+                                                "alpha",
+                                                "beta",
+                                                "Cv",
+                                                "eta",
+                                                "h",
+                                                "h_over_d",
+                                                "R",
+                                                "R_over_d",
+                                                "N",
+                                                "density",
+                                                "wall_spacing",
+                                                "v0",
+                                                "dt",
+                                                "dt_per_contact",
+                                                "skin"};
+  return keys;
+}
+
+const std::vector<std::string>& GridStudy::chainable_keys() {
+  static const std::vector<std::string> keys = {
+      "m", "kn", "alpha", "beta", "Cv", "eta", "h", "h_over_d", "dt", "dt_per_contact", "skin"};
+  return keys;
+}
+
+std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::string& file) {
+  std::unique_ptr<GridStudy> study(new GridStudy(parse_study_definition(document, file, keys())));
+  if (!document.contains("axes"))
+    fail(file, "/axes",
+         "missing: the swept parameters, e.g. {\"Cv\": [0.2, 0.5], \"beta\": "
+         "[0.01, 0.02]}");
+  const json& axes = document.at("axes");
+  if (!axes.is_object() || axes.empty())
+    fail(file, "/axes", "expected a non-empty object {model key: values}, got " + axes.dump());
+  for (const auto& [key, spec] : axes.items()) {
+    const std::string path = "/axes/" + key;
+    if (key == "seed") fail(file, path, "replicas are given by the top-level 'seeds' list");
+    if (std::find(axis_keys().begin(), axis_keys().end(), key) == axis_keys().end()) {
+      const std::string near = closest_key(key, axis_keys());
+      fail(file, path,
+           "unknown axis '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+               "; allowed axes: " + list_of(axis_keys()));
+    }
+    study->axes_.push_back({key, parse_value_list(spec, file, path)});
+  }
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"R", "R_over_d"}, {"h", "h_over_d"}, {"N", "density"}, {"dt", "dt_per_contact"}})
+    if (axes.contains(a) && axes.contains(b))
+      fail(file, "/axes/" + b, "'" + a + "' and '" + b + "' are the same parameter; sweep one");
+
+  std::size_t runs = study->definition().seeds.size();
+  for (const Axis& axis : study->axes_) runs *= axis.values.size();
+  if (runs > kMaxRuns)
+    fail(file, "/axes",
+         "the grid has " + std::to_string(runs) + " runs; at most " + std::to_string(kMaxRuns) +
+             " are allowed");
+
+  if (document.contains("chain_along")) {
+    const json& c = document.at("chain_along");
+    if (!c.is_string()) fail(file, "/chain_along", "expected an axis name, got " + c.dump());
+    const std::string key = c.get<std::string>();
+    auto axis = std::find_if(study->axes_.begin(), study->axes_.end(),
+                             [&](const Axis& a) { return a.key == key; });
+    if (axis == study->axes_.end()) {
+      std::vector<std::string> names;
+      for (const Axis& a : study->axes_) names.push_back(a.key);
+      const std::string near = closest_key(key, names);
+      fail(file, "/chain_along",
+           "'" + key + "' is not an axis" +
+               (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+               "; allowed: " + list_of(names));
+    }
+    if (std::find(chainable_keys().begin(), chainable_keys().end(), key) == chainable_keys().end())
+      fail(file, "/chain_along",
+           "'" + key +
+               "' changes the geometry, so runs cannot start from each other's state "
+               "along it; allowed: " +
+               list_of(chainable_keys()));
+    std::rotate(axis, axis + 1, study->axes_.end());  // the chain axis goes innermost
+    study->chained_ = true;
+  }
+  if (document.contains("chain_direction")) {
+    const json& d = document.at("chain_direction");
+    if (d != "ascending" && d != "descending")
+      fail(file, "/chain_direction",
+           "= " + d.dump() + ": allowed values: \"ascending\", \"descending\"");
+    if (!study->chained_) fail(file, "/chain_direction", "needs 'chain_along'");
+    study->descending_ = d == "descending";
+  }
+  study->expand({});
+  return study;
+}
+
+RunGraph GridStudy::expand(const ExternalRunLookup&) const {
+  const StudyDefinition& def = definition();
+  RunGraph graph;
+  // Odometer over the axes, the last (the chain axis, if any) turning fastest.
+  const std::size_t n_axes = axes_.size();
+  const std::size_t inner = axes_.back().values.size();
+  for (std::size_t s = 0; s < def.seeds.size(); ++s) {
+    std::vector<std::size_t> digit(n_axes, 0);
+    int position = 0;
+    std::optional<std::size_t> previous;
+    for (bool more = true; more;) {
+      std::vector<ModelOverride> overrides = seed_override(def, def.seeds[s], s);
+      std::string outer_label, point;
+      for (std::size_t a = 0; a < n_axes; ++a) {
+        std::size_t k = digit[a];
+        if (chained_ && a + 1 == n_axes && descending_) k = inner - 1 - k;
+        overrides.push_back({axes_[a].key, axes_[a].values[k], "/axes/" + axes_[a].key});
+        const std::string value = axes_[a].key + "=" + format_value(axes_[a].values[k]);
+        point += (point.empty() ? "" : " ") + value;
+        if (chained_ && a + 1 < n_axes) outer_label += value + " ";
+      }
+      RunNode node;
+      node.config = derive_config(def, overrides);
+      node.point = point;
+      if (chained_) {
+        node.parent = digit.back() == 0 ? std::nullopt : previous;
+        node.branch =
+            outer_label + "along " + axes_.back().key + " seed=" + std::to_string(def.seeds[s]);
+        node.position = static_cast<int>(digit.back());
+      } else {
+        node.branch = "grid seed=" + std::to_string(def.seeds[s]);
+        node.position = position;
+      }
+      ++position;
+      previous = graph.add(std::move(node));
+
+      more = false;
+      for (std::size_t a = n_axes; a-- > 0;) {
+        if (++digit[a] < axes_[a].values.size()) {
+          more = true;
+          break;
+        }
+        digit[a] = 0;
+      }
+    }
+  }
+  return graph;
+}
+
+}  // namespace sweep::orchestrator

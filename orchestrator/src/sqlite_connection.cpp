@@ -1,0 +1,179 @@
+#include "sqlite_connection.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+[[noreturn]] void throw_error(sqlite3* db, const std::string& path, const std::string& doing) {
+  const int code = db ? sqlite3_extended_errcode(db) : SQLITE_ERROR;
+  std::string reason = db ? sqlite3_errmsg(db) : "out of memory";
+  if ((code & 0xff) == SQLITE_NOTADB || (code & 0xff) == SQLITE_CORRUPT)
+    reason += " (the file is damaged or not a sweep database; move it away, or pass --db)";
+  if ((code & 0xff) == SQLITE_READONLY || (code & 0xff) == SQLITE_CANTOPEN ||
+      (code & 0xff) == SQLITE_PERM)
+    reason += " (check that the file and its folder exist and are writable)";
+  throw StoreError(path + ": " + doing + ": " + reason);
+}
+
+}  // namespace
+
+SqliteStatement::SqliteStatement(sqlite3* db, std::string_view sql, const std::string& path)
+    : db_(db), path_(&path) {
+  const char* tail = nullptr;
+  if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &statement_, &tail) !=
+      SQLITE_OK)
+    throw_error(db, path, "SQL error");
+  // A second statement after the first would be silently ignored; refuse it instead.
+  while (tail && *tail && std::isspace(static_cast<unsigned char>(*tail))) ++tail;
+  if (tail && *tail == ';') ++tail;
+  while (tail && *tail && std::isspace(static_cast<unsigned char>(*tail))) ++tail;
+  if (tail && *tail) {
+    sqlite3_finalize(statement_);
+    statement_ = nullptr;
+    throw StoreError(path + ": one SQL statement at a time, found more after the first: " +
+                     std::string(tail).substr(0, 40));
+  }
+  if (!statement_) throw StoreError(path + ": empty SQL statement");
+}
+
+SqliteStatement::~SqliteStatement() {
+  if (statement_) sqlite3_finalize(statement_);
+}
+
+SqliteStatement::SqliteStatement(SqliteStatement&& other) noexcept
+    : db_(other.db_), statement_(other.statement_), path_(other.path_) {
+  other.statement_ = nullptr;
+}
+
+SqliteStatement& SqliteStatement::bind(int index, double value) {
+  if (sqlite3_bind_double(statement_, index, value) != SQLITE_OK) throw_error(db_, *path_, "bind");
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::bind(int index, std::int64_t value) {
+  if (sqlite3_bind_int64(statement_, index, value) != SQLITE_OK) throw_error(db_, *path_, "bind");
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::bind(int index, const std::string& value) {
+  if (sqlite3_bind_text(statement_, index, value.data(), static_cast<int>(value.size()),
+                        SQLITE_TRANSIENT) != SQLITE_OK)
+    throw_error(db_, *path_, "bind");
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::bind(int index, const std::vector<std::uint8_t>& blob) {
+  if (sqlite3_bind_blob64(statement_, index, blob.data(), blob.size(), SQLITE_TRANSIENT) !=
+      SQLITE_OK)
+    throw_error(db_, *path_, "bind");
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::bind(int index, std::optional<double> value) {
+  return value ? bind(index, *value) : bind_null(index);
+}
+
+SqliteStatement& SqliteStatement::bind_null(int index) {
+  if (sqlite3_bind_null(statement_, index) != SQLITE_OK) throw_error(db_, *path_, "bind");
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::bind_or_null(int index, const std::string& value) {
+  return value.empty() ? bind_null(index) : bind(index, value);
+}
+
+bool SqliteStatement::step() {
+  const int rc = sqlite3_step(statement_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  throw_error(db_, *path_, "query failed");
+}
+
+void SqliteStatement::run() {
+  while (step()) {
+  }
+  reset();
+}
+
+void SqliteStatement::reset() {
+  sqlite3_reset(statement_);
+  sqlite3_clear_bindings(statement_);
+}
+
+int SqliteStatement::columns() const {
+  return sqlite3_column_count(statement_);
+}
+
+std::string SqliteStatement::column_name(int index) const {
+  return sqlite3_column_name(statement_, index);
+}
+
+bool SqliteStatement::is_null(int index) const {
+  return sqlite3_column_type(statement_, index) == SQLITE_NULL;
+}
+
+bool SqliteStatement::is_blob(int index) const {
+  return sqlite3_column_type(statement_, index) == SQLITE_BLOB;
+}
+
+double SqliteStatement::column_double(int index) const {
+  return sqlite3_column_double(statement_, index);
+}
+
+std::int64_t SqliteStatement::column_int(int index) const {
+  return sqlite3_column_int64(statement_, index);
+}
+
+std::string SqliteStatement::column_text(int index) const {
+  const unsigned char* text = sqlite3_column_text(statement_, index);
+  return text ? std::string(reinterpret_cast<const char*>(text),
+                            static_cast<std::size_t>(sqlite3_column_bytes(statement_, index)))
+              : std::string();
+}
+
+std::vector<std::uint8_t> SqliteStatement::column_blob(int index) const {
+  const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(statement_, index));
+  const int size = sqlite3_column_bytes(statement_, index);
+  return data ? std::vector<std::uint8_t>(data, data + size) : std::vector<std::uint8_t>();
+}
+
+SqliteConnection::SqliteConnection(const std::string& path, int flags) : path_(path) {
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+    std::string reason = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError(path + ": cannot open the database: " + reason +
+                     ((flags & SQLITE_OPEN_CREATE)
+                          ? " (check that its folder exists and is writable)"
+                          : " (no database there yet? `sweep run` makes it)"));
+  }
+  sqlite3_extended_result_codes(db_, 1);
+  // Another process may hold the write lock for a moment (a reader, a checkpoint).
+  sqlite3_busy_timeout(db_, 10000);
+}
+
+SqliteConnection::~SqliteConnection() {
+  sqlite3_close(db_);
+}
+
+void SqliteConnection::execute(const std::string& sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    sqlite3_free(message);
+    throw_error(db_, path_, "SQL error");
+  }
+}
+
+SqliteTransaction::SqliteTransaction(SqliteConnection& connection) : connection_(connection) {
+  connection_.execute("BEGIN IMMEDIATE");
+}
+
+SqliteTransaction::~SqliteTransaction() {
+  if (!done_) sqlite3_exec(connection_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void SqliteTransaction::commit() {
+  connection_.execute("COMMIT");
+  done_ = true;
+}
+
+}  // namespace sweep::orchestrator

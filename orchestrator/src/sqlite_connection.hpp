@@ -1,0 +1,92 @@
+#pragma once
+// Thin RAII over the sqlite3 C API: a connection, prepared statements, transactions.
+// Every failure throws StoreError naming the database file.
+
+#include <sqlite3.h>
+
+#include <cctype>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sweep/orchestrator/store.hpp"
+
+namespace sweep::orchestrator {
+
+class SqliteStatement {
+ public:
+  SqliteStatement(sqlite3* db, std::string_view sql, const std::string& path);
+  ~SqliteStatement();
+  SqliteStatement(SqliteStatement&& other) noexcept;
+  SqliteStatement& operator=(SqliteStatement&&) = delete;
+  SqliteStatement(const SqliteStatement&) = delete;
+
+  // Parameters are numbered from 1, as in SQL.
+  SqliteStatement& bind(int index, double value);
+  SqliteStatement& bind(int index, std::int64_t value);
+  SqliteStatement& bind(int index, int value) { return bind(index, std::int64_t{value}); }
+  SqliteStatement& bind(int index, const std::string& value);
+  SqliteStatement& bind(int index, const char* value) { return bind(index, std::string(value)); }
+  SqliteStatement& bind(int index, const std::vector<std::uint8_t>& blob);
+  SqliteStatement& bind(int index, std::optional<double> value);
+  SqliteStatement& bind_null(int index);
+  /// A text that is empty binds as NULL (e.g. no parent run).
+  SqliteStatement& bind_or_null(int index, const std::string& value);
+
+  /// Steps once; true while a row is available.
+  bool step();
+  /// Steps to completion (for statements without rows).
+  void run();
+  void reset();
+
+  int columns() const;
+  std::string column_name(int index) const;
+  bool is_null(int index) const;
+  bool is_blob(int index) const;
+  double column_double(int index) const;
+  std::int64_t column_int(int index) const;
+  std::string column_text(int index) const;
+  std::vector<std::uint8_t> column_blob(int index) const;
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* statement_ = nullptr;
+  const std::string* path_;
+};
+
+class SqliteConnection {
+ public:
+  /// Opens `path` with sqlite3_open_v2 flags; throws StoreError with SQLite's reason.
+  SqliteConnection(const std::string& path, int flags);
+  ~SqliteConnection();
+  SqliteConnection(const SqliteConnection&) = delete;
+  SqliteConnection& operator=(const SqliteConnection&) = delete;
+
+  void execute(const std::string& sql);
+  SqliteStatement prepare(std::string_view sql) { return SqliteStatement(db_, sql, path_); }
+  const std::string& path() const { return path_; }
+  sqlite3* handle() const { return db_; }
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
+/// BEGIN IMMEDIATE on construction (the write lock up front, so no deadlock on upgrade);
+/// ROLLBACK unless commit() was called.
+class SqliteTransaction {
+ public:
+  explicit SqliteTransaction(SqliteConnection& connection);
+  ~SqliteTransaction();
+  SqliteTransaction(const SqliteTransaction&) = delete;
+  SqliteTransaction& operator=(const SqliteTransaction&) = delete;
+  void commit();
+
+ private:
+  SqliteConnection& connection_;
+  bool done_ = false;
+};
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,154 @@
+#include "sweep/orchestrator/study.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+
+// Keys that give the same parameter two ways: setting one drops the other from the base.
+const char* alternative_key(const std::string& key) {
+  static const std::vector<std::pair<const char*, const char*>> pairs = {
+      {"R", "R_over_d"}, {"h", "h_over_d"}, {"N", "density"}, {"dt", "dt_per_contact"}};
+  for (const auto& [a, b] : pairs) {
+    if (key == a) return b;
+    if (key == b) return a;
+  }
+  return nullptr;
+}
+
+void check_name(const json& value, const std::string& file) {
+  if (!value.is_string())
+    fail(file, "/name",
+         std::string("expected a string, got ") + value.type_name() + " " + value.dump());
+  const std::string name = value.get<std::string>();
+  const bool ok =
+      !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      });
+  if (!ok)
+    fail(file, "/name",
+         "= " + value.dump() + ": allowed: 1 to 64 letters, digits, '-', '_' or '.'");
+}
+
+OutputOptions parse_output(const json& j, const std::string& file) {
+  if (!j.is_object())
+    fail(file, "/output", std::string("expected a JSON object, got ") + j.type_name());
+  reject_unknown_keys(j, {"samples", "profiles", "histograms", "msd", "final_states"}, file,
+                      "/output");
+  OutputOptions output;
+  const auto flag = [&](const char* key, bool& target) {
+    if (!j.contains(key)) return;
+    if (!j.at(key).is_boolean())
+      fail(file, std::string("/output/") + key, "expected true or false, got " + j.at(key).dump());
+    target = j.at(key).get<bool>();
+  };
+  flag("samples", output.samples);
+  flag("profiles", output.profiles);
+  flag("histograms", output.histograms);
+  flag("msd", output.msd);
+  flag("final_states", output.final_states);
+  return output;
+}
+
+std::vector<std::uint64_t> parse_seeds(const json& j, const std::string& file) {
+  if (!j.is_array() || j.empty())
+    fail(file, "/seeds", "expected a non-empty list of whole numbers >= 0, got " + j.dump());
+  std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string path = "/seeds/" + std::to_string(i);
+    if (!j[i].is_number_integer() || j[i].get<std::int64_t>() < 0)
+      fail(file, path, "= " + j[i].dump() + ": a seed is a whole number >= 0");
+    const std::uint64_t seed = j[i].get<std::uint64_t>();
+    if (!seen.insert(seed).second) fail(file, path, "seed " + j[i].dump() + " appears twice");
+    seeds.push_back(seed);
+  }
+  return seeds;
+}
+
+}  // namespace
+
+const std::vector<std::string>& common_study_keys() {
+  static const std::vector<std::string> keys = {"name", "kind",  "description", "model",
+                                                "run",  "seeds", "output"};
+  return keys;
+}
+
+StudyDefinition parse_study_definition(const json& document, const std::string& file,
+                                       const std::vector<std::string>& kind_keys) {
+  if (!document.is_object())
+    fail(file, "", std::string("a study file holds a JSON object, got ") + document.type_name());
+  std::vector<std::string> known = common_study_keys();
+  known.insert(known.end(), kind_keys.begin(), kind_keys.end());
+  reject_unknown_keys(document, known, file, "");
+
+  StudyDefinition study;
+  study.file = file;
+  study.document = document;
+  if (!document.contains("name")) fail(file, "/name", "missing: every study has a name");
+  check_name(document.at("name"), file);
+  study.name = document.at("name").get<std::string>();
+  study.kind = document.at("kind").get<std::string>();  // checked by the caller
+  if (document.contains("description")) {
+    if (!document.at("description").is_string())
+      fail(file, "/description", "expected a string, got " + document.at("description").dump());
+    study.description = document.at("description").get<std::string>();
+  }
+
+  study.base = json::object();
+  if (document.contains("model")) study.base["model"] = document.at("model");
+  if (document.contains("run")) study.base["run"] = document.at("run");
+  study.base_config = parse_run_config(study.base, file, "");
+  if (!study.base.contains("model")) study.base["model"] = json::object();
+
+  if (document.contains("seeds")) {
+    study.seeds = parse_seeds(document.at("seeds"), file);
+    study.seeds_given = true;
+  } else {
+    study.seeds = {study.base_config.sim.arena.seed};
+  }
+  if (document.contains("output")) study.output = parse_output(document.at("output"), file);
+  return study;
+}
+
+std::vector<ModelOverride> seed_override(const StudyDefinition& study, std::uint64_t seed,
+                                         std::size_t seed_index) {
+  if (!study.seeds_given) return {};
+  return {ModelOverride{"seed", json(seed), "/seeds/" + std::to_string(seed_index)}};
+}
+
+RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOverride>& overrides) {
+  json config = study.base;
+  json& model = config["model"];
+  for (const ModelOverride& o : overrides) {
+    if (const char* other = alternative_key(o.key)) model.erase(other);
+    model[o.key] = o.value;
+  }
+  try {
+    return parse_run_config(config, study.file, "");
+  } catch (const ConfigError& error) {
+    // The message names /model/KEY; point at the swept value the user wrote instead.
+    std::string inner = error.what();
+    const std::string prefix = study.file + ": ";
+    if (inner.rfind(prefix, 0) == 0) inner = inner.substr(prefix.size());
+    for (const ModelOverride& o : overrides) {
+      // The engine names the parameter a key sets (R for R_over_d, N for density).
+      const char* alternative = alternative_key(o.key);
+      for (const std::string& key : {o.key, std::string(alternative ? alternative : o.key)}) {
+        const std::string model_path = "/model/" + key + ":";
+        if (inner.rfind(model_path, 0) == 0)
+          throw ConfigError(prefix + o.json_path + ":" + inner.substr(model_path.size()));
+      }
+    }
+    std::string with;
+    for (const ModelOverride& o : overrides)
+      with +=
+          (with.empty() ? "" : ", ") + o.key + " = " + o.value.dump() + " (" + o.json_path + ")";
+    throw ConfigError(prefix + inner + (with.empty() ? "" : "; in the run with " + with));
+  }
+}
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,372 @@
+#include "sweep/orchestrator/study_commands.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <thread>
+
+#include "sweep/orchestrator/cost_estimate.hpp"
+#include "sweep/orchestrator/engine_run_executor.hpp"
+#include "sweep/orchestrator/scheduler.hpp"
+#include "sweep/orchestrator/stop_signal.hpp"
+#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/value_list.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+// One `sweep run` writes to a database at a time: an open-file-description lock on a file
+// beside it (the kernel drops it when the process dies, even by kill -9).
+struct flock whole_file_lock(short type) {
+  struct flock lock {};
+  lock.l_type = type;
+  lock.l_whence = SEEK_SET;
+  return lock;
+}
+
+class WriterLock {
+ public:
+  explicit WriterLock(const std::string& db_path) : path_(db_path + ".lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw StoreError(path_ + ": cannot create the lock file: " + std::strerror(errno));
+    struct flock lock = whole_file_lock(F_WRLCK);
+    if (::fcntl(fd_, F_OFD_SETLK, &lock) != 0) {
+      ::close(fd_);
+      throw StoreError(db_path +
+                       ": another `sweep run` is writing to this database; wait for "
+                       "it, or use another --db");
+    }
+  }
+  ~WriterLock() { ::close(fd_); }
+  WriterLock(const WriterLock&) = delete;
+  WriterLock& operator=(const WriterLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// True while some `sweep run` holds the writer lock (tested, never taken).
+bool writer_active(const std::string& db_path) {
+  const int fd = ::open((db_path + ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct flock lock = whole_file_lock(F_WRLCK);
+  const bool held = ::fcntl(fd, F_OFD_GETLK, &lock) == 0 && lock.l_type != F_UNLCK;
+  ::close(fd);
+  return held;
+}
+
+std::string scientific(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g", x);
+  return text;
+}
+
+int default_jobs() {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores > 0 ? static_cast<int>(cores) : 1;
+}
+
+void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ostream& out,
+                   const std::string& db_path) {
+  const StudyDefinition& def = study.definition();
+  out << "study " << def.name << " (" << def.kind << "): " << graph.run_count() << " runs in "
+      << graph.chain_count() << " chain" << (graph.chain_count() == 1 ? "" : "s")
+      << ", longest chain " << graph.longest_chain() << " runs\n";
+  if (!def.description.empty()) out << "  " << def.description << "\n";
+
+  // Branches in order of first appearance.
+  struct Branch {
+    std::size_t runs = 0;
+    double Cv_lo = INFINITY, Cv_hi = -INFINITY;
+    std::string start;
+    int agents = 0;
+  };
+  std::vector<std::string> order;
+  std::map<std::string, Branch> branches;
+  for (const RunNode& node : graph.nodes()) {
+    if (node.external) continue;
+    auto [it, fresh] = branches.try_emplace(node.branch);
+    if (fresh) order.push_back(node.branch);
+    Branch& b = it->second;
+    ++b.runs;
+    b.Cv_lo = std::min(b.Cv_lo, node.config.sim.model.Cv);
+    b.Cv_hi = std::max(b.Cv_hi, node.config.sim.model.Cv);
+    b.agents = node.config.sim.arena.agent_count();
+    if (b.start.empty())
+      b.start = node.parent ? "from run " + graph.node(*node.parent).run_id.substr(0, 8) +
+                                  (graph.node(*node.parent).external ? " (external)" : "")
+                            : "fresh";
+  }
+  const std::size_t shown = std::min<std::size_t>(order.size(), 24);
+  for (std::size_t k = 0; k < shown; ++k) {
+    const Branch& b = branches[order[k]];
+    out << "  " << order[k] << ": " << b.runs << " run" << (b.runs == 1 ? "" : "s") << ", Cv "
+        << format_value(b.Cv_lo);
+    if (b.Cv_hi > b.Cv_lo) out << " .. " << format_value(b.Cv_hi);
+    out << ", N = " << b.agents << ", starts " << b.start << "\n";
+  }
+  if (order.size() > shown) out << "  ... and " << order.size() - shown << " more branches\n";
+
+  double expected = 0, most = 0;
+  // Cost of the chain ending at each node: chained runs cannot overlap.
+  std::vector<double> path(graph.size(), 0), path_most(graph.size(), 0);
+  double critical_path = 0, critical_path_most = 0;
+  const RunConfig* largest = nullptr;
+  for (std::size_t i = 0; i < graph.size(); ++i) {
+    const RunNode& node = graph.node(i);
+    if (node.external) continue;
+    const RunCost cost = run_cost(node.config);
+    expected += cost.expected_particle_steps();
+    most += cost.max_particle_steps();
+    path[i] = cost.expected_particle_steps() + (node.parent ? path[*node.parent] : 0);
+    path_most[i] = cost.max_particle_steps() + (node.parent ? path_most[*node.parent] : 0);
+    critical_path = std::max(critical_path, path[i]);
+    critical_path_most = std::max(critical_path_most, path_most[i]);
+    if (!largest || node.config.sim.arena.agent_count() > largest->sim.arena.agent_count())
+      largest = &node.config;
+  }
+  const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
+  if (dynamic.runs > 0) {
+    out << "  + " << dynamic.runs << " probes expected: " << dynamic.explanation << "\n";
+    for (const RunConfig& probe : dynamic.configs) {
+      expected += run_cost(probe).expected_particle_steps();
+      most += run_cost(probe).max_particle_steps();
+    }
+    if (!largest && !dynamic.configs.empty()) largest = &dynamic.configs.front();
+  }
+  out << "cost: " << scientific(expected) << " agent-steps expected (" << scientific(most)
+      << " if no run meets the steady-state rule before its cap)\n";
+  if (!largest) return;
+  try {
+    const double rate = measure_throughput(*largest);
+    const double wall = std::max(expected / (rate * jobs), critical_path / rate);
+    const double wall_most = std::max(most / (rate * jobs), critical_path_most / rate);
+    out << "engine: " << scientific(rate)
+        << " agent-steps/s per thread (measured on N = " << largest->sim.arena.agent_count()
+        << ")\n";
+    out << "estimate with --jobs " << jobs << ": " << format_duration(wall) << " (at most "
+        << format_duration(wall_most) << "; the longest chain alone takes "
+        << format_duration(critical_path / rate) << " on one thread)\n";
+  } catch (const std::exception& error) {
+    out << "engine throughput unknown: " << error.what() << "\n";
+  }
+  if (std::filesystem::exists(db_path)) {
+    try {
+      Store store(db_path, Store::Access::read_only);
+      std::size_t done = 0;
+      for (const RunNode& node : graph.nodes())
+        if (!node.external && store.status(node.run_id) == RunStatus::done) ++done;
+      out << "already done in " << db_path << ": " << done << " of " << graph.run_count()
+          << " runs\n";
+    } catch (const StoreError&) {
+    }
+  }
+}
+
+}  // namespace
+
+int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& err, bool terminal) {
+  const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
+  std::unique_ptr<Study> study;
+  RunGraph graph;
+  // Everything about the input is checked before the database is opened or created.
+  try {
+    study = load_study(options.study_file);
+    const std::vector<std::string> external = study->external_run_ids();
+    std::unique_ptr<Store> reader;
+    if (!external.empty()) {
+      if (!std::filesystem::exists(options.db_path))
+        throw ConfigError(options.study_file + ": /base: starts from run " + external.front() +
+                          " of database " + options.db_path + ", which does not exist");
+      reader = std::make_unique<Store>(options.db_path, Store::Access::read_only);
+    }
+    graph = study->expand([&](const std::string& run_id) -> std::optional<RunConfig> {
+      return reader ? reader->done_run_config(run_id) : std::nullopt;
+    });
+  } catch (const ConfigError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  } catch (const StoreError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  }
+
+  if (options.dry_run) {
+    print_dry_run(*study, graph, jobs, out, options.db_path);
+    return 0;
+  }
+
+  try {
+    Store store(options.db_path, Store::Access::read_write);
+    WriterLock lock(options.db_path);
+    const StudyDefinition& def = study->definition();
+    store.register_study(def, graph);
+    const std::size_t static_nodes = graph.size();
+    study->restore(graph, store.probes(def.name));
+    if (graph.size() > static_nodes) {
+      std::vector<std::size_t> restored;
+      for (std::size_t i = static_nodes; i < graph.size(); ++i) restored.push_back(i);
+      store.add_runs(def, graph, restored);
+    }
+
+    clear_stop_request();
+    StopSignalHandlers handlers;
+    std::unique_ptr<ProgressDisplay> display = make_progress_display(out, terminal);
+    const bool dynamic = study->dynamic_estimate(graph).runs > 0;
+    display->message("study " + def.name + " (" + def.kind +
+                     "): " + std::to_string(graph.run_count()) + " runs" +
+                     (dynamic ? " and the probes their outcomes call for" : "") + ", --jobs " +
+                     std::to_string(jobs) + ", database " + options.db_path);
+    EngineRunExecutor executor(store, options.checkpoint_interval_s);
+    Scheduler scheduler(*study, graph, store, executor,
+                        SchedulerOptions{jobs, options.retry_failed}, display.get());
+    const SchedulerReport report = scheduler.run();
+
+    for (const std::string& line : study->report()) display->message(line);
+    display->message(std::to_string(report.executed) + " runs executed, " +
+                     std::to_string(report.already_done) + " were already done, " +
+                     std::to_string(report.failed) + " failed, " + std::to_string(report.blocked) +
+                     " blocked");
+    for (const std::string& failure : report.failures) err << "failed: " << failure << "\n";
+    if (report.stopped) {
+      err << "stopped: " << report.interrupted << " runs checkpointed; `sweep run "
+          << options.study_file << "` resumes\n";
+      return 130;
+    }
+    return report.failed + report.blocked > 0 ? 1 : 0;
+  } catch (const StoreError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  } catch (const ConfigError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  }
+}
+
+int show_status(const std::string& db_path, const std::string& study, std::ostream& out,
+                std::ostream& err) {
+  try {
+    Store store(db_path, Store::Access::read_only);
+    const std::vector<StudyProgress> studies = store.progress(study);
+    if (studies.empty()) {
+      if (!study.empty()) {
+        err << "error: no study named '" << study << "' in " << db_path;
+        std::string known;
+        for (const StudyProgress& p : store.progress())
+          known += (known.empty() ? "" : ", ") + p.name;
+        err << (known.empty() ? "" : "; known studies: " + known) << "\n";
+        return 2;
+      }
+      out << db_path << ": no studies yet\n";
+      return 0;
+    }
+    const bool active = writer_active(db_path);
+    out << db_path << ": "
+        << (active ? "a `sweep run` is writing to it now" : "no `sweep run` active") << "\n";
+    for (const StudyProgress& p : studies) {
+      const auto count = [&](const char* status) {
+        auto it = p.runs_by_status.find(status);
+        // Rows left 'running' by a process that is gone are runs waiting to resume.
+        if (!active && std::string(status) == "running") return 0L;
+        if (!active && std::string(status) == "pending") {
+          auto running = p.runs_by_status.find("running");
+          return (it == p.runs_by_status.end() ? 0L : it->second) +
+                 (running == p.runs_by_status.end() ? 0L : running->second);
+        }
+        return it == p.runs_by_status.end() ? 0L : it->second;
+      };
+      out << p.name << " (" << p.kind << "): " << count("done") << "/" << p.total << " done, "
+          << count("running") << " running, " << count("pending") << " pending, " << count("failed")
+          << " failed, " << count("blocked") << " blocked\n";
+      const double total_work = p.done_particle_steps + p.remaining_particle_steps;
+      if (total_work > 0) {
+        char line[160];
+        std::snprintf(line, sizeof line, "  work: %.0f%% of %s agent-steps (estimated)",
+                      100 * p.done_particle_steps / total_work, scientific(total_work).c_str());
+        out << line;
+        if (p.remaining_particle_steps > 0 && p.done_wall_s > 0) {
+          // Rate per run from the runs done; as many in parallel as are running now.
+          const double rate = p.done_particle_steps / p.done_wall_s;
+          const double parallel = std::max(1L, count("running"));
+          out << ", ETA " << format_duration(p.remaining_particle_steps / (rate * parallel))
+              << (active ? "" : " once resumed (at the rate of one run at a time)");
+        }
+        out << "\n";
+      }
+      out << "  updated " << p.updated << "\n";
+    }
+    return 0;
+  } catch (const StoreError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  }
+}
+
+namespace {
+
+std::string csv_field(const std::optional<std::string>& value) {
+  if (!value) return "";
+  const std::string& v = *value;
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string quoted = "\"";
+  for (char c : v) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+}  // namespace
+
+int run_query(const std::string& db_path, const std::string& sql, bool csv, std::ostream& out,
+              std::ostream& err) {
+  try {
+    Store store(db_path, Store::Access::read_only);
+    const QueryTable table = store.query(sql);
+    if (csv) {
+      for (std::size_t c = 0; c < table.columns.size(); ++c)
+        out << (c ? "," : "") << csv_field(table.columns[c]);
+      out << "\n";
+      for (const auto& row : table.rows) {
+        for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_field(row[c]);
+        out << "\n";
+      }
+      return 0;
+    }
+    std::vector<std::size_t> width(table.columns.size());
+    for (std::size_t c = 0; c < width.size(); ++c) width[c] = table.columns[c].size();
+    for (const auto& row : table.rows)
+      for (std::size_t c = 0; c < row.size(); ++c)
+        width[c] = std::max(width[c], row[c] ? row[c]->size() : 4);
+    const auto print_row = [&](const std::vector<std::optional<std::string>>& row) {
+      for (std::size_t c = 0; c < row.size(); ++c) {
+        const std::string text = row[c] ? *row[c] : "NULL";
+        out << (c ? "  " : "") << text;
+        if (c + 1 < row.size()) out << std::string(width[c] - text.size(), ' ');
+      }
+      out << "\n";
+    };
+    std::vector<std::optional<std::string>> header(table.columns.begin(), table.columns.end());
+    print_row(header);
+    std::vector<std::optional<std::string>> rule;
+    for (std::size_t w : width) rule.emplace_back(std::string(w, '-'));
+    print_row(rule);
+    for (const auto& row : table.rows) print_row(row);
+    out << "(" << table.rows.size() << " row" << (table.rows.size() == 1 ? "" : "s") << ")\n";
+    return 0;
+  } catch (const StoreError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace sweep::orchestrator

@@ -1,0 +1,14 @@
+# Orchestrator tests: study files, expansion, bisection, store, scheduler, and the `sweep
+# run/status/query` command lines end to end (these run the built binary).
+sweep_test_binary(orchestrator_tests
+  value_list_test.cpp
+  study_expansion_test.cpp
+  study_errors_test.cpp
+  fraction_bisection_test.cpp
+  store_test.cpp
+  scheduler_test.cpp
+  engine_runs_test.cpp
+  study_cli_test.cpp
+)
+target_link_libraries(orchestrator_tests PRIVATE sweep_orchestrator)
+add_dependencies(orchestrator_tests sweep)

@@ -1,0 +1,124 @@
+// The orchestrator on the real engine, tiny systems: a run stopped and resumed from its
+// stored checkpoint ends exactly as an uninterrupted one; a chained run starts from its
+// parent's final state; an impulse bisection converges.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/engine_run_executor.hpp"
+#include "sweep/orchestrator/stop_signal.hpp"
+#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+using testing::ScratchDir;
+
+const char* kTinyHysteresis = R"({
+  "name": "tiny", "kind": "hysteresis", "model": {"R_over_d": 4},
+  "run": {"steady_state": false, "equilibration_time": 2, "measurement_time": 2},
+  "R_over_d": [4], "Cv": [0.5, 1.5], "directions": ["forward"]
+})";
+
+TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(kTinyHysteresis), "tiny.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store, 0.0);  // checkpoint after every sample
+
+  RunActivity uninterrupted_activity;
+  const RunOutcome uninterrupted = executor.execute({graph.node(0), ""}, uninterrupted_activity);
+  ASSERT_EQ(uninterrupted.kind, RunOutcome::Kind::done) << uninterrupted.error;
+  EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
+  store.record_done(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true, std::nullopt);
+
+  // The same run again under another id: stop it half way, then resume it.
+  RunNode copy = graph.node(0);
+  copy.run_id = "0000000000000001";
+  clear_stop_request();
+  RunActivity activity;
+  std::thread stopper([&] {
+    while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    request_stop();
+  });
+  const RunOutcome stopped = executor.execute({copy, ""}, activity);
+  stopper.join();
+  clear_stop_request();
+  ASSERT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
+  ASSERT_TRUE(store.checkpoint(copy.run_id));
+
+  RunActivity resumed_activity;
+  const RunOutcome resumed = executor.execute({copy, ""}, resumed_activity);
+  ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
+  EXPECT_EQ(resumed.result.Vavg, uninterrupted.result.Vavg);
+  EXPECT_EQ(resumed.result.G, uninterrupted.result.G);
+  EXPECT_EQ(resumed.result.steps, uninterrupted.result.steps);
+  EXPECT_EQ(resumed.result.final_state, uninterrupted.result.final_state);
+
+  // A checkpoint the engine cannot read (say, of an older format): the run starts over.
+  RunNode unreadable = graph.node(0);
+  unreadable.run_id = "0000000000000003";
+  store.save_checkpoint(unreadable.run_id, {1, 2, 3, 4}, 1.0, 1.0);
+  RunActivity unreadable_activity;
+  const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity);
+  ASSERT_EQ(restarted.kind, RunOutcome::Kind::done) << restarted.error;
+  EXPECT_EQ(restarted.result.Vavg, uninterrupted.result.Vavg);
+
+  // A chained run starts from the parent's final state (clock reset, same particles).
+  RunActivity child_activity;
+  const RunOutcome child = executor.execute({graph.node(1), graph.node(0).run_id}, child_activity);
+  ASSERT_EQ(child.kind, RunOutcome::Kind::done) << child.error;
+  EXPECT_NEAR(child.result.final_state.time, uninterrupted.result.final_state.time, 0.01);
+  EXPECT_EQ(child.result.final_state.n_agents, uninterrupted.result.final_state.n_agents);
+
+  // A missing parent state is a failed run with a reason, not a crash.
+  RunNode orphan = graph.node(1);
+  orphan.run_id = "0000000000000002";
+  RunActivity orphan_activity;
+  const RunOutcome failed = executor.execute({orphan, "ffffffffffffffff"}, orphan_activity);
+  EXPECT_EQ(failed.kind, RunOutcome::Kind::failed);
+  EXPECT_NE(failed.error.find("ffffffffffffffff"), std::string::npos);
+}
+
+TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  auto study = parse_study(json::parse(R"({
+    "name": "imp", "kind": "impulse_bisection", "model": {"R_over_d": 5},
+    "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
+    "Cv": 0.5, "directions": ["forward"], "modes": ["dispersed"], "u": [3],
+    "probe": {"duration": 2, "measure": 2, "ordered_V": 0.3},
+    "fraction": {"low": 0, "high": 1, "tolerance": 0.15}
+  })"),
+                           "imp.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store);
+  clear_stop_request();
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
+  const SchedulerReport report = scheduler.run();
+  EXPECT_EQ(report.failed, 0u);
+  ASSERT_GT(graph.size(), 3u) << "probes were added as outcomes came in";
+
+  const QueryTable t = store.query("SELECT f_low, f_high, probes FROM impulse_thresholds");
+  ASSERT_EQ(t.rows.size(), 1u);
+  // Right after a kick of all agents at 3U the crowd turns as one (V ~ f u at first), so
+  // averaged over the 2 s after the kick the ends of the bracket come out no and yes.
+  ASSERT_TRUE(t.rows[0][0] && t.rows[0][1]) << "a kick of all agents at 3U orders the crowd";
+  EXPECT_LE(std::stod(*t.rows[0][1]) - std::stod(*t.rows[0][0]), 0.15 + 1e-12);
+  const QueryTable ends = store.query(
+      "SELECT fraction, transitioned FROM probes WHERE fraction IN (0, 1) ORDER BY fraction");
+  ASSERT_EQ(ends.rows.size(), 2u);
+  EXPECT_EQ(*ends.rows[0][1], "0");
+  EXPECT_EQ(*ends.rows[1][1], "1");
+  EXPECT_NE(study->report().at(0).find("f_crit = "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator

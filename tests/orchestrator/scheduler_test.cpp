@@ -1,0 +1,334 @@
+// The scheduler with a test-double executor: dependency order under any --jobs, failures
+// block only their dependants, re-running executes nothing, thread allotment, and the
+// bisection study driving dynamic runs (with a stop and a resume in the middle).
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "fake_runs.hpp"
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/stop_signal.hpp"
+#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+using testing::done_with;
+using testing::FakeExecutor;
+using testing::ScratchDir;
+
+const char* kHysteresis = R"({
+  "name": "h", "kind": "hysteresis", "model": {"R_over_d": 4},
+  "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
+  "R_over_d": [4, 5, 6], "Cv": {"from": 0.5, "to": 3, "step": 0.5}
+})";
+
+// One `sweep run` session as the command line does it: parse, expand, register, restore.
+SchedulerReport session(const json& document, Store& store, RunExecutor& executor, int jobs,
+                        bool retry_failed = false, std::unique_ptr<Study>* keep = nullptr) {
+  std::unique_ptr<Study> study = parse_study(document, "s.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  const std::size_t n = graph.size();
+  study->restore(graph, store.probes(study->definition().name));
+  std::vector<std::size_t> restored;
+  for (std::size_t i = n; i < graph.size(); ++i) restored.push_back(i);
+  if (!restored.empty()) store.add_runs(study->definition(), graph, restored);
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{jobs, retry_failed});
+  SchedulerReport report = scheduler.run();
+  if (keep) *keep = std::move(study);
+  return report;
+}
+
+std::string scalar(Store& store, const std::string& sql) {
+  const QueryTable t = store.query(sql);
+  return t.rows.empty() || !t.rows[0][0] ? "NULL" : *t.rows[0][0];
+}
+
+TEST(Scheduler, KeepsDependenciesUnderAnyJobs) {
+  for (int jobs = 1; jobs <= 8; ++jobs) {
+    ScratchDir dir;
+    Store store(dir.file("s.db"), Store::Access::read_write);
+    std::mt19937 random(jobs);
+    std::mutex random_mutex;
+    FakeExecutor executor([&](const RunNode&) {
+      int sleep_us;
+      {
+        std::lock_guard lock(random_mutex);
+        sleep_us = std::uniform_int_distribution<int>(0, 3000)(random);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(sleep_us));
+      return done_with(0.1);
+    });
+    const SchedulerReport report = session(json::parse(kHysteresis), store, executor, jobs);
+    EXPECT_EQ(report.total, 36u);
+    EXPECT_EQ(report.executed, 36u) << jobs;
+    EXPECT_EQ(report.failed + report.blocked, 0u);
+    EXPECT_TRUE(executor.order_violations().empty()) << "jobs " << jobs;
+    EXPECT_LE(executor.max_running(), jobs);
+    EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "36");
+  }
+}
+
+TEST(Scheduler, RerunningAFinishedStudyExecutesNothing) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor first([](const RunNode&) { return done_with(0.1); });
+  session(json::parse(kHysteresis), store, first, 3);
+  FakeExecutor second([](const RunNode&) { return done_with(0.1); });
+  const SchedulerReport report = session(json::parse(kHysteresis), store, second, 3);
+  EXPECT_TRUE(second.started().empty());
+  EXPECT_EQ(report.already_done, 36u);
+  EXPECT_EQ(report.executed, 0u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "36");
+}
+
+TEST(Scheduler, AFailureBlocksItsDependantsAndTheRestGoesOn) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto fails = [](const RunNode& node) {
+    return node.direction == "forward" && node.config.sim.arena.R == 2.0 &&
+           node.config.sim.model.Cv == 2.0;
+  };
+  FakeExecutor executor([&](const RunNode& node) {
+    if (fails(node)) {
+      RunOutcome o;
+      o.kind = RunOutcome::Kind::failed;
+      o.error = "blew up (test)";
+      return o;
+    }
+    return done_with(0.1);
+  });
+  SchedulerReport report = session(json::parse(kHysteresis), store, executor, 4);
+  // R/d = 4 forward: Cv 0.5 .. 1.5 done, 2.0 failed, 2.5, 3.0 and the 6 backward blocked.
+  EXPECT_EQ(report.failed, 1u);
+  EXPECT_EQ(report.blocked, 8u);
+  EXPECT_EQ(report.executed, 36u - 9u);
+  ASSERT_EQ(report.failures.size(), 1u);
+  EXPECT_NE(report.failures[0].find("blew up (test)"), std::string::npos);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM runs WHERE status = 'blocked'"), "8");
+  EXPECT_EQ(scalar(store, "SELECT error FROM runs WHERE status = 'failed'"), "blew up (test)");
+
+  // Without --retry-failed a new session leaves them; with it, they run.
+  FakeExecutor again([](const RunNode&) { return done_with(0.1); });
+  report = session(json::parse(kHysteresis), store, again, 4);
+  EXPECT_TRUE(again.started().empty());
+  EXPECT_EQ(report.failed, 1u);
+  EXPECT_EQ(report.blocked, 8u);
+  report = session(json::parse(kHysteresis), store, again, 4, true);
+  EXPECT_EQ(again.started().size(), 9u);
+  EXPECT_EQ(report.failed + report.blocked, 0u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM runs WHERE status = 'done'"), "36");
+}
+
+TEST(Scheduler, FewReadyRunsGetSeveralThreads) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  json one_chain = json::parse(kHysteresis);
+  one_chain["R_over_d"] = {4};
+  one_chain["directions"] = {"forward"};
+  FakeExecutor executor([](const RunNode&) { return done_with(0.1); });
+  session(one_chain, store, executor, 4);
+  for (int threads : executor.threads_seen()) EXPECT_EQ(threads, 4);
+
+  Store other(dir.file("t.db"), Store::Access::read_write);
+  FakeExecutor wide([](const RunNode&) { return done_with(0.1); }, std::chrono::milliseconds(5));
+  session(json::parse(R"({"name": "g", "kind": "grid", "model": {"R_over_d": 4},
+                          "axes": {"Cv": [0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4]}})"),
+          other, wide, 4);
+  const std::vector<int> seen = wide.threads_seen();
+  ASSERT_EQ(seen.size(), 8u);
+  EXPECT_EQ(seen[0], 1);  // 8 ready runs on 4 workers: one thread each
+}
+
+TEST(Scheduler, StopRequestInterruptsAndANewSessionFinishes) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  std::atomic<int> calls{0};
+  FakeExecutor stopping([&](const RunNode&) {
+    if (++calls == 5) request_stop();
+    if (stop_requested()) {
+      RunOutcome o;
+      o.kind = RunOutcome::Kind::interrupted;
+      return o;
+    }
+    return done_with(0.1);
+  });
+  clear_stop_request();
+  SchedulerReport report = session(json::parse(kHysteresis), store, stopping, 2);
+  clear_stop_request();
+  EXPECT_TRUE(report.stopped);
+  EXPECT_GE(report.interrupted, 1u);
+  EXPECT_LT(report.executed, 36u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM runs WHERE status = 'running'"), "0");
+
+  FakeExecutor rest([](const RunNode&) { return done_with(0.1); });
+  report = session(json::parse(kHysteresis), store, rest, 2);
+  EXPECT_EQ(report.already_done + report.executed, 36u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "36");
+}
+
+const char* kImpulse = R"({
+  "name": "i", "kind": "impulse_bisection", "model": {"R_over_d": 5}, "Cv": 1,
+  "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
+  "base": {"backward_from_Cv": 4},
+  "modes": ["dispersed", "centre"], "u": [1, 2],
+  "probe": {"duration": 4, "measure": 1},
+  "fraction": {"low": 0, "high": 1, "tolerance": 0.02}
+})";
+
+// Known critical fractions per search: forward 0.3 / u, backward 0.45 (centre: + 0.1).
+double threshold(const RunNode& node) {
+  const double t = node.direction == "forward" ? 0.3 / node.impulse->u : 0.45;
+  return node.impulse->mode == engine::ImpulseMode::centre ? t + 0.1 : t;
+}
+
+RunOutcome impulse_double(const RunNode& node) {
+  if (!node.impulse) {
+    // Bases: forward disordered; backward (and its preparation) rotating counter-clockwise.
+    return node.direction == "forward" ? done_with(0.05) : done_with(0.6, +1);
+  }
+  const bool kicked_over = node.impulse->fraction >= threshold(node);
+  if (node.direction == "forward") return kicked_over ? done_with(0.6, -1) : done_with(0.05);
+  return kicked_over ? done_with(0.05, -1) : done_with(0.6, +1);
+}
+
+void expect_thresholds_found(Store& store) {
+  const QueryTable t =
+      store.query("SELECT direction, mode, u, f_low, f_high, f_crit FROM impulse_thresholds");
+  ASSERT_EQ(t.rows.size(), 8u);
+  for (const auto& row : t.rows) {
+    const double u = std::stod(*row[2]);
+    double expected = *row[0] == "forward" ? 0.3 / u : 0.45;
+    if (*row[1] == "centre") expected += 0.1;
+    ASSERT_TRUE(row[3] && row[4]);
+    EXPECT_LT(std::stod(*row[3]), expected) << *row[0] << " " << *row[1] << " u=" << u;
+    EXPECT_GE(std::stod(*row[4]), expected);
+    EXPECT_LE(std::stod(*row[4]) - std::stod(*row[3]), 0.02 + 1e-12);
+  }
+}
+
+TEST(Scheduler, BisectionFindsKnownThresholdsWithAnyJobs) {
+  for (int jobs : {1, 3, 8}) {
+    ScratchDir dir;
+    Store store(dir.file("s.db"), Store::Access::read_write);
+    FakeExecutor executor(impulse_double, std::chrono::milliseconds(1));
+    std::unique_ptr<Study> study;
+    const SchedulerReport report =
+        session(json::parse(kImpulse), store, executor, jobs, false, &study);
+    EXPECT_TRUE(executor.order_violations().empty());
+    EXPECT_EQ(report.failed, 0u);
+    EXPECT_GT(report.executed, 3u + 8u * 2u);  // bases + at least the bracket ends
+    expect_thresholds_found(store);
+    for (const std::string& line : study->report())
+      EXPECT_NE(line.find("f_crit = "), std::string::npos) << line;
+    // k-section: with more workers, more probes per round (and fewer rounds).
+    if (jobs == 8) {
+      EXPECT_GT(executor.max_running(), 4);
+    }
+  }
+}
+
+TEST(Scheduler, BisectionResumesFromTheStoredProbes) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  std::atomic<int> calls{0};
+  FakeExecutor stopping([&](const RunNode& node) {
+    if (++calls == 20) request_stop();
+    if (stop_requested()) {
+      RunOutcome o;
+      o.kind = RunOutcome::Kind::interrupted;
+      return o;
+    }
+    return impulse_double(node);
+  });
+  clear_stop_request();
+  SchedulerReport first = session(json::parse(kImpulse), store, stopping, 2);
+  clear_stop_request();
+  EXPECT_TRUE(first.stopped);
+  const std::string done_before = scalar(store, "SELECT COUNT(*) FROM results");
+  std::set<std::string> done_ids;
+  for (const auto& row : store.query("SELECT run_id FROM results").rows) done_ids.insert(*row[0]);
+
+  FakeExecutor rest(impulse_double);
+  SchedulerReport second = session(json::parse(kImpulse), store, rest, 2);
+  EXPECT_FALSE(second.stopped);
+  EXPECT_EQ(std::to_string(second.already_done), done_before);
+  // Nothing that was done ran again, nothing ran twice.
+  const std::vector<std::string> started = rest.started();
+  for (const std::string& id : started) EXPECT_EQ(done_ids.count(id), 0u) << id;
+  EXPECT_EQ(std::set<std::string>(started.begin(), started.end()).size(), started.size());
+  expect_thresholds_found(store);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM probes WHERE transitioned IS NULL"), "0");
+}
+
+TEST(Scheduler, AnEditedStudyReplacesItsRunsInTheViews) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor executor(impulse_double);
+  session(json::parse(kImpulse), store, executor, 2);
+  const int before = std::stoi(scalar(store, "SELECT COUNT(*) FROM probes"));
+  json edited = json::parse(kImpulse);
+  edited["probe"]["duration"] = 5;  // new probes (new run_ids), same searches
+  session(edited, store, executor, 2);
+  const int current = std::stoi(
+      scalar(store, "SELECT COUNT(*) FROM probes p JOIN study_runs s ON s.run_id = p.run_id"));
+  EXPECT_EQ(std::stoi(scalar(store, "SELECT COUNT(*) FROM probes")), before + current);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM impulse_thresholds"), "8");
+  EXPECT_EQ(std::stoi(scalar(store, "SELECT SUM(probes) FROM impulse_thresholds")), current)
+      << "the old file's probes are not mixed into the new searches";
+  expect_thresholds_found(store);
+}
+
+TEST(Scheduler, ImpulseFromAFinishedRunOfAnotherStudy) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor loop([](const RunNode&) { return done_with(0.05); });
+  session(json::parse(kHysteresis), store, loop, 2);
+  const std::string base = scalar(
+      store, "SELECT run_id FROM runs WHERE direction = 'forward' AND R_over_d = 5 AND Cv = 1");
+
+  json document = json::parse(kImpulse);
+  document["directions"] = {"forward"};
+  document["modes"] = {"dispersed"};
+  document["u"] = {1};
+  document["base"] = {{"forward_run", base}};
+  const ExternalRunLookup lookup = [&](const std::string& id) { return store.done_run_config(id); };
+  std::unique_ptr<Study> study = parse_study(document, "i.json");
+  EXPECT_EQ(study->external_run_ids(), std::vector<std::string>{base});
+  RunGraph graph = study->expand(lookup);
+  ASSERT_EQ(graph.size(), 1u);
+  EXPECT_TRUE(graph.node(0).external);
+  EXPECT_EQ(graph.run_count(), 0u);
+  store.register_study(study->definition(), graph);
+  FakeExecutor probes(impulse_double);
+  Scheduler scheduler(*study, graph, store, probes, SchedulerOptions{2, false});
+  const SchedulerReport report = scheduler.run();
+  EXPECT_EQ(report.failed, 0u);
+  EXPECT_GT(report.executed, 2u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(DISTINCT base_run_id) FROM probes"), "1");
+  EXPECT_EQ(scalar(store, "SELECT base_run_id FROM probes LIMIT 1"), base);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM impulse_thresholds WHERE f_crit IS NOT NULL"), "1");
+  EXPECT_EQ(scalar(store,
+                   "SELECT MIN(R_over_d) || ' ' || MAX(R_over_d) FROM runs r JOIN probes "
+                   "p ON p.run_id = r.run_id"),
+            "5.0 5.0")
+      << "probes inherit the base run's arena";
+
+  document["base"] = {{"forward_run", "00000000deadbeef"}};
+  try {
+    parse_study(document, "i.json")->expand(lookup);
+    FAIL();
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("i.json: /base/forward_run: run 00000000deadbeef"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator

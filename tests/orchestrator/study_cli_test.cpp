@@ -1,0 +1,291 @@
+// `sweep run`, `sweep status` and `sweep query` end to end, through the built binary: bad
+// input leaves no database behind; a finished study re-runs nothing; kill -9 in the middle
+// then resume loses nothing and records nothing twice; one writer at a time.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/store.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using testing::ScratchDir;
+namespace fs = std::filesystem;
+
+struct Finished {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Starts `sweep ARGS...` with stdout and stderr sent to files in `dir`.
+pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = SWEEP_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(120);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+Finished wait_for(const ScratchDir& dir, pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  Finished f;
+  f.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  f.out = slurp(dir.file("stdout.txt"));
+  f.err = slurp(dir.file("stderr.txt"));
+  return f;
+}
+
+Finished sweep(const ScratchDir& dir, const std::vector<std::string>& args) {
+  return wait_for(dir, spawn(dir, args));
+}
+
+const char* kStudy = R"({
+  "name": "cli", "kind": "hysteresis",
+  "description": "tiny loop for the end-to-end tests",
+  "model": {"R_over_d": 4},
+  "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1.5},
+  "R_over_d": [4, 5],
+  "Cv": {"from": 0.5, "to": 2, "step": 0.5}
+})";
+
+TEST(StudyCli, BadInputExitsTwoAndCreatesNoDatabase) {
+  ScratchDir dir;
+  const std::string db = dir.file("results/x.db");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{ not json", "not valid JSON"},
+      {R"({"name": "a", "kind": "hysteresis", "R_over_d": [4], "Cv": [1], "Cvv": 2})",
+       "/Cvv: unknown key 'Cvv' (did you mean 'Cv'?)"},
+      {R"({"name": "a", "kind": "grid"})", "/axes: missing"},
+      {R"({"name": "a", "kind": "hysteresis", "R_over_d": [4], "Cv": 1, "model": {"m": "60"}})",
+       "/model/m: expected a number"},
+      {R"({"name": "a", "kind": "hysteresis", "R_over_d": [4],
+          "Cv": {"from": 1, "to": 0.5, "step": 0.1}})",
+       "/Cv/step:"},
+      {R"({"name": "a", "kind": "sweep"})", "/kind: unknown kind"},
+      {R"({"name": "a", "kind": "impulse_bisection", "modes": ["pocket"],
+          "probe": {"duration": 1}, "directions": ["forward"]})",
+       "/modes/0: unknown impulse mode"},
+      {R"({"name": "a", "kind": "grid", "axes": {"kn": [-5]}})", "/axes/kn: kn = -5"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string file = dir.write("bad.json", text);
+    const Finished f = sweep(dir, {"run", file, "--db", db});
+    EXPECT_EQ(f.code, 2) << text;
+    EXPECT_NE(f.err.find(file), std::string::npos) << f.err;
+    EXPECT_NE(f.err.find(expected), std::string::npos) << f.err;
+    EXPECT_FALSE(fs::exists(dir.file("results"))) << "nothing created for: " << text;
+  }
+  EXPECT_EQ(sweep(dir, {"run", dir.file("absent.json"), "--db", db}).code, 2);
+  // A base run from a database that is not there: refused before anything is created.
+  const Finished external =
+      sweep(dir, {"run", dir.write("ext.json", R"({"name": "e", "kind": "impulse_bisection",
+              "directions": ["forward"], "base": {"forward_run": "0123456789abcdef"},
+              "probe": {"duration": 2}})"),
+                  "--db", db});
+  EXPECT_EQ(external.code, 2);
+  EXPECT_NE(external.err.find("which does not exist"), std::string::npos) << external.err;
+  EXPECT_EQ(sweep(dir, {"run", dir.write("ok.json", kStudy), "--db", db, "--jobs", "0"}).code, 2);
+  EXPECT_FALSE(fs::exists(dir.file("results")));
+}
+
+TEST(StudyCli, DryRunRunStatusQueryAndRerun) {
+  ScratchDir dir;
+  const std::string study = dir.write("cli.json", kStudy);
+  const std::string db = dir.file("sweep.db");
+
+  Finished f = sweep(dir, {"run", study, "--db", db, "--dry-run", "--jobs", "2"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("16 runs in 2 chains, longest chain 8 runs"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("agent-steps/s per thread"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("estimate with --jobs 2"), std::string::npos) << f.out;
+  EXPECT_FALSE(fs::exists(db)) << "a dry run writes nothing";
+
+  f = sweep(dir, {"run", study, "--db", db, "--jobs", "2"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("16 runs executed, 0 were already done"), std::string::npos) << f.out;
+
+  f = sweep(dir, {"status", "--db", db});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("cli (hysteresis): 16/16 done"), std::string::npos) << f.out;
+  EXPECT_EQ(sweep(dir, {"status", "--db", db, "nope"}).code, 2);
+
+  f = sweep(dir, {"query", "--db", db, "SELECT direction, Cv FROM hysteresis WHERE R_over_d = 4"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("(8 rows)"), std::string::npos) << f.out;
+  f = sweep(dir, {"query", "--db", db, "--csv", "SELECT COUNT(*) AS n FROM results"});
+  EXPECT_EQ(f.out, "n\n16\n");
+  f = sweep(dir, {"query", "--db", db, "DELETE FROM results"});
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.err.find("readonly"), std::string::npos) << f.err;
+  EXPECT_EQ(sweep(dir, {"query", "--db", db, "--csv", "SELECT COUNT(*) FROM results"}).out,
+            "COUNT(*)\n16\n");
+  EXPECT_EQ(sweep(dir, {"query", "--db", dir.file("none.db"), "SELECT 1"}).code, 2);
+  EXPECT_FALSE(fs::exists(dir.file("none.db")));
+
+  f = sweep(dir, {"run", study, "--db", db, "--jobs", "2"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("0 runs executed, 16 were already done"), std::string::npos) << f.out;
+
+  const std::string corrupt = dir.write("corrupt.db", std::string(4096, 'z'));
+  f = sweep(dir, {"run", study, "--db", corrupt});
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.err.find("not a database"), std::string::npos) << f.err;
+}
+
+TEST(StudyCli, FailedRunsGiveExitCodeOne) {
+  ScratchDir dir;
+  const std::string study = dir.write("boom.json", R"({
+    "name": "boom", "kind": "grid", "model": {"R_over_d": 4},
+    "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1},
+    "axes": {"v0": [0.1, 1000]}})");
+  const Finished f = sweep(dir, {"run", study, "--db", dir.file("s.db"), "--jobs", "2"});
+  EXPECT_EQ(f.code, 1) << f.out << f.err;
+  EXPECT_NE(f.err.find("failed: "), std::string::npos) << f.err;
+  EXPECT_NE(sweep(dir, {"status", "--db", dir.file("s.db")}).out.find("1 failed"),
+            std::string::npos);
+}
+
+std::map<std::string, std::string> done_runs(const std::string& db) {
+  Store store(db, Store::Access::read_only);
+  std::map<std::string, std::string> runs;
+  for (const auto& row :
+       store
+           .query("SELECT r.run_id, r.finished || ' ' || x.Vavg FROM runs r JOIN results x "
+                  "ON x.run_id = r.run_id")
+           .rows)
+    runs[*row[0]] = *row[1];
+  return runs;
+}
+
+TEST(StudyCli, KillNineThenResumeLosesNothingAndRecordsNothingTwice) {
+  ScratchDir dir;
+  const std::string study = dir.write("cli.json", kStudy);
+  const std::string db = dir.file("sweep.db");
+  const pid_t pid =
+      spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "0.05"});
+
+  // Read while it writes, until some runs are done and others are checkpointed in flight.
+  bool ready = false;
+  bool second_writer_refused = false;
+  for (int i = 0; i < 2000 && !ready; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!fs::exists(db)) continue;
+    try {
+      Store reader(db, Store::Access::read_only);
+      const QueryTable t =
+          reader.query("SELECT (SELECT COUNT(*) FROM results), (SELECT COUNT(*) FROM checkpoints)");
+      ready = std::stoi(*t.rows[0][0]) >= 3 && std::stoi(*t.rows[0][1]) >= 1;
+    } catch (const StoreError&) {
+      // The schema may not be there yet in the first milliseconds.
+    }
+    if (ready && !second_writer_refused) {
+      ScratchDir other;
+      const Finished second = sweep(other, {"run", study, "--db", db});
+      EXPECT_EQ(second.code, 2);
+      EXPECT_NE(second.err.find("another `sweep run`"), std::string::npos) << second.err;
+      second_writer_refused = true;
+    }
+  }
+  ASSERT_TRUE(ready) << "the study finished before it could be killed";
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+
+  std::map<std::string, std::string> before = done_runs(db);
+  {
+    Store store(db, Store::Access::read_only);
+    EXPECT_EQ(store.integrity_check(), "ok");
+  }
+  ASSERT_LT(before.size(), 16u);
+
+  const Finished resumed = sweep(dir, {"run", study, "--db", db, "--jobs", "2"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(before.size()) + " were already done"),
+            std::string::npos)
+      << resumed.out;
+
+  const std::map<std::string, std::string> after = done_runs(db);
+  EXPECT_EQ(after.size(), 16u);
+  for (const auto& [id, finished_and_V] : before)
+    EXPECT_EQ(after.at(id), finished_and_V) << "run " << id << " was recorded again";
+  {
+    Store store(db, Store::Access::read_only);
+    EXPECT_EQ(store.integrity_check(), "ok");
+    const auto scalar = [&](const std::string& sql) { return *store.query(sql).rows[0][0]; };
+    EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), "16");
+    EXPECT_EQ(scalar("SELECT COUNT(DISTINCT run_id) FROM samples"), "16");
+    EXPECT_EQ(scalar("SELECT COUNT(*) FROM checkpoints"), "0");
+    EXPECT_EQ(scalar("SELECT COUNT(*) FROM runs WHERE status <> 'done'"), "0");
+  }
+
+  // Resumed runs end exactly as in a study never interrupted.
+  const std::string clean_db = dir.file("clean.db");
+  ASSERT_EQ(sweep(dir, {"run", study, "--db", clean_db, "--jobs", "2"}).code, 0);
+  const std::map<std::string, std::string> clean = done_runs(clean_db);
+  ASSERT_EQ(clean.size(), 16u);
+  for (const auto& [id, finished_and_V] : after) {
+    const auto V = [](const std::string& s) { return s.substr(s.find(' ') + 1); };
+    EXPECT_EQ(V(clean.at(id)), V(finished_and_V)) << id;
+  }
+}
+
+TEST(StudyCli, SigtermCheckpointsInFlightRunsAndResumes) {
+  ScratchDir dir;
+  const std::string study = dir.write("cli.json", kStudy);
+  const std::string db = dir.file("sweep.db");
+  // Checkpoints only on the signal: the interval is far longer than the study.
+  const pid_t pid =
+      spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "3600"});
+  bool started = false;
+  for (int i = 0; i < 2000 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!fs::exists(db)) continue;
+    try {
+      Store reader(db, Store::Access::read_only);
+      started = std::stoi(*reader.query("SELECT COUNT(*) FROM results").rows[0][0]) >= 2;
+    } catch (const StoreError&) {
+    }
+  }
+  ASSERT_TRUE(started);
+  kill(pid, SIGTERM);
+  const Finished stopped = wait_for(dir, pid);
+  EXPECT_EQ(stopped.code, 130) << stopped.err;
+  EXPECT_NE(stopped.err.find("resumes"), std::string::npos) << stopped.err;
+  {
+    Store store(db, Store::Access::read_only);
+    EXPECT_GE(std::stoi(*store.query("SELECT COUNT(*) FROM checkpoints").rows[0][0]), 1);
+    EXPECT_EQ(*store.query("SELECT COUNT(*) FROM runs WHERE status = 'running'").rows[0][0], "0");
+  }
+  const Finished resumed = sweep(dir, {"run", study, "--db", db, "--jobs", "2"});
+  EXPECT_EQ(resumed.code, 0) << resumed.err;
+  Store store(db, Store::Access::read_only);
+  EXPECT_EQ(*store.query("SELECT COUNT(*) FROM results").rows[0][0], "16");
+  EXPECT_EQ(*store.query("SELECT COUNT(*) FROM checkpoints").rows[0][0], "0");
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
