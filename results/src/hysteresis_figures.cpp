@@ -1,0 +1,282 @@
+#include "sweep/results/hysteresis_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace sweep::results {
+
+const char* const kHysteresisLoopSql = R"sql(SELECT R_over_d, seed, direction, position, Cv,
+       Vavg, Vavg_err, G, phase, converged, run_id
+FROM hysteresis
+WHERE study = ?1
+ORDER BY R_over_d, seed, CASE direction WHEN 'forward' THEN 0 ELSE 1 END, position)sql";
+
+std::vector<LoopBranch> read_loop_branches(const ResultsDatabase& db, const std::string& study) {
+  const SqlRows rows = db.query(kHysteresisLoopSql, {study});
+  std::vector<LoopBranch> branches;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double R_over_d = rows.number_or_nan(i, "R_over_d");
+    const auto seed = static_cast<std::int64_t>(rows.number(i, "seed").value_or(0));
+    const std::string direction = rows.text(i, "direction");
+    if (branches.empty() || branches.back().R_over_d != R_over_d || branches.back().seed != seed ||
+        branches.back().direction != direction)
+      branches.push_back({R_over_d, seed, direction, {}});
+    LoopRun run;
+    run.Cv = rows.number_or_nan(i, "Cv");
+    run.Vavg = rows.number_or_nan(i, "Vavg");
+    run.Vavg_err = rows.number(i, "Vavg_err").value_or(0.0);
+    run.G = rows.number_or_nan(i, "G");
+    run.converged = rows.number(i, "converged").value_or(0) != 0;
+    run.phase = rows.text(i, "phase");
+    run.run_id = rows.text(i, "run_id");
+    branches.back().runs.push_back(std::move(run));
+  }
+  return branches;
+}
+
+std::optional<double> SizeCriticalPoints::mean() const {
+  if (!forward || !backward) return std::nullopt;
+  return 0.5 * (forward->Cv + backward->Cv);
+}
+
+CriticalPointAnalysis analyse_critical_points(const std::vector<LoopBranch>& branches,
+                                              const TransitionRule& rule) {
+  CriticalPointAnalysis analysis;
+  analysis.rule = rule;
+  for (const LoopBranch& branch : branches) {
+    auto size = std::find_if(analysis.sizes.begin(), analysis.sizes.end(),
+                             [&](const SizeCriticalPoints& s) {
+                               return s.R_over_d == branch.R_over_d && s.seed == branch.seed;
+                             });
+    if (size == analysis.sizes.end()) {
+      analysis.sizes.push_back({branch.R_over_d, branch.seed, {}, {}});
+      size = analysis.sizes.end() - 1;
+    }
+    std::vector<LoopPoint> points;
+    for (const LoopRun& run : branch.runs) points.push_back({run.Cv, run.Vavg, run.Vavg_err});
+    const bool forward = branch.direction != "backward";
+    (forward ? size->forward : size->backward) = locate_critical_point(points, forward, rule);
+  }
+  std::vector<double> x_f, y_f, x_b, y_b, x_m, y_m;
+  for (const SizeCriticalPoints& s : analysis.sizes) {
+    if (s.forward) x_f.push_back(s.R_over_d), y_f.push_back(s.forward->Cv);
+    if (s.backward) x_b.push_back(s.R_over_d), y_b.push_back(s.backward->Cv);
+    if (s.mean()) x_m.push_back(s.R_over_d), y_m.push_back(*s.mean());
+  }
+  analysis.forward_fit = fit_power_law(x_f, y_f);
+  analysis.backward_fit = fit_power_law(x_b, y_b);
+  analysis.mean_fit = fit_power_law(x_m, y_m);
+  return analysis;
+}
+
+namespace {
+
+// The axis ends just beyond the first and last Cv instead of at the next decade.
+constexpr const char* kMarginsAroundCv =
+    "set autoscale xfix\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+
+// One colour per R/d (gnuplot's line types 1, 2, ...), shared by the loop and G figures.
+std::map<double, int> colour_per_size(const std::vector<LoopBranch>& branches) {
+  std::map<double, int> colours;
+  for (const LoopBranch& b : branches) colours.emplace(b.R_over_d, 0);
+  int k = 1;
+  for (auto& [size, colour] : colours) colour = k++;
+  return colours;
+}
+
+std::string branch_title(const LoopBranch& branch, bool several_seeds) {
+  std::string title = "R/d = " + display_number(branch.R_over_d) + ", " + branch.direction;
+  if (several_seeds) title += ", seed " + std::to_string(branch.seed);
+  return title;
+}
+
+bool several_seeds(const std::vector<LoopBranch>& branches) {
+  for (const LoopBranch& b : branches)
+    if (b.seed != branches.front().seed) return true;
+  return false;
+}
+
+std::vector<double> all_Cv(const std::vector<LoopBranch>& branches) {
+  std::vector<double> Cv;
+  for (const LoopBranch& b : branches)
+    for (const LoopRun& r : b.runs) Cv.push_back(r.Cv);
+  return Cv;
+}
+
+// Loops and G share their data: Cv, Vavg, Vavg_err, G, converged per branch.
+Figure loop_data_figure(const std::vector<LoopBranch>& branches, const std::string& study) {
+  Figure figure;
+  figure.sql = kHysteresisLoopSql;
+  figure.sql_parameters = {study};
+  const bool seeds = several_seeds(branches);
+  for (const LoopBranch& branch : branches) {
+    DataSeries s{
+        branch_title(branch, seeds), {"Cv_Pa_s", "Vavg", "Vavg_err", "G", "converged"}, {}};
+    for (const LoopRun& r : branch.runs)
+      s.rows.push_back({r.Cv, r.Vavg, r.Vavg_err, r.G, r.converged ? 1.0 : 0.0});
+    figure.add_series(std::move(s));
+  }
+  return figure;
+}
+
+std::string branch_style(const LoopBranch& branch, int colour) {
+  // Forward solid with filled circles, backward dashed with open circles.
+  const bool forward = branch.direction != "backward";
+  return " lc " + std::to_string(colour) + (forward ? " dt 1 pt 7" : " dt 2 pt 6") + " lw 1.5";
+}
+
+}  // namespace
+
+std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& branches,
+                                             const std::string& study) {
+  if (branches.empty()) return std::nullopt;
+  Figure figure = loop_data_figure(branches, study);
+  figure.name = "hysteresis_loops";
+  figure.title = study + ": hysteresis loops";
+  figure.caption =
+      "Order parameter Vavg (time mean of V over the measurement window, error bars: its "
+      "block standard error) vs Cv; solid lines and filled circles: forward branch (Cv "
+      "ascending, each run from the previous run's final state), dashed lines and open "
+      "circles: backward branch (Cv descending). One colour per R/d (thesis fig. 5.3).";
+  const std::map<double, int> colours = colour_per_size(branches);
+  std::ostringstream gp;
+  gp << "set xlabel 'Cv [Pa s]'\n"
+     << "set ylabel 'Vavg  (order parameter, units of sqrt(beta R))'\n"
+     << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key top right\n"
+     << "set yrange [0:*]\n"
+     << "plot ";
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:2:3 with yerrorlines"
+       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
+       << gnuplot_quote(figure.series[i].title);
+  }
+  gp << "\n";
+  figure.gnuplot = gp.str();
+  return figure;
+}
+
+std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& branches,
+                                             const std::string& study) {
+  if (branches.empty()) return std::nullopt;
+  Figure figure = loop_data_figure(branches, study);
+  figure.name = "binder_cumulant";
+  figure.title = study + ": Binder cumulant";
+  figure.caption =
+      "Binder cumulant G = 1 - <V^4> / (3 <V^2>^2) over each run's measurement window vs Cv, "
+      "forward (solid) and backward (dashed) per R/d; G = 2/3 for an ordered (rotating) crowd, "
+      "1/3 for a disordered one, a dip between marks a first-order transition (thesis fig. "
+      "5.4).";
+  const std::map<double, int> colours = colour_per_size(branches);
+  std::ostringstream gp;
+  gp << "set xlabel 'Cv [Pa s]'\n"
+     << "set ylabel 'Binder cumulant G'\n"
+     << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key bottom right\n"
+     << "plot ";
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:4 with linespoints"
+       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
+       << gnuplot_quote(figure.series[i].title);
+  }
+  gp << ", \\\n     2.0/3 with lines lc rgb 'black' dt 3 title 'G = 2/3 (ordered)'"
+     << ", \\\n     1.0/3 with lines lc rgb 'gray40' dt 4 title 'G = 1/3 (disordered)'\n";
+  figure.gnuplot = gp.str();
+  return figure;
+}
+
+namespace {
+
+std::string fit_formula(const std::string& what, const PowerLawFit& fit) {
+  std::string text =
+      what + " = " + display_number(fit.prefactor) + " (R/d)^" + display_number(fit.exponent, 3);
+  if (fit.points > 2) text += " +- " + display_number(fit.exponent_error, 2);
+  return text;
+}
+
+}  // namespace
+
+std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysis,
+                                            const std::string& study) {
+  if (analysis.sizes.empty()) return std::nullopt;
+  Figure figure;
+  figure.name = "critical_points";
+  figure.title = study + ": critical points vs arena size";
+  figure.caption =
+      "Critical coordination Cv_crit of the forward branch, the backward branch and their "
+      "mean vs R/d on log-log axes; error bars: half the Cv spacing at the jump. Lines: "
+      "least-squares power laws in log-log (thesis fig. 5.5). How each point was located: "
+      "see 'Critical points' above.";
+  figure.sql = kHysteresisLoopSql;
+  figure.sql_parameters = {study};
+  DataSeries forward{"forward", {"R_over_d", "Cv_crit_forward", "half_spacing"}, {}};
+  DataSeries backward{"backward", {"R_over_d", "Cv_crit_backward", "half_spacing"}, {}};
+  DataSeries mean{"mean", {"R_over_d", "Cv_crit_mean", "half_spread"}, {}};
+  std::vector<double> sizes;
+  for (const SizeCriticalPoints& s : analysis.sizes) {
+    sizes.push_back(s.R_over_d);
+    if (s.forward)
+      forward.rows.push_back(
+          {s.R_over_d, s.forward->Cv, 0.5 * std::abs(s.forward->Cv_after - s.forward->Cv_before)});
+    if (s.backward)
+      backward.rows.push_back({s.R_over_d, s.backward->Cv,
+                               0.5 * std::abs(s.backward->Cv_after - s.backward->Cv_before)});
+    if (s.mean())
+      mean.rows.push_back({s.R_over_d, *s.mean(), 0.5 * std::abs(s.forward->Cv - s.backward->Cv)});
+  }
+  const bool any_point = !forward.rows.empty() || !backward.rows.empty();
+  figure.add_series(std::move(forward));
+  figure.add_series(std::move(backward));
+  figure.add_series(std::move(mean));
+
+  const double lo = *std::min_element(sizes.begin(), sizes.end());
+  const double hi = *std::max_element(sizes.begin(), sizes.end());
+  std::ostringstream gp;
+  gp << "set logscale xy\n"
+     << "set xlabel 'R/d'\n"
+     << "set ylabel 'Cv_crit [Pa s]'\n"
+     << "set xrange [" << gnuplot_number(lo / 1.25) << ":" << gnuplot_number(hi * 1.25) << "]\n"
+     << tics_at("x", sizes) << "set key top right\n";
+  if (!any_point) {
+    gp << "set label 1 'no branch has a significant jump of Vavg' at graph 0.5, 0.5 center\n"
+       << "set yrange [0.1:10]\n";
+  }
+  std::vector<std::string> labels;
+  const auto fit_line = [&](const std::optional<PowerLawFit>& fit, const std::string& name,
+                            const std::string& what, int colour, std::string& plot) {
+    if (!fit) return;
+    gp << name << "(x) = " << gnuplot_number(fit->prefactor) << " * x**("
+       << gnuplot_number(fit->exponent) << ")\n";
+    plot += ", \\\n     " + name + "(x) with lines lc " + std::to_string(colour) + " dt 2 title " +
+            gnuplot_quote("fit: " + fit_formula(what, *fit));
+    labels.push_back(fit_formula(what, *fit));
+    figure.notes.push_back("Power-law fit, " + fit_formula(what, *fit) + " (" +
+                           std::to_string(fit->points) +
+                           " sizes, r^2 = " + display_number(fit->r_squared, 3) + ").");
+  };
+  std::string plot =
+      "plot data index 0 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'Cv_crit forward', "
+      "\\\n     data index 1 using 1:2:3 with yerrorbars pt 11 ps 1.5 lc 2 title 'Cv_crit "
+      "backward', \\\n     data index 2 using 1:2 with points pt 7 ps 1.5 lc 3 title 'Cv_crit "
+      "mean'";
+  fit_line(analysis.forward_fit, "fit_forward", "Cv_crit,forward", 1, plot);
+  fit_line(analysis.backward_fit, "fit_backward", "Cv_crit,backward", 2, plot);
+  fit_line(analysis.mean_fit, "fit_mean", "Cv_crit,mean", 3, plot);
+  if (analysis.mean_fit) {
+    // The exponent on the figure itself, not only in the legend.
+    gp << "set label 2 "
+       << gnuplot_quote("exponent (mean): " + display_number(analysis.mean_fit->exponent, 3))
+       << " at graph 0.04, 0.08 font ',14'\n";
+  } else {
+    gp << "set label 2 'no power-law fit: needs critical points at two or more sizes' at graph "
+          "0.04, 0.08\n";
+    figure.notes.push_back(
+        "No power-law fit of Cv_crit,mean: it needs critical points on both "
+        "branches at two or more sizes.");
+  }
+  gp << plot << "\n";
+  figure.gnuplot = gp.str();
+  return figure;
+}
+
+}  // namespace sweep::results

@@ -1,0 +1,156 @@
+#include "sweep/results/phase_map_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "sweep/engine/observables.hpp"
+
+namespace sweep::results {
+
+const char* const kPhaseMapSql = R"sql(SELECT Cv, beta, kn, m, R_over_d, seed, Vavg, G, phase,
+       converged, run_id
+FROM phase_map
+WHERE study = ?1
+ORDER BY R_over_d, m, kn, beta, Cv, seed)sql";
+
+namespace {
+
+struct Axis {
+  const char* column;
+  const char* label;
+  const char* file_name;
+};
+
+constexpr Axis kAxes[] = {{"beta", "beta [m/s^2]", "beta"},
+                          {"kn", "kn [N/m]", "kn"},
+                          {"m", "m [kg]", "m"},
+                          {"R_over_d", "R/d", "R_over_d"}};
+
+// The engine's labels in a fixed order, so that a phase keeps its colour across figures.
+std::vector<std::string> known_phases() {
+  std::vector<std::string> names;
+  for (engine::Phase p : {engine::Phase::thermal_like, engine::Phase::jammed, engine::Phase::rotary,
+                          engine::Phase::rotary_core, engine::Phase::oscillating})
+    names.push_back(engine::phase_name(p));
+  return names;
+}
+
+constexpr const char* kPhaseColours[] = {"#1f77b4", "#7f7f7f", "#d62728", "#ff7f0e", "#2ca02c"};
+
+struct Cell {
+  std::vector<double> G;
+  std::map<std::string, int> phases;
+  double mean_G() const {
+    double sum = 0;
+    int n = 0;
+    for (double g : G)
+      if (std::isfinite(g)) sum += g, ++n;
+    return n ? sum / n : std::nan("");
+  }
+  std::string phase() const {
+    std::string best;
+    int most = 0;
+    for (const auto& [name, count] : phases)
+      if (count > most) best = name, most = count;
+    return best;
+  }
+};
+
+}  // namespace
+
+std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::string& study) {
+  const SqlRows rows = db.query(kPhaseMapSql, {study});
+  if (rows.empty()) return {};
+  std::vector<const Axis*> axes;
+  for (const Axis& axis : kAxes) {
+    std::set<double> values;
+    for (std::size_t i = 0; i < rows.size(); ++i) values.insert(rows.number_or_nan(i, axis.column));
+    if (values.size() > 1) axes.push_back(&axis);
+  }
+  if (axes.empty()) axes.push_back(&kAxes[0]);  // only Cv varies: a one-row map over beta
+  bool pooled_across_seeds = false;
+
+  std::vector<Figure> figures;
+  for (const Axis* axis : axes) {
+    std::map<std::pair<double, double>, Cell> cells;
+    std::vector<double> Cv_values, y_values;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double Cv = rows.number_or_nan(i, "Cv"), y = rows.number_or_nan(i, axis->column);
+      Cell& cell = cells[{Cv, y}];
+      cell.G.push_back(rows.number_or_nan(i, "G"));
+      cell.phases[rows.text(i, "phase")] += 1;
+      Cv_values.push_back(Cv);
+      y_values.push_back(y);
+    }
+    for (const auto& [key, cell] : cells) pooled_across_seeds |= cell.G.size() > 1;
+    const std::string axes_text = std::string("(Cv, ") + axis->file_name + ")";
+    const std::string scales = log_scale_if_wide("x", Cv_values) + log_scale_if_wide("y", y_values);
+    const std::string labels =
+        std::string("set xlabel 'Cv [Pa s]'\nset ylabel ") + gnuplot_quote(axis->label) +
+        "\nset autoscale fix\nset offsets graph 0.08, " + "graph 0.08, graph 0.08, graph 0.08\n";
+
+    Figure phases;
+    phases.name = std::string("phase_map_Cv_") + axis->file_name;
+    phases.title = study + ": phases over " + axes_text;
+    phases.caption = "Phase label of each run over " + axes_text +
+                     " (the engine's labels; their thresholds are in the README); thesis fig. "
+                     "5.26-5.28.";
+    phases.sql = kPhaseMapSql;
+    phases.sql_parameters = {study};
+    std::vector<std::string> order = known_phases();
+    for (const auto& [key, cell] : cells)
+      if (std::find(order.begin(), order.end(), cell.phase()) == order.end())
+        order.push_back(cell.phase());
+    std::ostringstream gp;
+    gp << labels << scales << "set key outside right top\nplot ";
+    bool first = true;
+    for (std::size_t p = 0; p < order.size(); ++p) {
+      DataSeries s{order[p], {"Cv_Pa_s", axis->column, "G"}, {}};
+      for (const auto& [key, cell] : cells)
+        if (cell.phase() == order[p]) s.rows.push_back({key.first, key.second, cell.mean_G()});
+      if (s.rows.empty()) continue;
+      const std::string colour = p < std::size(kPhaseColours) ? kPhaseColours[p] : "#9467bd";
+      const std::size_t index = phases.add_series(std::move(s));
+      gp << (first ? "" : ", \\\n     ") << "data index " << index
+         << " using 1:2 with points pt 5 ps 3 lc rgb '" << colour << "' title "
+         << gnuplot_quote(order[p]);
+      first = false;
+    }
+    gp << "\n";
+    phases.gnuplot = gp.str();
+    figures.push_back(std::move(phases));
+
+    Figure binder;
+    binder.name = std::string("binder_map_Cv_") + axis->file_name;
+    binder.title = study + ": Binder cumulant over " + axes_text;
+    binder.caption = "Binder cumulant G of each run over " + axes_text +
+                     " (2/3: ordered, 1/3: disordered); the value is printed beside each point.";
+    binder.sql = kPhaseMapSql;
+    binder.sql_parameters = {study};
+    DataSeries s{"G", {"Cv_Pa_s", axis->column, "G"}, {}};
+    for (const auto& [key, cell] : cells) s.rows.push_back({key.first, key.second, cell.mean_G()});
+    binder.add_series(std::move(s));
+    std::ostringstream bp;
+    bp << labels << scales
+       << "set palette defined (0.333 '#2166ac', 0.5 '#f7f7f7', 0.667 '#b2182b')\n"
+       << "set cbrange [0.25:0.75]\n"
+       << "set cblabel 'G'\n"
+       << "set key outside right top\n"
+       << "plot data index 0 using 1:2:3 with points pt 5 ps 3 lc palette title 'G', \\\n"
+       << "     data index 0 using 1:2:(sprintf('%.2f', $3)) with labels offset 0, 1.6 font ',8' "
+          "notitle\n";
+    binder.gnuplot = bp.str();
+    figures.push_back(std::move(binder));
+  }
+  if (pooled_across_seeds)
+    for (Figure& f : figures)
+      f.notes.push_back(
+          "Several runs share a point of this map (seeds or other axes): G is their mean, the "
+          "phase their most frequent label.");
+  return figures;
+}
+
+}  // namespace sweep::results
