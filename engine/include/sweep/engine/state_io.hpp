@@ -57,7 +57,9 @@ class BinaryReader {
 };
 
 /// Versioned checkpoint of a particle state: magic "SWEEPCKP", format version, particles
-/// (r, v, a), step, time. Round trip is bitwise.
+/// (r, v, a and the binning positions), step, time. Round trip is bitwise. It holds no
+/// random-number state because none exists during a run: the dynamics are deterministic,
+/// and the seed that drew the initial state is part of the run's configuration.
 constexpr std::uint32_t kCheckpointVersion = 1;
 void write_particles(BinaryWriter& out, const ParticleState& state);
 ParticleState read_particles(BinaryReader& in);
