@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <condition_variable>
 #include <map>
+#include <mutex>
 #include <random>
 
 #include "fake_runs.hpp"
@@ -212,11 +214,43 @@ void expect_thresholds_found(Store& store) {
   }
 }
 
+// Holds probes until `target` of them run at once, then lets every run through: whether
+// the scheduler keeps that many probes in flight then does not depend on how the OS happens
+// to schedule the worker threads (on a loaded machine a 1 ms probe can finish before the
+// next worker even wakes). The timeout only ends a wait the scheduler would never satisfy.
+class ProbeGate {
+ public:
+  explicit ProbeGate(int target) : target_(target) {}
+  RunOutcome operator()(const RunNode& node) {
+    if (node.impulse) {
+      std::unique_lock lock(mutex_);
+      if (++waiting_ >= target_) open_ = true;
+      if (open_) {
+        opened_.notify_all();
+      } else {
+        opened_.wait_for(lock, std::chrono::seconds(60), [&] { return open_; });
+        open_ = true;  // timed out: the assertion on max_running() reports it
+      }
+    }
+    return impulse_double(node);
+  }
+
+ private:
+  const int target_;
+  std::mutex mutex_;
+  std::condition_variable opened_;
+  int waiting_ = 0;
+  bool open_ = false;
+};
+
 TEST(Scheduler, BisectionFindsKnownThresholdsWithAnyJobs) {
   for (int jobs : {1, 3, 8}) {
     ScratchDir dir;
     Store store(dir.file("s.db"), Store::Access::read_write);
-    FakeExecutor executor(impulse_double, std::chrono::milliseconds(1));
+    // With 8 jobs, more than 4 probes must be in flight at once (k-section below).
+    ProbeGate gate(jobs == 8 ? 5 : 1);
+    FakeExecutor executor([&](const RunNode& node) { return gate(node); },
+                          std::chrono::milliseconds(1));
     std::unique_ptr<Study> study;
     const SchedulerReport report =
         session(json::parse(kImpulse), store, executor, jobs, false, &study);

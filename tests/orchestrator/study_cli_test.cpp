@@ -64,6 +64,15 @@ Finished sweep(const ScratchDir& dir, const std::vector<std::string>& args) {
   return wait_for(dir, spawn(dir, args));
 }
 
+// Whether `pid` is still running (without reaping it). Polling loops below wait on the
+// child's progress until it is there or the child has ended, never for a fixed number of
+// sleeps, which a loaded machine can outlast.
+bool still_running(pid_t pid) {
+  siginfo_t info{};
+  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == 0;
+}
+
 const char* kStudy = R"({
   "name": "cli", "kind": "hysteresis",
   "description": "tiny loop for the end-to-end tests",
@@ -192,7 +201,8 @@ TEST(StudyCli, KillNineThenResumeLosesNothingAndRecordsNothingTwice) {
   // Read while it writes, until some runs are done and others are checkpointed in flight.
   bool ready = false;
   bool second_writer_refused = false;
-  for (int i = 0; i < 2000 && !ready; ++i) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);  // hung
+  while (!ready && still_running(pid) && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!fs::exists(db)) continue;
     try {
@@ -261,7 +271,8 @@ TEST(StudyCli, SigtermCheckpointsInFlightRunsAndResumes) {
   const pid_t pid =
       spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "3600"});
   bool started = false;
-  for (int i = 0; i < 2000 && !started; ++i) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);  // hung
+  while (!started && still_running(pid) && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!fs::exists(db)) continue;
     try {
