@@ -88,32 +88,23 @@ RunGraph HysteresisStudy::expand(const ExternalRunLookup&) const {
         return derive_config(def, overrides);
       };
 
+      // One run of a branch, chained to the branch's previous run.
       std::optional<std::size_t> previous;
-      if (forward_) {
-        for (std::size_t c = 0; c < Cv_.size(); ++c) {
-          RunNode node;
-          node.config = config_at(c);
-          node.parent = previous;
-          node.direction = "forward";
-          node.point = "Cv=" + format_value(Cv_[c]);
-          node.branch = size_label + " forward" + seed_label;
-          node.position = static_cast<int>(c);
-          previous = graph.add(std::move(node));
-        }
-      }
+      auto add_run = [&](std::size_t c, const std::string& direction, std::size_t position) {
+        RunNode node;
+        node.config = config_at(c);
+        node.parent = previous;
+        node.direction = direction;
+        node.point = "Cv=" + format_value(Cv_[c]);
+        node.branch = size_label + " " + direction + seed_label;
+        node.position = static_cast<int>(position);
+        previous = graph.add(std::move(node));
+      };
+      if (forward_)
+        for (std::size_t c = 0; c < Cv_.size(); ++c) add_run(c, "forward", c);
       if (backward_) {
         if (backward_start_ == BackwardStart::fresh) previous.reset();
-        for (std::size_t k = 0; k < Cv_.size(); ++k) {
-          const std::size_t c = Cv_.size() - 1 - k;
-          RunNode node;
-          node.config = config_at(c);
-          node.parent = previous;
-          node.direction = "backward";
-          node.point = "Cv=" + format_value(Cv_[c]);
-          node.branch = size_label + " backward" + seed_label;
-          node.position = static_cast<int>(k);
-          previous = graph.add(std::move(node));
-        }
+        for (std::size_t k = 0; k < Cv_.size(); ++k) add_run(Cv_.size() - 1 - k, "backward", k);
       }
     }
   }

@@ -127,6 +127,20 @@ std::string branch_style(const LoopBranch& branch, int colour) {
   return " lc " + std::to_string(colour) + (forward ? " dt 1 pt 7" : " dt 2 pt 6") + " lw 1.5";
 }
 
+// "plot" over every branch, one data block each, in the branch's colour and line style.
+std::string plot_branches(const std::vector<LoopBranch>& branches, const Figure& figure,
+                          const std::string& columns) {
+  const std::map<double, int> colours = colour_per_size(branches);
+  std::ostringstream gp;
+  gp << "plot ";
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    gp << (i ? ", \\\n     " : "") << "data index " << i << " using " << columns
+       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
+       << gnuplot_quote(figure.series[i].title);
+  }
+  return gp.str();
+}
+
 }  // namespace
 
 std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& branches,
@@ -140,19 +154,12 @@ std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& bran
       "block standard error) vs Cv; solid lines and filled circles: forward branch (Cv "
       "ascending, each run from the previous run's final state), dashed lines and open "
       "circles: backward branch (Cv descending). One colour per R/d (thesis fig. 5.3).";
-  const std::map<double, int> colours = colour_per_size(branches);
   std::ostringstream gp;
   gp << "set xlabel 'Cv [Pa s]'\n"
      << "set ylabel 'Vavg  (order parameter, units of sqrt(beta R))'\n"
      << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key top right\n"
      << "set yrange [0:*]\n"
-     << "plot ";
-  for (std::size_t i = 0; i < branches.size(); ++i) {
-    gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:2:3 with yerrorlines"
-       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
-       << gnuplot_quote(figure.series[i].title);
-  }
-  gp << "\n";
+     << plot_branches(branches, figure, "1:2:3 with yerrorlines") << "\n";
   figure.gnuplot = gp.str();
   return figure;
 }
@@ -168,17 +175,11 @@ std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& bran
       "forward (solid) and backward (dashed) per R/d; G = 2/3 for an ordered (rotating) crowd, "
       "1/3 for a disordered one, a dip between marks a first-order transition (thesis fig. "
       "5.4).";
-  const std::map<double, int> colours = colour_per_size(branches);
   std::ostringstream gp;
   gp << "set xlabel 'Cv [Pa s]'\n"
      << "set ylabel 'Binder cumulant G'\n"
      << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key bottom right\n"
-     << "plot ";
-  for (std::size_t i = 0; i < branches.size(); ++i) {
-    gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:4 with linespoints"
-       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
-       << gnuplot_quote(figure.series[i].title);
-  }
+     << plot_branches(branches, figure, "1:4 with linespoints");
   gp << ", \\\n     2.0/3 with lines lc rgb 'black' dt 3 title 'G = 2/3 (ordered)'"
      << ", \\\n     1.0/3 with lines lc rgb 'gray40' dt 4 title 'G = 1/3 (disordered)'\n";
   figure.gnuplot = gp.str();
