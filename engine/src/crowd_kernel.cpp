@@ -158,7 +158,8 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
   n_agents = state.n_agents;
   x.resize(n), y.resize(n), vx.resize(n), vy.resize(n), ax.resize(n), ay.resize(n);
   bx.resize(n), by.resize(n);
-  weight.resize(n), vcx.assign(n, 0.0), vcy.assign(n, 0.0), neighbours.assign(n, 0);
+  weight.resize(n), mobile.resize(n), vcx.assign(n, 0.0), vcy.assign(n, 0.0),
+      neighbours.assign(n, 0);
   id.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     x[k] = state.r[k].x(), y[k] = state.r[k].y();
@@ -167,6 +168,7 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
     ax[k] = has_a ? state.a[k].x() : 0.0, ay[k] = has_a ? state.a[k].y() : 0.0;
     // Equal masses: walls weigh m in the average, or nothing if they are left out of it.
     weight[k] = k < n_agents || model.walls_in_average ? model.m : 0.0;
+    mobile[k] = k < n_agents ? 1.0 : 0.0;
     id[k] = static_cast<std::uint32_t>(k);
     const bool binned = state.r_binned.size() == n;
     bx[k] = binned ? state.r_binned[k].x() : x[k];
@@ -199,7 +201,8 @@ ForceField CrowdParticles::force_field(std::size_t agents, double mass) const {
 
 void CrowdParticles::permute(const std::vector<std::uint32_t>& order) {
   std::vector<double> scratch;
-  for (std::vector<double>* values : {&x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &vcx, &vcy})
+  for (std::vector<double>* values :
+       {&x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &mobile, &vcx, &vcy})
     reorder(*values, order, scratch);
   std::vector<int> int_scratch;
   reorder(neighbours, order, int_scratch);

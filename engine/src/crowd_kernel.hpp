@@ -18,6 +18,7 @@ struct CrowdParticles {
   std::vector<double> x, y, vx, vy, ax, ay;
   std::vector<double> bx, by;    ///< positions at the last binning
   std::vector<double> weight;    ///< mass in the crowd average (0: not a neighbour)
+  std::vector<double> mobile;    ///< 1 for agents, 0 for walls (which never drift)
   std::vector<double> vcx, vcy;  ///< crowd velocity of the last evaluation (agents)
   std::vector<int> neighbours;   ///< neighbours in the average (agents)
   std::vector<std::uint32_t> id;

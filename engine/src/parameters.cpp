@@ -53,6 +53,7 @@ void validate(const ModelParams& m) {
   require(m.h >= m.d, "h", m.h, "must be >= d = " + format_value(m.d) + " m");
   require(std::isfinite(m.gx), "g", m.gx, "must be finite");
   require(std::isfinite(m.gy), "g", m.gy, "must be finite");
+  require(std::isfinite(m.wall_omega), "wall_omega", m.wall_omega, "must be finite rad/s");
 }
 
 void validate(const SimulationParams& p) {

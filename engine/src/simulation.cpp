@@ -19,7 +19,10 @@ struct Simulation::Impl {
   double time;
   long step_count;
   long rebuild_count = 0;
-  double ring_radius = 0;  // wall centres' largest radius; 0 if there are no walls
+  // Radius of the wall ring when the walls form one (a circular arena or drum), else 0:
+  // agents beyond it have broken out.
+  double ring_radius = 0;
+  double wall_cos = 1, wall_sin = 0;  // rotation of the walls per step (wall_omega dt)
   CrowdParticles particles;
   CellGrid grid;
   std::unique_ptr<WorkerTeam> team;
@@ -34,13 +37,51 @@ struct Simulation::Impl {
         step_count(state.step),
         team(std::make_unique<WorkerTeam>(std::max(1, threads))) {
     particles.load(state, model);
-    for (std::size_t k = state.n_agents; k < state.size(); ++k)
-      ring_radius = std::max(ring_radius, state.r[k].norm());
+    ring_radius = wall_ring_radius(state);
+    wall_cos = std::cos(model.wall_omega * dt);
+    wall_sin = std::sin(model.wall_omega * dt);
+    if (model.wall_omega != 0) set_wall_velocities();
     bin();  // by the state's binning positions, if it has them
     const bool has_accelerations =
         std::any_of(state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
                     [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
     if (!has_accelerations) evaluate_forces();
+  }
+
+  // The walls' common distance from the origin if they all lie on one circle, else 0.
+  static double wall_ring_radius(const ParticleState& state) {
+    double lo = std::numeric_limits<double>::max(), hi = 0;
+    for (std::size_t k = state.n_agents; k < state.size(); ++k) {
+      lo = std::min(lo, state.r[k].norm());
+      hi = std::max(hi, state.r[k].norm());
+    }
+    return state.n_walls() > 0 && hi - lo <= 1e-6 * hi ? hi : 0.0;
+  }
+
+  // A rotating wall moves with the drum: v = omega z x r.
+  void set_wall_velocities() {
+    for (std::size_t s = 0; s < particles.size(); ++s) {
+      if (particles.is_agent(s)) continue;
+      particles.vx[s] = -model.wall_omega * particles.y[s];
+      particles.vy[s] = model.wall_omega * particles.x[s];
+    }
+  }
+
+  // Rotates the walls by wall_omega dt exactly (a rigid rotation, not a drift along the
+  // tangent, which would spiral them outwards); returns their largest squared displacement
+  // since the last rebuild.
+  double rotate_walls() {
+    double largest = 0;
+    for (std::size_t s = 0; s < particles.size(); ++s) {
+      if (particles.is_agent(s)) continue;
+      const double x = particles.x[s], y = particles.y[s];
+      particles.x[s] = wall_cos * x - wall_sin * y;
+      particles.y[s] = wall_sin * x + wall_cos * y;
+      const double dx = particles.x[s] - particles.bx[s], dy = particles.y[s] - particles.by[s];
+      largest = std::max(largest, dx * dx + dy * dy);
+    }
+    set_wall_velocities();
+    return largest;
   }
 
   void bin() {
@@ -89,13 +130,14 @@ struct Simulation::Impl {
     const double* __restrict ay = particles.ay.data();
     const double* __restrict x0 = particles.bx.data();
     const double* __restrict y0 = particles.by.data();
+    const double* __restrict mobile = particles.mobile.data();
     const double half = 0.5 * dt;
     double largest = 0;
     for (std::size_t s = begin; s < end; ++s) {
       vx[s] += half * ax[s];
       vy[s] += half * ay[s];
-      x[s] += dt * vx[s];
-      y[s] += dt * vy[s];
+      x[s] += mobile[s] * dt * vx[s];  // walls (mobile 0) move only by rotate_walls()
+      y[s] += mobile[s] * dt * vy[s];
       const double dx = x[s] - x0[s], dy = y[s] - y0[s];
       largest = std::max(largest, dx * dx + dy * dy);
     }
@@ -118,11 +160,12 @@ struct Simulation::Impl {
     const double trigger = 0.25 * skin * skin;  // (skin/2)^2
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
     for (long k = 0; k < steps; ++k) {
-      // Walls have a = 0 and keep their velocity; fixed walls have v = 0 and stay put.
+      // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
         largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
       });
-      const double moved = *std::max_element(largest.begin(), largest.end());
+      double moved = *std::max_element(largest.begin(), largest.end());
+      if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
       evaluate_forces();
       team->run(particles.size(),

@@ -32,6 +32,9 @@ struct ModelParams {
   bool walls_in_average = true;  ///< wall particles enter v_c with their own velocity
   double gx = 0.0;               ///< body force per unit mass, x [m/s^2] (slurry; 0 for crowds)
   double gy = 0.0;               ///< body force per unit mass, y [m/s^2]
+  /// Angular velocity of the wall particles about the origin [rad/s], counter-clockwise
+  /// positive (a rotating drum); 0: walls stay where they are.
+  double wall_omega = 0.0;
 
   /// Duration of a head-on agent-agent contact, pi sqrt(m_eff/kn) with m_eff = m/2 [s].
   double contact_time() const;
