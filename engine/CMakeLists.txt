@@ -8,6 +8,11 @@ add_library(sweep_engine
   src/impulse.cpp
   src/state_io.cpp
   src/run_protocol.cpp
+  src/grain_contacts.cpp
+  src/slurry_scenarios.cpp
+  src/drum_observables.cpp
+  src/dam_observables.cpp
+  src/slurry_run.cpp
 )
 target_include_directories(sweep_engine PUBLIC include PRIVATE src)
 target_link_libraries(sweep_engine PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)

@@ -20,6 +20,7 @@ sweep_test_binary(engine_tests
   engine/state_io_test.cpp
   engine/run_protocol_test.cpp
   engine/moving_walls_test.cpp
+  engine/slurry_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE sweep_engine)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

@@ -1,0 +1,261 @@
+#pragma once
+// Passive slurries (MODEL.md "Passive slurry", thesis ch. 2 and 4): the crowd force law
+// with no thrust and gravity, Cv the fluid coupling. Two scenarios, each with its own
+// geometry, observables and resumable run:
+//   drum         a drum of rotating wall particles, partly filled (fig. 4.1, 4.2);
+//   incline_dam  a dense slurry released down a 35 degree incline onto a dam (fig. 4.3-4.6).
+// SI units throughout; the drum's centre is the origin, rotation counter-clockwise.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sweep/engine/parameters.hpp"
+#include "sweep/engine/particle_state.hpp"
+
+namespace sweep::engine {
+
+/// Grain defaults (our choice, documented in the README): 5 mm grains of density
+/// 2500 kg/m^3 counted as spheres (m = 1.636e-4 kg), kn = 1000 N/m (a 0.1 m deep bed
+/// compresses a contact by < 1% of d), beta = alpha = 0, Cv = 0.02 Pa s (20 mPa s),
+/// eta = 1, h = 5 d, g = (0, -9.81) m/s^2.
+ModelParams slurry_model();
+
+// ---------------------------------------------------------------------------------------
+// Rotating drum
+
+struct DrumParams {
+  double D = 0.2;           ///< inner diameter (free disk for the grains' bodies) [m]
+  double fill = 0.5;        ///< fraction of the drum's area the settled bed fills [-]
+  double packing = 0.82;    ///< area fraction of the bed, to turn fill into a grain count [-]
+  int N = 0;                ///< grains; 0 = round(fill * packing * D^2 / d^2)
+  double rpm = 0;           ///< drum speed [rev/min]; give rpm or Fr, not both
+  double Fr = 0;            ///< Froude number omega^2 (D/2) / |g|
+  double wall_spacing = 0;  ///< wall particle spacing [m]; 0 = d/2
+  std::uint64_t seed = 1;   ///< seed of the initial placement
+
+  /// Angular velocity [rad/s] (counter-clockwise) from rpm or Fr.
+  double omega(const ModelParams& model) const;
+  int grain_count(const ModelParams& model) const;
+};
+
+/// Throws ParameterError naming the field (e.g. "fill = 1.2: must be in (0, 0.9]").
+void validate(const DrumParams& drum, const ModelParams& model);
+
+/// Grains settled at rest in the lower part of the drum (jittered lattice below the fill
+/// line, no overlaps), the wall ring on radius D/2 + d/2 moving with v = omega z x r.
+/// Run it with ModelParams whose wall_omega = drum.omega(model) (SlurryRun does so).
+ParticleState drum_state(const ModelParams& model, const DrumParams& drum);
+
+enum class DrumRegime { slipping, rolling, cataracting, centrifuging };
+std::string regime_name(DrumRegime regime);  ///< "slipping", "rolling", ...
+
+/// Instantaneous (or time-averaged) indicators of the drum's regime. The criteria that
+/// turn them into a regime are in DrumRegimeThresholds and the README.
+struct DrumMetrics {
+  double wall_follow = 0;    ///< grains within 2 d of the wall: mean v_theta / (omega R)
+  double airborne = 0;       ///< fraction of grains touching nothing (free flight)
+  double coverage = 0;       ///< fraction of 36 angular sectors of the wall layer holding grains
+  double bed_angle = 0;      ///< angle of the bed's centroid from straight down [rad], + with omega
+  double surface_speed = 0;  ///< mean speed of the free-surface layer / (omega R)
+};
+
+struct DrumRegimeThresholds {
+  double centrifuging_coverage = 0.9;  ///< coverage at or above, and wall_follow >= 0.9
+  double cataracting_airborne = 0.03;  ///< airborne fraction at or above
+  double slipping_follow = 0.5;        ///< wall_follow below: the bed slides on the wall
+};
+
+/// centrifuging > cataracting > slipping > rolling, tested in that order.
+DrumRegime classify_drum(const DrumMetrics& metrics, const DrumRegimeThresholds& t = {});
+
+/// Metrics of one state of a drum of inner radius R turning at omega.
+DrumMetrics measure_drum(const ParticleState& state, const ModelParams& model, double R,
+                         double omega);
+
+/// Mean velocity along the free surface vs depth below it, through the middle of the bed
+/// (the strip within R/4 of the bed's mid-line), time-averaged over samples.
+struct DepthProfile {
+  std::vector<double> depth;     ///< bin centres, depth below the free surface [m]
+  std::vector<double> velocity;  ///< mean velocity along the surface, downhill + [m/s]
+  std::vector<double> count;     ///< grains per sample in the bin
+  double surface_velocity = 0;   ///< V_s: velocity of the top bin [m/s]
+  double fluidized_depth = 0;    ///< delta: depth where the velocity first crosses 0 [m]
+};
+
+/// The bed's free surface, found from the bed's geometry alone: the direction from the
+/// bed's centroid to the drum's centre is normal to it (exact for a flat surface), and its
+/// level is the top of the highest grain in contact with others in the strip within R/4
+/// of the mid-line (the line through the centre along the normal).
+struct BedSurface {
+  Vec2 normal = Vec2(0, 1);     ///< unit normal out of the bed
+  Vec2 downhill = Vec2(-1, 0);  ///< unit tangent, against the drum's motion: sign(omega) z x n
+  double top = 0;               ///< level of the free surface, as r . normal [m]
+  bool found = false;           ///< false: no grains in contact in the strip
+};
+BedSurface find_bed_surface(const ParticleState& state, const ModelParams& model, double R,
+                            double omega);
+
+/// The sums behind a DepthProfile, one sample at a time (SlurryRun keeps them in its
+/// checkpoint). Bins of equal width over depths [0, R].
+struct DepthProfileSums {
+  std::vector<double> count;     ///< grains per bin, summed over samples
+  std::vector<double> velocity;  ///< their velocity along the surface (downhill +), summed
+  double samples = 0;
+};
+void accumulate_depth_profile(DepthProfileSums& sums, const ParticleState& state,
+                              const ModelParams& model, double R, double omega, int bins);
+/// V_s is the velocity of the topmost bin holding grains; delta is found by linear
+/// interpolation between the centres of the first bins on either side of the sign change.
+DepthProfile depth_profile(const DepthProfileSums& sums, double R);
+
+// ---------------------------------------------------------------------------------------
+// Incline with a dam
+
+struct InclineDamParams {
+  double angle_deg = 35;        ///< incline angle [deg]; gravity is tilted, the bed lies on y = 0
+  double flow_height = 0.05;    ///< h: height of the released slurry layer [m]
+  double release_length = 1.0;  ///< length of the released layer along the incline [m]
+  double run_length = 1.0;      ///< distance from the layer's front to the dam [m]
+  double H_over_h = 1.0;        ///< dam height over h [-]
+  double runout_length = 0.5;   ///< floor beyond the dam, closed by an end wall [m]
+  double wall_spacing = 0;      ///< [m]; 0 = d/2
+  std::uint64_t seed = 1;
+
+  double dam_height() const { return H_over_h * flow_height; }
+  /// Position of the dam along the incline [m] (the layer starts at x = 0).
+  double dam_position() const { return release_length + run_length; }
+  /// The gauge of the incoming flow: midway between the released layer's front and the
+  /// dam, far enough from both that neither the release nor the dam's backwater shows.
+  double gauge_position() const { return release_length + 0.5 * run_length; }
+  /// Position of the end wall that closes the runout [m].
+  double end_position() const { return dam_position() + runout_length; }
+};
+
+void validate(const InclineDamParams& dam, const ModelParams& model);
+
+/// The released layer at rest on a floor of wall particles along y = 0, closed upstream;
+/// the dam a column of wall particles at dam_position(); a runout floor and end wall
+/// beyond. Gravity comes from set_incline_gravity() (SlurryRun does so).
+ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam);
+
+/// g rotated into the incline's frame: (|g| sin angle, -|g| cos angle).
+void set_incline_gravity(ModelParams& model, double angle_deg, double g = 9.81);
+
+/// Free surface along the incline, time-averaged: height of the top of the flow per bin of
+/// x (grains within h of the surface define it), with the incoming flow measured at a gauge
+/// upstream of the dam.
+struct FreeSurfaceProfile {
+  std::vector<double> x;        ///< bin centres along the incline [m]
+  std::vector<double> height;   ///< mean free-surface height [m] (0 where no grains)
+  double incoming_height = 0;   ///< h_in at the gauge [m]
+  double incoming_speed = 0;    ///< depth-averaged speed at the gauge [m/s]
+  double froude = 0;            ///< u / sqrt(|g| cos angle h_in) at the gauge
+  std::vector<double> nfs;      ///< height / incoming_height
+  std::vector<double> L_star;   ///< (x - x_gauge) / (dam_position - x_gauge)
+  bool dead_zone = false;       ///< grains at rest (speed < 0.05 u) piled upstream of the dam
+  double dead_zone_length = 0;  ///< its extent upstream of the dam [m]
+};
+
+/// The flow at the gauge at one instant: grains within 5 d of gauge_position().
+struct GaugeReading {
+  bool flowing = false;  ///< grains in contact with others there
+  double height = 0;     ///< free-surface height [m]
+  double speed = 0;      ///< mean velocity along the incline [m/s]
+  double froude = 0;     ///< speed / sqrt(|g| cos angle height), |g| cos angle = -gy
+};
+GaugeReading read_gauge(const ParticleState& state, const ModelParams& model,
+                        const InclineDamParams& dam);
+/// Free-surface height of the grains with x in [x0, x1): the mean, over columns of width
+/// d, of the top of the highest grain in contact with others (0 for an empty column).
+double surface_height(const ParticleState& state, const ModelParams& model, double x0, double x1);
+/// Position of the flow front: the largest x of a grain in contact with others [m].
+double flow_front(const ParticleState& state, const ModelParams& model);
+
+/// The sums behind a FreeSurfaceProfile, one sample at a time (kept in checkpoints).
+/// Bins of equal width over [0, end_position()].
+struct FreeSurfaceSums {
+  std::vector<double> height;  ///< per bin: free-surface height summed over samples with grains
+  std::vector<double> filled;  ///< per bin: samples with grains
+  std::vector<double> grains;  ///< per bin: grains counted for the dead-zone test
+  std::vector<double> slow;    ///< per bin: of those, grains slower than 0.05 u
+  double gauge_height = 0, gauge_speed = 0, gauge_samples = 0;  ///< sums while flowing
+  double samples = 0;
+};
+void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
+                             const ModelParams& model, const InclineDamParams& dam, int bins);
+/// Time means; a bin upstream of the dam is dead when at least 30% of its grains are at
+/// rest, and the dead zone is the run of dead bins that ends at the dam.
+FreeSurfaceProfile free_surface_profile(const FreeSurfaceSums& sums, const ModelParams& model,
+                                        const InclineDamParams& dam);
+
+// ---------------------------------------------------------------------------------------
+// A slurry run: equilibrate, then sample over a measurement window.
+
+using SlurryScenario = std::variant<DrumParams, InclineDamParams>;
+std::string scenario_name(const SlurryScenario& scenario);  ///< "drum" or "incline_dam"
+
+struct SlurryControl {
+  double dt = 0;  ///< [s]; 0 = contact_time / dt_per_contact
+  double dt_per_contact = 20;
+  double equilibration_time = 20;  ///< [s] before measuring (drum: from rest)
+  double measurement_time = 20;    ///< [s]
+  double sample_interval = 0.05;   ///< [s]
+  int depth_bins = 30;             ///< drum: bins of the depth profile over [0, R]
+  int surface_bins = 60;           ///< dam: bins along the incline
+};
+void validate(const SlurryControl& control, const ModelParams& model);
+
+struct SlurrySample {
+  double t = 0;
+  DrumMetrics drum;           ///< drum runs
+  double front = 0;           ///< dam runs: position of the flow front [m]
+  double froude = 0;          ///< dam runs: incoming Froude number at the gauge
+  double kinetic_energy = 0;  ///< [J]
+};
+
+struct SlurryResult {
+  std::string scenario;  ///< scenario_name()
+  double omega = 0;      ///< drum [rad/s]
+  double Fr = 0;         ///< drum: omega^2 R / g; dam: incoming Froude number
+  int grains = 0;
+  DrumMetrics drum_metrics;  ///< drum: time means over the window
+  DrumRegime regime = DrumRegime::rolling;
+  DepthProfile depth;          ///< drum
+  FreeSurfaceProfile surface;  ///< dam
+  std::vector<SlurrySample> series;
+  std::int64_t steps = 0;
+  ParticleState final_state;
+};
+
+class SlurryRun {
+ public:
+  /// Builds the scenario's initial state (drum_state / incline_dam_state) unless
+  /// `initial` has particles, and sets wall_omega / gravity as the scenario needs.
+  SlurryRun(const ModelParams& model, const SlurryScenario& scenario, const SlurryControl& control,
+            ParticleState initial = {}, int threads = 1);
+  ~SlurryRun();
+  SlurryRun(SlurryRun&&) noexcept;
+  SlurryRun& operator=(SlurryRun&&) noexcept;
+
+  /// Advances by up to `samples` sample intervals; true once the run is finished.
+  bool advance(int samples = 1);
+  bool finished() const;
+  double time() const;
+  double fraction_done() const;
+  SlurryResult result() const;
+  std::vector<std::uint8_t> checkpoint() const;
+  static SlurryRun resume(const ModelParams& model, const SlurryScenario& scenario,
+                          const SlurryControl& control, const std::vector<std::uint8_t>& blob,
+                          int threads = 1);
+  void set_threads(int threads);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  explicit SlurryRun(std::unique_ptr<Impl> impl);
+};
+
+}  // namespace sweep::engine
