@@ -202,8 +202,9 @@ TEST(DrumEnergy, WithoutDragTheWallsWorkEqualsTheEnergyGained) {
   // The walls stir the bed hard enough for the test to mean something...
   ASSERT_GT(work, 1e-4);
   ASSERT_GT(kinetic_peak, 0.3 * work);
-  // ...and the balance holds to 1% of the work (velocity Verlet's energy error, O(dt^2)).
-  EXPECT_NEAR(gained, work, 0.01 * work);
+  // ...and the balance holds to 0.3% of the work: velocity Verlet's energy error, O(dt^2),
+  // is 0.05% here at dt = t_c/20 and 0.009% at t_c/40.
+  EXPECT_NEAR(gained, work, 0.003 * work);
 }
 
 // --- regimes --------------------------------------------------------------------------------

@@ -44,9 +44,14 @@ struct DrumParams {
 /// Throws ParameterError naming the field (e.g. "fill = 1.2: must be in (0, 0.9]").
 void validate(const DrumParams& drum, const ModelParams& model);
 
-/// Grains settled at rest in the lower part of the drum (jittered lattice below the fill
-/// line, no overlaps), the wall ring on radius D/2 + d/2 moving with v = omega z x r.
-/// Run it with ModelParams whose wall_omega = drum.omega(model) (SlurryRun does so).
+/// Grains settled at rest in the lower part of the drum, the wall ring on radius D/2 + d/2
+/// moving with v = omega z x r. The grains start without overlap on a jittered triangular
+/// lattice at the bed's packing below the fill line, then settle under g with the walls at
+/// rest (damped: all velocities zeroed whenever the grains' power F.v turns negative, for
+/// 0.4 s), so that the run does not start with the bed ringing on undamped contacts; the
+/// overlaps left are the static ones that carry the bed's weight (< 5% d at kn = 1000 N/m;
+/// D = 0.2 m half full settles to fill 0.484 at packing 0.847). Run it with ModelParams
+/// whose wall_omega = drum.omega(model) (SlurryRun does so).
 ParticleState drum_state(const ModelParams& model, const DrumParams& drum);
 
 enum class DrumRegime { slipping, rolling, cataracting, centrifuging };
@@ -138,7 +143,11 @@ void validate(const InclineDamParams& dam, const ModelParams& model);
 
 /// The released layer at rest on a floor of wall particles along y = 0, closed upstream;
 /// the dam a column of wall particles at dam_position(); a runout floor and end wall
-/// beyond. Gravity comes from set_incline_gravity() (SlurryRun does so).
+/// beyond. Wall particle centres lie d/2 outside the free region (floor at y = -d/2, dam
+/// at x = dam_position() + d/2 up to y = H - d/2), so bodies meet the floor at y = 0 and
+/// the dam's face and top at dam_position() and H. The layer (triangular lattice, spacing
+/// 1.02 d) settles under the normal part of g behind a gate at its front, which is then
+/// removed (a dam break). Gravity comes from set_incline_gravity() (SlurryRun does so).
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam);
 
 /// g rotated into the incline's frame: (|g| sin angle, -|g| cos angle).
