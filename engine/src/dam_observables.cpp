@@ -91,7 +91,8 @@ double flow_front(const ParticleState& state, const ModelParams& model) {
 void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
                              const ModelParams& model, const InclineDamParams& dam, int bins) {
   if (sums.height.empty())
-    for (auto* v : {&sums.height, &sums.filled, &sums.grains, &sums.slow})
+    for (auto* v :
+         {&sums.height, &sums.filled, &sums.grains, &sums.slow, &sums.moving, &sums.velocity})
       v->assign(static_cast<std::size_t>(bins), 0.0);
   const int nb = static_cast<int>(sums.height.size());
   const double d = model.d, end = dam.end_position(), width = end / nb;
@@ -110,6 +111,13 @@ void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
     if (*std::max_element(bin.begin(), bin.end()) == 0) continue;
     sums.height[b] += mean(bin);
     sums.filled[b] += 1;
+  }
+  for (std::size_t k = 0; k < state.n_agents; ++k) {
+    const double x = state.r[k].x();
+    if (touching[k] == 0 || x < 0 || x >= end) continue;
+    const auto b = static_cast<std::size_t>(std::min(nb - 1, static_cast<int>(x / width)));
+    sums.moving[b] += 1;
+    sums.velocity[b] += state.v[k].x();
   }
   // The incoming speed of this sample, or the mean so far while the gauge is dry.
   const double u =
@@ -142,6 +150,8 @@ FreeSurfaceProfile free_surface_profile(const FreeSurfaceSums& sums, const Model
     p.height.push_back(sums.filled[b] > 0 ? sums.height[b] / sums.filled[b] : 0.0);
     p.nfs.push_back(p.incoming_height > 0 ? p.height.back() / p.incoming_height : 0.0);
     p.L_star.push_back((x - x_gauge) / (x_dam - x_gauge));
+    p.speed.push_back(sums.moving[b] > 0 ? sums.velocity[b] / sums.moving[b] : 0.0);
+    p.local_froude.push_back(froude_number(p.speed.back(), p.height.back(), model));
   }
   // The run of dead bins that ends at the dam (bins centred upstream of its face).
   double reach = x_dam;

@@ -393,6 +393,8 @@ TEST(DamFreeSurface, LayerOfKnownHeightAndSpeedGivesItsFroudeNumber) {
     EXPECT_NEAR(p.L_star[b], (p.x[b] - 0.75) / 0.25, 1e-12);
     if (p.x[b] < dam.dam_position()) {
       EXPECT_NEAR(p.nfs[b], 1.0, 0.1) << "bin " << b;
+      EXPECT_NEAR(p.speed[b], u, 1e-12) << "bin " << b;
+      EXPECT_NEAR(p.local_froude[b], p.froude * std::sqrt(p.incoming_height / p.height[b]), 1e-9);
     } else {
       EXPECT_EQ(p.height[b], 0.0) << "bin " << b;
     }
@@ -422,6 +424,7 @@ void expect_same_result(const SlurryResult& a, const SlurryResult& b) {
   EXPECT_EQ(a.depth.fluidized_depth, b.depth.fluidized_depth);
   EXPECT_EQ(a.drum_metrics.bed_angle, b.drum_metrics.bed_angle);
   EXPECT_EQ(a.surface.height, b.surface.height);
+  EXPECT_EQ(a.surface.speed, b.surface.speed);
   EXPECT_EQ(a.surface.froude, b.surface.froude);
   EXPECT_EQ(a.steps, b.steps);
 }

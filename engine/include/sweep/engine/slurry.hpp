@@ -157,15 +157,17 @@ void set_incline_gravity(ModelParams& model, double angle_deg, double g = 9.81);
 /// x (grains within h of the surface define it), with the incoming flow measured at a gauge
 /// upstream of the dam.
 struct FreeSurfaceProfile {
-  std::vector<double> x;        ///< bin centres along the incline [m]
-  std::vector<double> height;   ///< mean free-surface height [m] (0 where no grains)
-  double incoming_height = 0;   ///< h_in at the gauge [m]
-  double incoming_speed = 0;    ///< depth-averaged speed at the gauge [m/s]
-  double froude = 0;            ///< u / sqrt(|g| cos angle h_in) at the gauge
-  std::vector<double> nfs;      ///< height / incoming_height
-  std::vector<double> L_star;   ///< (x - x_gauge) / (dam_position - x_gauge)
-  bool dead_zone = false;       ///< grains at rest (speed < 0.05 u) piled upstream of the dam
-  double dead_zone_length = 0;  ///< its extent upstream of the dam [m]
+  std::vector<double> x;             ///< bin centres along the incline [m]
+  std::vector<double> height;        ///< mean free-surface height [m] (0 where no grains)
+  double incoming_height = 0;        ///< h_in at the gauge [m]
+  double incoming_speed = 0;         ///< depth-averaged speed at the gauge [m/s]
+  double froude = 0;                 ///< u / sqrt(|g| cos angle h_in) at the gauge
+  std::vector<double> nfs;           ///< height / incoming_height
+  std::vector<double> L_star;        ///< (x - x_gauge) / (dam_position - x_gauge)
+  std::vector<double> speed;         ///< mean velocity along the incline of the bin's grains [m/s]
+  std::vector<double> local_froude;  ///< speed / sqrt(|g| cos angle height) per bin
+  bool dead_zone = false;            ///< grains at rest (speed < 0.05 u) piled upstream of the dam
+  double dead_zone_length = 0;       ///< its extent upstream of the dam [m]
 };
 
 /// The flow at the gauge at one instant: grains within 5 d of gauge_position().
@@ -186,10 +188,12 @@ double flow_front(const ParticleState& state, const ModelParams& model);
 /// The sums behind a FreeSurfaceProfile, one sample at a time (kept in checkpoints).
 /// Bins of equal width over [0, end_position()].
 struct FreeSurfaceSums {
-  std::vector<double> height;  ///< per bin: free-surface height summed over samples with grains
-  std::vector<double> filled;  ///< per bin: samples with grains
-  std::vector<double> grains;  ///< per bin: grains counted for the dead-zone test
-  std::vector<double> slow;    ///< per bin: of those, grains slower than 0.05 u
+  std::vector<double> height;    ///< per bin: free-surface height summed over samples with grains
+  std::vector<double> filled;    ///< per bin: samples with grains
+  std::vector<double> grains;    ///< per bin: grains counted for the dead-zone test
+  std::vector<double> slow;      ///< per bin: of those, grains slower than 0.05 u
+  std::vector<double> moving;    ///< per bin: touching grains, summed over samples
+  std::vector<double> velocity;  ///< per bin: their velocity along the incline, summed
   double gauge_height = 0, gauge_speed = 0, gauge_samples = 0;  ///< sums while flowing
   double samples = 0;
 };
