@@ -61,7 +61,7 @@ std::string regime_name(DrumRegime regime);  ///< "slipping", "rolling", ...
 /// turn them into a regime are in DrumRegimeThresholds and the README.
 struct DrumMetrics {
   double wall_follow = 0;    ///< grains within 2 d of the wall: mean v_theta / (omega R)
-  double airborne = 0;       ///< fraction of grains touching nothing (free flight)
+  double airborne = 0;       ///< fraction of grains with no centre within 1.2 d (free flight)
   double coverage = 0;       ///< fraction of 36 angular sectors of the wall layer holding grains
   double bed_angle = 0;      ///< angle of the bed's centroid from straight down [rad], + with omega
   double surface_speed = 0;  ///< mean speed of the free-surface layer / (omega R)
