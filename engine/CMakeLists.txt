@@ -11,5 +11,6 @@ add_library(sweep_engine
 )
 target_include_directories(sweep_engine PUBLIC include PRIVATE src)
 target_link_libraries(sweep_engine PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
-# The pair loop vectorizes only with OpenMP's simd pragma and sqrt free of errno.
-target_compile_options(sweep_engine PRIVATE -fopenmp-simd -fno-math-errno)
+# The pair loop vectorizes only with OpenMP's simd pragma, sqrt free of errno, and FP ops
+# that may be if-converted (no trapping math: the engine never enables FP exceptions).
+target_compile_options(sweep_engine PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math)

@@ -18,33 +18,62 @@ void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order,
   values.swap(scratch);
 }
 
-struct KernelConstants {
-  double d, d2, h2, gauss, kn, m, beta, alpha, drag, gx, gy;
-};
-
 // SIMD lanes of the pair loop, fixed in the source so that every instruction set sums the
 // same partial sums in the same order.
 constexpr std::size_t kLanes = 8;
 constexpr double kFarAway = 1e10;  // padding particles: beyond any cutoff
 
-// The candidates of one cell's 5 x 5 neighbourhood, copied into contiguous arrays (the 5
-// row ranges joined) and padded to a multiple of kLanes with far-away weightless dummies.
+// The candidates of one cell's half neighbourhood: the cell itself, the two cells to its
+// right and the five cells in each of the two rows above, copied into contiguous arrays and
+// padded to a multiple of kLanes with far-away weightless dummies. Every pair of particles
+// within two cells meets in exactly one block: each pair is evaluated once, and its share
+// for the second particle collects in the block's own sums until scatter().
 struct NeighbourBlock {
-  std::vector<double> x, y, vx, vy, weight;
+  // Position, weight m_j in the average, momentum m_j v_j, and 1 if m_j > 0 (a neighbour).
+  std::vector<double> x, y, weight, mvx, mvy, counts;
+  std::vector<double> sw, swx, swy, count, fx, fy;  // pair sums of the candidates
+  struct Segment {
+    std::uint32_t slot, offset, length;
+  };
+  std::vector<Segment> segments;
+
   void clear() {
-    for (auto* v : {&x, &y, &vx, &vy, &weight}) v->clear();
+    for (auto* v : {&x, &y, &weight, &mvx, &mvy, &counts}) v->clear();
+    segments.clear();
   }
   void append(const CrowdParticles& p, std::uint32_t lo, std::uint32_t hi) {
+    if (hi <= lo) return;
+    segments.push_back({lo, static_cast<std::uint32_t>(x.size()), hi - lo});
     x.insert(x.end(), p.x.begin() + lo, p.x.begin() + hi);
     y.insert(y.end(), p.y.begin() + lo, p.y.begin() + hi);
-    vx.insert(vx.end(), p.vx.begin() + lo, p.vx.begin() + hi);
-    vy.insert(vy.end(), p.vy.begin() + lo, p.vy.begin() + hi);
     weight.insert(weight.end(), p.weight.begin() + lo, p.weight.begin() + hi);
+    mvx.insert(mvx.end(), p.mvx.begin() + lo, p.mvx.begin() + hi);
+    mvy.insert(mvy.end(), p.mvy.begin() + lo, p.mvy.begin() + hi);
+    counts.insert(counts.end(), p.counts.begin() + lo, p.counts.begin() + hi);
   }
   void pad() {
     while (x.size() % kLanes != 0) {
       x.push_back(kFarAway), y.push_back(kFarAway);
-      vx.push_back(0), vy.push_back(0), weight.push_back(0);
+      weight.push_back(0), mvx.push_back(0), mvy.push_back(0), counts.push_back(0);
+    }
+    for (auto* v : {&sw, &swx, &swy, &count, &fx, &fy}) v->assign(x.size(), 0.0);
+  }
+  // Adds the candidates' sums to the particles' sums, segment by segment.
+  void scatter(CrowdParticles& p) const {
+    for (const Segment& g : segments) {
+      const std::size_t n = g.length;
+      double* __restrict out[] = {p.sum_w.data() + g.slot,   p.sum_wvx.data() + g.slot,
+                                  p.sum_wvy.data() + g.slot, p.sum_count.data() + g.slot,
+                                  p.sum_fx.data() + g.slot,  p.sum_fy.data() + g.slot};
+      const double* __restrict in[] = {sw.data() + g.offset,  swx.data() + g.offset,
+                                       swy.data() + g.offset, count.data() + g.offset,
+                                       fx.data() + g.offset,  fy.data() + g.offset};
+      for (int a = 0; a < 6; ++a) {
+        double* __restrict o = out[a];
+        const double* __restrict v = in[a];
+#pragma omp simd
+        for (std::size_t k = 0; k < n; ++k) o[k] += v[k];
+      }
     }
   }
 };
@@ -53,100 +82,128 @@ struct PairSums {
   double weight = 0, weighted_vx = 0, weighted_vy = 0, count = 0, fx = 0, fy = 0;
 };
 
-// Sums over the block for the agent at (xi, yi). The Gaussian part runs for every
-// candidate in fixed lanes; the contact part (sqrt and divide) only for the rare chunks
-// with an overlap. The agent itself is in the block at distance 0 and is left out by
-// r2 > 0 (two distinct particles never sit exactly on top of each other short of a blow-up).
-[[gnu::always_inline]] inline PairSums sum_block(const NeighbourBlock& block, double xi, double yi,
-                                                 const KernelConstants& k) {
+// Lane sums of one particle's pairs, and the nearest squared distance seen (to find the
+// rare chunks with a contact).
+struct LaneSums {
+  double sw[kLanes] = {}, swx[kLanes] = {}, swy[kLanes] = {}, count[kLanes] = {};
+};
+
+// One chunk of kLanes candidates for the particle at block position i. kFirst: the chunk
+// holding i itself, where only the candidates after i count (each pair once). kUnitRange:
+// eta <= 1, so the exponent lies in [-1, 0] and a short polynomial replaces exp().
+template <bool kFirst, bool kUnitRange>
+[[gnu::always_inline]] inline double pair_chunk(NeighbourBlock& block, std::size_t base,
+                                                std::size_t i, LaneSums& lanes,
+                                                const KernelConstants& k) {
   const double* __restrict x = block.x.data();
   const double* __restrict y = block.y.data();
-  const double* __restrict vx = block.vx.data();
-  const double* __restrict vy = block.vy.data();
   const double* __restrict weight = block.weight.data();
-  const double h2 = k.h2, d2 = k.d2, gauss = k.gauss;
-  double sw[kLanes] = {}, swx[kLanes] = {}, swy[kLanes] = {}, count[kLanes] = {};
-  double fx = 0, fy = 0;
-  const std::size_t n = block.x.size();
-  for (std::size_t base = 0; base < n; base += kLanes) {
-    double r2_lane[kLanes];
-    double touching = 0;
-#pragma omp simd reduction(max : touching)
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const std::size_t j = base + l;
-      const double dx = xi - x[j];
-      const double dy = yi - y[j];
-      const double r2 = dx * dx + dy * dy;
-      const double mass = weight[j];
-      const double wj = ((r2 <= h2) & (r2 > 0)) ? mass : 0.0;
-      const double r2_in = r2 < h2 ? r2 : h2;  // keeps the exponent in [-eta, 0]
-      const double w = wj * exp_nonpositive(-gauss * r2_in);
-      sw[l] += w;
-      swx[l] += w * vx[j];
-      swy[l] += w * vy[j];
-      count[l] += wj > 0 ? 1.0 : 0.0;
-      r2_lane[l] = r2;
-      const double overlap = ((r2 < d2) & (r2 > 0)) ? 1.0 : 0.0;
-      touching = touching > overlap ? touching : overlap;
-    }
-    if (touching == 0) continue;
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const double r2 = r2_lane[l];
-      if (!((r2 < d2) & (r2 > 0))) continue;
-      const std::size_t j = base + l;
-      const double dx = xi - x[j];
-      const double dy = yi - y[j];
-      const double r = std::sqrt(r2);
-      const double f = k.kn * (k.d - r) / r;  // kn (d - r) along the unit vector (dx, dy)/r
-      fx += f * dx;
-      fy += f * dy;
-    }
-  }
-  PairSums sums;
+  const double* __restrict mvx = block.mvx.data();
+  const double* __restrict mvy = block.mvy.data();
+  const double* __restrict counts = block.counts.data();
+  double* __restrict acc_w = block.sw.data();
+  double* __restrict acc_wx = block.swx.data();
+  double* __restrict acc_wy = block.swy.data();
+  double* __restrict acc_count = block.count.data();
+  const double xi = x[i], yi = y[i], wi = weight[i], wvxi = mvx[i], wvyi = mvy[i];
+  const double ci = counts[i];
+  const double h2 = k.h2, gauss = k.gauss;
+  double nearest = kFarAway;
+#pragma omp simd reduction(min : nearest)
   for (std::size_t l = 0; l < kLanes; ++l) {
-    sums.weight += sw[l];
-    sums.weighted_vx += swx[l];
-    sums.weighted_vy += swy[l];
-    sums.count += count[l];
+    const std::size_t j = base + l;
+    const double dx = xi - x[j];
+    const double dy = yi - y[j];
+    double r2 = dx * dx + dy * dy;
+    if constexpr (kFirst) r2 = j > i ? r2 : kFarAway;
+    const double inside = r2 <= h2 ? 1.0 : 0.0;  // a 0/1 factor: selects would not vectorize
+    const double r2_in = r2 < h2 ? r2 : h2;      // keeps the exponent in [-eta, 0]
+    const double w =
+        inside * (kUnitRange ? exp_unit_interval(-gauss * r2_in) : exp_nonpositive(-gauss * r2_in));
+    lanes.sw[l] += w * weight[j];
+    lanes.swx[l] += w * mvx[j];
+    lanes.swy[l] += w * mvy[j];
+    lanes.count[l] += inside * counts[j];
+    acc_w[j] += w * wi;
+    acc_wx[j] += w * wvxi;
+    acc_wy[j] += w * wvyi;
+    acc_count[j] += inside * ci;
+    nearest = nearest < r2 ? nearest : r2;
   }
-  sums.fx = fx;
-  sums.fy = fy;
+  return nearest;
+}
+
+// Contact forces of the chunk's overlapping pairs (sqrt and divide, rare).
+[[gnu::always_inline]] inline void contact_chunk(NeighbourBlock& block, std::size_t base,
+                                                 std::size_t i, PairSums& sums,
+                                                 const KernelConstants& k) {
+  const double xi = block.x[i], yi = block.y[i];
+  for (std::size_t j = std::max(base, i + 1); j < base + kLanes; ++j) {
+    const double dx = xi - block.x[j];
+    const double dy = yi - block.y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (!(r2 < k.d2 && r2 > 0)) continue;
+    const double r = std::sqrt(r2);
+    const double f = k.kn * (k.d - r) / r;  // kn (d - r) along the unit vector (dx, dy)/r
+    sums.fx += f * dx;
+    sums.fy += f * dy;
+    block.fx[j] -= f * dx;
+    block.fy[j] -= f * dy;
+  }
+}
+
+// Pairs of the particle at block position i with the candidates after it: its own sums are
+// returned, the candidates' shares go to the block's sums (the pair's Gaussian weight and
+// contact force are symmetric). The Gaussian part runs for every candidate in fixed lanes.
+template <bool kUnitRange>
+[[gnu::always_inline]] inline PairSums sum_pairs(NeighbourBlock& block, std::size_t i,
+                                                 const KernelConstants& k) {
+  LaneSums lanes;
+  PairSums sums;
+  const std::size_t first = i / kLanes * kLanes, n = block.x.size();
+  if (pair_chunk<true, kUnitRange>(block, first, i, lanes, k) < k.d2)
+    contact_chunk(block, first, i, sums, k);
+  for (std::size_t base = first + kLanes; base < n; base += kLanes)
+    if (pair_chunk<false, kUnitRange>(block, base, i, lanes, k) < k.d2)
+      contact_chunk(block, base, i, sums, k);
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    sums.weight += lanes.sw[l];
+    sums.weighted_vx += lanes.swx[l];
+    sums.weighted_vy += lanes.swy[l];
+    sums.count += lanes.count[l];
+  }
   return sums;
 }
 
 // Compiled for AVX-512, AVX2 and baseline x86-64; the loader picks the best the CPU has.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void evaluate_cells(
-    CrowdParticles& p, const CellGrid& grid, std::size_t cell_begin, std::size_t cell_end,
-    const KernelConstants& k) {
+template <bool kUnitRange>
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void accumulate_rows(
+    CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end, const KernelConstants& k) {
   NeighbourBlock block;
   const std::uint32_t* start = grid.start.data();
-  for (std::size_t c = cell_begin; c < cell_end; ++c) {
-    bool has_agents = false;
-    for (std::uint32_t s = start[c]; s < start[c + 1]; ++s) has_agents |= p.is_agent(s);
-    if (!has_agents) continue;
-    const int cx = static_cast<int>(c) % grid.nx, cy = static_cast<int>(c) / grid.nx;
-    const int col_lo = std::max(cx - 2, 0), col_hi = std::min(cx + 2, grid.nx - 1);
-    block.clear();
-    for (int row = std::max(cy - 2, 0); row <= std::min(cy + 2, grid.ny - 1); ++row)
-      block.append(p, start[row * grid.nx + col_lo], start[row * grid.nx + col_hi + 1]);
-    block.pad();
-    for (std::uint32_t s = start[c]; s < start[c + 1]; ++s) {
-      if (!p.is_agent(s)) continue;
-      const PairSums sums = sum_block(block, p.x[s], p.y[s], k);
-      // v_c = sum m_j W_ij v_j / sum m_j W_ij; at rest (0) with fewer than 2 neighbours.
-      const bool crowded = sums.count >= 2;
-      const double vcx = crowded ? sums.weighted_vx / sums.weight : 0.0;
-      const double vcy = crowded ? sums.weighted_vy / sums.weight : 0.0;
-      const double vxi = p.vx[s], vyi = p.vy[s];
-      const double speed = std::sqrt(vxi * vxi + vyi * vyi);
-      const double thrust = speed > 0 ? k.m * (k.beta - k.alpha * speed) / speed : 0.0;
-      const double fx = sums.fx + thrust * vxi - k.drag * (vxi - vcx) + k.m * k.gx;
-      const double fy = sums.fy + thrust * vyi - k.drag * (vyi - vcy) + k.m * k.gy;
-      p.ax[s] = fx / k.m;
-      p.ay[s] = fy / k.m;
-      p.vcx[s] = vcx;
-      p.vcy[s] = vcy;
-      p.neighbours[s] = static_cast<int>(sums.count);
+  for (int cy = row_begin; cy < row_end; ++cy) {
+    for (int cx = 0; cx < grid.nx; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy) * grid.nx + cx;
+      if (start[c] == start[c + 1]) continue;
+      block.clear();
+      // The cell and the two to its right, then the two rows above.
+      block.append(p, start[c], start[cy * grid.nx + std::min(cx + 2, grid.nx - 1) + 1]);
+      const int col_lo = std::max(cx - 2, 0), col_hi = std::min(cx + 2, grid.nx - 1);
+      for (int row = cy + 1; row <= std::min(cy + 2, grid.ny - 1); ++row)
+        block.append(p, start[row * grid.nx + col_lo], start[row * grid.nx + col_hi + 1]);
+      block.pad();
+      const std::uint32_t in_cell = start[c + 1] - start[c];
+      for (std::uint32_t i = 0; i < in_cell; ++i) {
+        const PairSums sums = sum_pairs<kUnitRange>(block, i, k);
+        const std::size_t s = start[c] + i;
+        p.sum_w[s] += sums.weight;
+        p.sum_wvx[s] += sums.weighted_vx;
+        p.sum_wvy[s] += sums.weighted_vy;
+        p.sum_count[s] += sums.count;
+        p.sum_fx[s] += sums.fx;
+        p.sum_fy[s] += sums.fy;
+      }
+      block.scatter(p);
     }
   }
 }
@@ -158,8 +215,10 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
   n_agents = state.n_agents;
   x.resize(n), y.resize(n), vx.resize(n), vy.resize(n), ax.resize(n), ay.resize(n);
   bx.resize(n), by.resize(n);
-  weight.resize(n), mobile.resize(n), vcx.assign(n, 0.0), vcy.assign(n, 0.0),
-      neighbours.assign(n, 0);
+  for (auto* sums : {&sum_w, &sum_wvx, &sum_wvy, &sum_count, &sum_fx, &sum_fy})
+    sums->assign(n, 0.0);
+  weight.resize(n), counts.resize(n), mvx.resize(n), mvy.resize(n), mobile.resize(n);
+  vcx.assign(n, 0.0), vcy.assign(n, 0.0), neighbours.assign(n, 0);
   id.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     x[k] = state.r[k].x(), y[k] = state.r[k].y();
@@ -168,11 +227,19 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
     ax[k] = has_a ? state.a[k].x() : 0.0, ay[k] = has_a ? state.a[k].y() : 0.0;
     // Equal masses: walls weigh m in the average, or nothing if they are left out of it.
     weight[k] = k < n_agents || model.walls_in_average ? model.m : 0.0;
+    counts[k] = weight[k] > 0 ? 1.0 : 0.0;
     mobile[k] = k < n_agents ? 1.0 : 0.0;
     id[k] = static_cast<std::uint32_t>(k);
     const bool binned = state.r_binned.size() == n;
     bx[k] = binned ? state.r_binned[k].x() : x[k];
     by[k] = binned ? state.r_binned[k].y() : y[k];
+  }
+}
+
+void CrowdParticles::update_momenta(std::size_t begin, std::size_t end) {
+  for (std::size_t s = begin; s < end; ++s) {
+    mvx[s] = weight[s] * vx[s];
+    mvy[s] = weight[s] * vy[s];
   }
 }
 
@@ -202,7 +269,7 @@ ForceField CrowdParticles::force_field(std::size_t agents, double mass) const {
 void CrowdParticles::permute(const std::vector<std::uint32_t>& order) {
   std::vector<double> scratch;
   for (std::vector<double>* values :
-       {&x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &mobile, &vcx, &vcy})
+       {&x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &counts, &mvx, &mvy, &mobile, &vcx, &vcy})
     reorder(*values, order, scratch);
   std::vector<int> int_scratch;
   reorder(neighbours, order, int_scratch);
@@ -244,15 +311,66 @@ void CellGrid::build(CrowdParticles& particles, double min_side) {
   for (std::size_t k = 0; k < n; ++k) cell[k] = cell_of[order[k]];
 }
 
-CrowdKernel::CrowdKernel(const ModelParams& model) : model_(model) {}
+CrowdKernel::CrowdKernel(const ModelParams& model)
+    : k_{model.d,
+         model.d * model.d,
+         model.h * model.h,
+         model.eta / (model.h * model.h),
+         model.kn,
+         model.m,
+         model.beta,
+         model.alpha,
+         model.Cv * model.d,
+         model.gx,
+         model.gy},
+      unit_range_(model.eta <= 1) {}
 
-void CrowdKernel::evaluate(CrowdParticles& particles, const CellGrid& grid, std::size_t cell_begin,
-                           std::size_t cell_end) const {
-  const ModelParams& m = model_;
-  const KernelConstants k{m.d,        m.d * m.d, m.h * m.h, m.eta / (m.h * m.h),
-                          m.kn,       m.m,       m.beta,    m.alpha,
-                          m.Cv * m.d, m.gx,      m.gy};
-  evaluate_cells(particles, grid, cell_begin, cell_end, k);
+std::size_t CrowdKernel::tiles(const CellGrid& grid, int phase) {
+  const std::size_t all = (static_cast<std::size_t>(grid.ny) + kTileRows - 1) / kTileRows;
+  return phase == 0 ? (all + 1) / 2 : all / 2;
+}
+
+std::pair<std::size_t, std::size_t> CrowdKernel::tile_slots(const CellGrid& grid, int phase,
+                                                            std::size_t tile) {
+  const std::size_t row = (2 * tile + static_cast<std::size_t>(phase)) * kTileRows;
+  const std::size_t row_end = std::min(row + kTileRows, static_cast<std::size_t>(grid.ny));
+  const auto nx = static_cast<std::size_t>(grid.nx);
+  return {grid.start[row * nx], grid.start[row_end * nx]};
+}
+
+void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
+                             std::size_t tile_begin, std::size_t tile_end) const {
+  for (std::size_t t = tile_begin; t < tile_end; ++t) {
+    const int row = static_cast<int>((2 * t + static_cast<std::size_t>(phase)) * kTileRows);
+    const int row_end = std::min(row + kTileRows, grid.ny);
+    if (unit_range_)
+      accumulate_rows<true>(particles, grid, row, row_end, k_);
+    else
+      accumulate_rows<false>(particles, grid, row, row_end, k_);
+  }
+}
+
+void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) const {
+  const KernelConstants& k = k_;
+  for (std::size_t s = begin; s < end; ++s) {
+    if (p.is_agent(s)) {
+      // v_c = sum m_j W_ij v_j / sum m_j W_ij; at rest (0) with fewer than 2 neighbours.
+      const bool crowded = p.sum_count[s] >= 2;
+      const double vcx = crowded ? p.sum_wvx[s] / p.sum_w[s] : 0.0;
+      const double vcy = crowded ? p.sum_wvy[s] / p.sum_w[s] : 0.0;
+      const double vxi = p.vx[s], vyi = p.vy[s];
+      const double speed = std::sqrt(vxi * vxi + vyi * vyi);
+      const double thrust = speed > 0 ? k.m * (k.beta - k.alpha * speed) / speed : 0.0;
+      const double fx = p.sum_fx[s] + thrust * vxi - k.drag * (vxi - vcx) + k.m * k.gx;
+      const double fy = p.sum_fy[s] + thrust * vyi - k.drag * (vyi - vcy) + k.m * k.gy;
+      p.ax[s] = fx / k.m;
+      p.ay[s] = fy / k.m;
+      p.vcx[s] = vcx;
+      p.vcy[s] = vcy;
+      p.neighbours[s] = static_cast<int>(p.sum_count[s]);
+    }
+    p.sum_w[s] = p.sum_wvx[s] = p.sum_wvy[s] = p.sum_count[s] = p.sum_fx[s] = p.sum_fy[s] = 0;
+  }
 }
 
 }  // namespace sweep::engine

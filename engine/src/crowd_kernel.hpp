@@ -5,6 +5,7 @@
 // force, so any split of cells among threads gives bit-identical results.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sweep/engine/crowd_force.hpp"
@@ -18,9 +19,14 @@ struct CrowdParticles {
   std::vector<double> x, y, vx, vy, ax, ay;
   std::vector<double> bx, by;    ///< positions at the last binning
   std::vector<double> weight;    ///< mass in the crowd average (0: not a neighbour)
+  std::vector<double> counts;    ///< 1 if the particle counts as a neighbour (weight > 0)
+  std::vector<double> mvx, mvy;  ///< weight * velocity, as of the last update_momenta()
   std::vector<double> mobile;    ///< 1 for agents, 0 for walls (which never drift)
   std::vector<double> vcx, vcy;  ///< crowd velocity of the last evaluation (agents)
   std::vector<int> neighbours;   ///< neighbours in the average (agents)
+  /// Pair sums of the force evaluation in progress (sum m_j W_ij, sum m_j W_ij v_j, count,
+  /// contact force); all zero between evaluations, so a rebuild need not reorder them.
+  std::vector<double> sum_w, sum_wvx, sum_wvy, sum_count, sum_fx, sum_fy;
   std::vector<std::uint32_t> id;
   std::size_t n_agents = 0;
 
@@ -28,6 +34,8 @@ struct CrowdParticles {
   bool is_agent(std::size_t slot) const { return id[slot] < n_agents; }
   void load(const ParticleState& state, const ModelParams& model);
   void store(ParticleState& state) const;
+  /// weight * v of slots [begin, end): call after velocities change, before accumulating.
+  void update_momenta(std::size_t begin, std::size_t end);
   ForceField force_field(std::size_t n_agents, double mass) const;
   /// Reorders every array by `order` (new slot k takes old slot order[k]).
   void permute(const std::vector<std::uint32_t>& order);
@@ -48,16 +56,35 @@ struct CellGrid {
   void build(CrowdParticles& particles, double min_side);
 };
 
+struct KernelConstants {
+  double d, d2, h2, gauss, kn, m, beta, alpha, drag, gx, gy;
+};
+
+/// One force evaluation is accumulate() for phase 0 and then phase 1, then finish() over
+/// all slots. Rows of cells are grouped in tiles of kTileRows; a tile's pairs reach the
+/// kTileRows rows above it, so the tiles of one phase (every other tile) touch disjoint
+/// particles and may run on different threads. Each particle's sums are added in an order
+/// fixed by the grid alone: results do not depend on the thread count.
 class CrowdKernel {
  public:
+  static constexpr int kTileRows = 2;  ///< >= 2, the reach of a cell's neighbourhood
+
   explicit CrowdKernel(const ModelParams& model);
-  /// Forces on the agents of cells [cell_begin, cell_end) from positions and velocities as
-  /// stored.
-  void evaluate(CrowdParticles& particles, const CellGrid& grid, std::size_t cell_begin,
-                std::size_t cell_end) const;
+  /// Tiles of the grid in `phase` (0 or 1).
+  static std::size_t tiles(const CellGrid& grid, int phase);
+  /// Slots [first, last) of tile `tile` of `phase`.
+  static std::pair<std::size_t, std::size_t> tile_slots(const CellGrid& grid, int phase,
+                                                        std::size_t tile);
+  /// Adds the pairs of tiles [tile_begin, tile_end) of `phase` to the particles' pair sums.
+  void accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
+                  std::size_t tile_begin, std::size_t tile_end) const;
+  /// Forces, v_c and neighbour counts of slots [begin, end) from their pair sums (agents),
+  /// which are reset to zero.
+  void finish(CrowdParticles& particles, std::size_t begin, std::size_t end) const;
 
  private:
-  ModelParams model_;
+  KernelConstants k_;
+  bool unit_range_;  // eta <= 1: the Gaussian's exponent stays in [-1, 0]
 };
 
 }  // namespace sweep::engine

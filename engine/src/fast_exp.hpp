@@ -40,4 +40,23 @@ namespace sweep::engine {
   return p * scale;
 }
 
+/// exp(x) for x in [-1, 0] (the Gaussian weight when eta <= 1): one near-minimax degree-12
+/// polynomial (Chebyshev fit on [-1, 0]), no range reduction; error below 4 ulp.
+[[gnu::always_inline]] inline double exp_unit_interval(double x) {
+  double p = 1.2719039650810423e-09;
+  p = p * x + 2.2905624278899246e-08;
+  p = p * x + 2.721363367981267e-07;
+  p = p * x + 2.7521178006932173e-06;
+  p = p * x + 2.4798998659720724e-05;
+  p = p * x + 0.00019841141919339013;
+  p = p * x + 0.0013888884549085943;
+  p = p * x + 0.008333333234481316;
+  p = p * x + 0.041666666652193346;
+  p = p * x + 0.16666666666540417;
+  p = p * x + 0.4999999999999427;
+  p = p * x + 0.999999999999999;
+  p = p * x + 1.0;
+  return p;
+}
+
 }  // namespace sweep::engine

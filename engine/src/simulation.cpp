@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "crowd_kernel.hpp"
 #include "worker_team.hpp"
@@ -26,6 +27,7 @@ struct Simulation::Impl {
   CrowdParticles particles;
   CellGrid grid;
   std::unique_ptr<WorkerTeam> team;
+  std::vector<std::size_t> tile_load;  // particles in a phase's tiles, cumulative
 
   Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
        double skin_in)
@@ -81,6 +83,7 @@ struct Simulation::Impl {
       largest = std::max(largest, dx * dx + dy * dy);
     }
     set_wall_velocities();
+    particles.update_momenta(0, particles.size());  // the walls' new velocities
     return largest;
   }
 
@@ -113,10 +116,36 @@ struct Simulation::Impl {
     }
   }
 
+  // Each thread takes a contiguous run of a phase's tiles holding about its share of the
+  // particles (an arena's edge rows are nearly empty, so equal tile counts would not do).
+  void accumulate_pairs(const CrowdKernel& kernel) {
+    const auto threads = static_cast<std::size_t>(team->size());
+    for (int phase : {0, 1}) {
+      const std::size_t tiles = CrowdKernel::tiles(grid, phase);
+      tile_load.assign(tiles + 1, 0);
+      for (std::size_t t = 0; t < tiles; ++t) {
+        const auto [first, last] = CrowdKernel::tile_slots(grid, phase, t);
+        tile_load[t + 1] = tile_load[t] + (last - first);
+      }
+      const std::size_t total = tile_load[tiles];
+      team->run(threads, [&](int thread, std::size_t, std::size_t) {
+        const auto chunk = static_cast<std::size_t>(thread);
+        const auto tile_at = [&](std::size_t share) {
+          return static_cast<std::size_t>(
+              std::lower_bound(tile_load.begin(), tile_load.end() - 1, total * share / threads) -
+              tile_load.begin());
+        };
+        kernel.accumulate(particles, grid, phase, tile_at(chunk), tile_at(chunk + 1));
+      });
+    }
+  }
+
   void evaluate_forces() {
     const CrowdKernel kernel(model);
-    team->run(grid.cells(), [&](int, std::size_t begin, std::size_t end) {
-      kernel.evaluate(particles, grid, begin, end);
+    particles.update_momenta(0, particles.size());
+    accumulate_pairs(kernel);
+    team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+      kernel.finish(particles, begin, end);
     });
   }
 
@@ -159,17 +188,21 @@ struct Simulation::Impl {
   void advance(long steps) {
     const double trigger = 0.25 * skin * skin;  // (skin/2)^2
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
+    const CrowdKernel kernel(model);
     for (long k = 0; k < steps; ++k) {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
         largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
+        particles.update_momenta(begin, end);
       });
       double moved = *std::max_element(largest.begin(), largest.end());
       if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
-      evaluate_forces();
-      team->run(particles.size(),
-                [&](int, std::size_t begin, std::size_t end) { kick(begin, end); });
+      accumulate_pairs(kernel);
+      team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+        kernel.finish(particles, begin, end);
+        kick(begin, end);
+      });
       ++step_count;
       time = static_cast<double>(step_count) * dt;
     }

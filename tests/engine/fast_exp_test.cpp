@@ -25,4 +25,14 @@ TEST(FastExp, ExactAtZeroAndAccurateAtTheEndOfItsRange) {
   EXPECT_NEAR(sweep::engine::exp_nonpositive(-700.0) / std::exp(-700.0), 1.0, 1e-15);
 }
 
+TEST(FastExp, UnitIntervalPolynomialMatchesStdExpWithinFourUlp) {
+  double worst = 0;
+  for (int k = 0; k <= 200000; ++k) {
+    const double x = -k / 200000.0;
+    const double exact = std::exp(x);
+    worst = std::max(worst, std::abs(sweep::engine::exp_unit_interval(x) - exact) / exact);
+  }
+  EXPECT_LT(worst, 4 * 2.2204460492503131e-16);
+}
+
 }  // namespace

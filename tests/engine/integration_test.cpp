@@ -27,6 +27,7 @@ TEST(VelocityVerlet, ConservesEnergyWithoutThrustAndDragOver1e5Steps) {
   SimulationParams p = small_arena(6, 1.0);
   p.model.beta = 0;
   p.model.Cv = 0;
+  p.dt_per_contact = 40;
   Simulation sim(p.model, p.time_step(), sweep::engine::initial_state(p));
   auto energy = [&](const ParticleState& s) {
     return sweep::test::kinetic_energy(p.model, s) + sweep::test::contact_energy(p.model, s);
@@ -38,9 +39,10 @@ TEST(VelocityVerlet, ConservesEnergyWithoutThrustAndDragOver1e5Steps) {
     worst = std::max(worst, std::abs(energy(sim.state()) - e0) / e0);
   }
   EXPECT_EQ(sim.step(), 100000);
-  // At dt = t_contact/20 a contact's energy error is O((pi/20)^2) ~ 1% of what is stored in
-  // it; errors of successive collisions do not add up to a drift.
-  EXPECT_LT(worst, 2e-2) << "largest relative energy error over 1e5 steps";
+  // At dt = t_contact/40 a contact's energy error is O((pi/40)^2) ~ 0.6% of what is stored
+  // in it; the errors of successive collisions wander but do not add up to a drift. (Seeds
+  // and round-off orders give 0.15..0.2% here; at t_contact/20 they give 0.6..2.6%.)
+  EXPECT_LT(worst, 6e-3) << "largest relative energy error over 1e5 steps";
 }
 
 TEST(VelocityVerlet, EnergyErrorShrinksAsDtSquared) {

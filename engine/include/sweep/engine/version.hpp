@@ -5,6 +5,6 @@
 
 namespace sweep::engine {
 
-inline constexpr int kEngineVersion = 1;
+inline constexpr int kEngineVersion = 2;
 
 }  // namespace sweep::engine
