@@ -12,8 +12,7 @@ namespace {
 
 constexpr double kGaugeHalfWidth = 5.0;  // the gauge spans x_g +- 5 d
 constexpr int kGaugeMinGrains = 3;       // fewer touching grains there: no flow yet
-constexpr double kSlowSpeed = 0.05;      // at rest: slower than this fraction of u
-constexpr double kDeadFraction = 0.3;    // a bin is dead with this share of its grains at rest
+constexpr double kRestSpeed = 0.05;      // at rest: mean velocity below this fraction of u
 
 // Top of the highest touching grain per column of `columns` equal columns over [x0, x1)
 // (0 where a column holds none).
@@ -91,8 +90,8 @@ double flow_front(const ParticleState& state, const ModelParams& model) {
 void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
                              const ModelParams& model, const InclineDamParams& dam, int bins) {
   if (sums.height.empty())
-    for (auto* v :
-         {&sums.height, &sums.filled, &sums.grains, &sums.slow, &sums.moving, &sums.velocity})
+    for (auto* v : {&sums.height, &sums.filled, &sums.low_grains, &sums.low_velocity, &sums.moving,
+                    &sums.velocity})
       v->assign(static_cast<std::size_t>(bins), 0.0);
   const int nb = static_cast<int>(sums.height.size());
   const double d = model.d, end = dam.end_position(), width = end / nb;
@@ -118,17 +117,9 @@ void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
     const auto b = static_cast<std::size_t>(std::min(nb - 1, static_cast<int>(x / width)));
     sums.moving[b] += 1;
     sums.velocity[b] += state.v[k].x();
-  }
-  // The incoming speed of this sample, or the mean so far while the gauge is dry.
-  const double u =
-      g.flowing ? g.speed : (sums.gauge_samples > 0 ? sums.gauge_speed / sums.gauge_samples : 0);
-  if (!(std::abs(u) > 0)) return;
-  for (std::size_t k = 0; k < state.n_agents; ++k) {
-    const double x = state.r[k].x();
-    if (touching[k] == 0 || x < 0 || x >= end) continue;
-    const auto b = static_cast<std::size_t>(std::min(nb - 1, static_cast<int>(x / width)));
-    sums.grains[b] += 1;
-    if (state.v[k].norm() < kSlowSpeed * std::abs(u)) sums.slow[b] += 1;
+    if (state.r[k].y() >= dam.dam_height()) continue;  // above the crest: the overflow
+    sums.low_grains[b] += 1;
+    sums.low_velocity[b] += state.v[k].x();
   }
 }
 
@@ -157,7 +148,9 @@ FreeSurfaceProfile free_surface_profile(const FreeSurfaceSums& sums, const Model
   double reach = x_dam;
   for (std::size_t b = nb; b-- > 0;) {
     if (p.x[b] >= x_dam) continue;
-    if (!(sums.grains[b] > 0 && sums.slow[b] >= kDeadFraction * sums.grains[b])) break;
+    const double n = sums.low_grains[b];
+    if (!(n > 0 && std::abs(sums.low_velocity[b] / n) < kRestSpeed * std::abs(p.incoming_speed)))
+      break;
     reach = static_cast<double>(b) * width;
   }
   p.dead_zone_length = x_dam - reach;

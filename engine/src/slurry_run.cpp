@@ -227,8 +227,8 @@ struct SlurryRun::Impl {
     out.f64s(depth.count);
     out.f64s(depth.velocity);
     out.f64(depth.samples);
-    for (const auto* v : {&surface.height, &surface.filled, &surface.grains, &surface.slow,
-                          &surface.moving, &surface.velocity})
+    for (const auto* v : {&surface.height, &surface.filled, &surface.low_grains,
+                          &surface.low_velocity, &surface.moving, &surface.velocity})
       out.f64s(*v);
     for (double x :
          {surface.gauge_height, surface.gauge_speed, surface.gauge_samples, surface.samples})
@@ -251,7 +251,7 @@ struct SlurryRun::Impl {
     depth.count = in.f64s();
     depth.velocity = in.f64s();
     depth.samples = in.f64();
-    for (auto* v : {&surface.height, &surface.filled, &surface.grains, &surface.slow,
+    for (auto* v : {&surface.height, &surface.filled, &surface.low_grains, &surface.low_velocity,
                     &surface.moving, &surface.velocity})
       *v = in.f64s();
     for (double* x :

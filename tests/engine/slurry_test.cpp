@@ -400,9 +400,10 @@ TEST(DamFreeSurface, LayerOfKnownHeightAndSpeedGivesItsFroudeNumber) {
     }
   }
   EXPECT_FALSE(p.dead_zone);
-  // The last 0.1 m before the dam at rest: a dead zone of that length.
+  // The last 0.1 m before the dam at rest (the grains at x = 0.9 m too): a dead zone of
+  // that length.
   FreeSurfaceSums dead;
-  accumulate_free_surface(dead, hand_layer(dam, d, 0.03, u, 0.9), model, dam, 24);
+  accumulate_free_surface(dead, hand_layer(dam, d, 0.03, u, 0.9 - d / 4), model, dam, 24);
   const FreeSurfaceProfile q = free_surface_profile(dead, model, dam);
   EXPECT_TRUE(q.dead_zone);
   EXPECT_NEAR(q.dead_zone_length, 0.1, 1e-9);

@@ -166,8 +166,9 @@ struct FreeSurfaceProfile {
   std::vector<double> L_star;        ///< (x - x_gauge) / (dam_position - x_gauge)
   std::vector<double> speed;         ///< mean velocity along the incline of the bin's grains [m/s]
   std::vector<double> local_froude;  ///< speed / sqrt(|g| cos angle height) per bin
-  bool dead_zone = false;            ///< grains at rest (speed < 0.05 u) piled upstream of the dam
-  double dead_zone_length = 0;       ///< its extent upstream of the dam [m]
+  bool dead_zone =
+      false;  ///< grains below the crest at rest on average (mean v < 0.05 u) at the dam
+  double dead_zone_length = 0;  ///< its extent upstream of the dam [m]
 };
 
 /// The flow at the gauge at one instant: grains within 5 d of gauge_position().
@@ -188,19 +189,21 @@ double flow_front(const ParticleState& state, const ModelParams& model);
 /// The sums behind a FreeSurfaceProfile, one sample at a time (kept in checkpoints).
 /// Bins of equal width over [0, end_position()].
 struct FreeSurfaceSums {
-  std::vector<double> height;    ///< per bin: free-surface height summed over samples with grains
-  std::vector<double> filled;    ///< per bin: samples with grains
-  std::vector<double> grains;    ///< per bin: grains counted for the dead-zone test
-  std::vector<double> slow;      ///< per bin: of those, grains slower than 0.05 u
-  std::vector<double> moving;    ///< per bin: touching grains, summed over samples
-  std::vector<double> velocity;  ///< per bin: their velocity along the incline, summed
+  std::vector<double> height;      ///< per bin: free-surface height summed over samples with grains
+  std::vector<double> filled;      ///< per bin: samples with grains
+  std::vector<double> low_grains;  ///< per bin: touching grains below the dam's crest (y < H)
+  std::vector<double> low_velocity;  ///< per bin: their velocity along the incline, summed
+  std::vector<double> moving;        ///< per bin: touching grains, summed over samples
+  std::vector<double> velocity;      ///< per bin: their velocity along the incline, summed
   double gauge_height = 0, gauge_speed = 0, gauge_samples = 0;  ///< sums while flowing
   double samples = 0;
 };
 void accumulate_free_surface(FreeSurfaceSums& sums, const ParticleState& state,
                              const ModelParams& model, const InclineDamParams& dam, int bins);
-/// Time means; a bin upstream of the dam is dead when at least 30% of its grains are at
-/// rest, and the dead zone is the run of dead bins that ends at the dam.
+/// Time means. A bin upstream of the dam is dead when the grains below the dam's crest
+/// have a mean velocity under 0.05 u (u: incoming speed): the time mean, because with
+/// undamped contacts the grains of a deposit keep jiggling at a few % of u. The dead zone
+/// is the run of dead bins that ends at the dam.
 FreeSurfaceProfile free_surface_profile(const FreeSurfaceSums& sums, const ModelParams& model,
                                         const InclineDamParams& dam);
 
