@@ -1,4 +1,5 @@
-// `sweep simulate CONFIG.json [--initial STATE.csv] [--out DIR]`: one run, written to files.
+// `sweep simulate CONFIG.json [--initial STATE.csv] [--out DIR]`: one run, written to files
+// (a crowd run, or a slurry run when the config has a "scenario").
 
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/simulation.hpp"
+#include "sweep/engine/slurry.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 
@@ -97,8 +99,64 @@ nlohmann::json summary_json(const RunResult& r, const orchestrator::RunConfig& c
           {"config", orchestrator::canonical_json(config)}};
 }
 
+// A slurry scenario: its own run, observables and files.
+int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfig& config) {
+  if (!options.initial.empty())
+    throw std::invalid_argument(
+        "--initial is for crowd configs; a slurry run starts from its "
+        "scenario's own initial state");
+  const orchestrator::SlurryConfig& slurry = *config.slurry;
+  engine::SlurryRun run(config.sim.model, slurry.scenario, slurry.control, {}, options.threads);
+  const auto start = std::chrono::steady_clock::now();
+  while (!run.advance(1)) {
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const engine::SlurryResult r = run.result();
+  const fs::path out(options.out);
+  fs::create_directories(out);
+  engine::write_state_csv((out / "state.csv").string(), r.final_state);
+  std::ostringstream profile;
+  profile.precision(10);
+  nlohmann::json summary = {{"scenario", r.scenario},
+                            {"grains", r.grains},
+                            {"steps", r.steps},
+                            {"wall_seconds", wall},
+                            {"Fr", r.Fr},
+                            {"config", orchestrator::canonical_json(config)}};
+  if (r.scenario == "drum") {
+    profile << "depth_m,velocity_m_s,count\n";
+    for (std::size_t k = 0; k < r.depth.depth.size(); ++k)
+      profile << r.depth.depth[k] << ',' << r.depth.velocity[k] << ',' << r.depth.count[k] << '\n';
+    summary["regime"] = engine::regime_name(r.regime);
+    summary["omega"] = r.omega;
+    summary["wall_follow"] = r.drum_metrics.wall_follow;
+    summary["airborne"] = r.drum_metrics.airborne;
+    summary["coverage"] = r.drum_metrics.coverage;
+    summary["V_s"] = r.depth.surface_velocity;
+    summary["fluidized_depth"] = r.depth.fluidized_depth;
+  } else {
+    profile << "x_m,height_m,nfs,L_star\n";
+    for (std::size_t k = 0; k < r.surface.x.size(); ++k)
+      profile << r.surface.x[k] << ',' << r.surface.height[k] << ',' << r.surface.nfs[k] << ','
+              << r.surface.L_star[k] << '\n';
+    summary["incoming_height"] = r.surface.incoming_height;
+    summary["incoming_speed"] = r.surface.incoming_speed;
+    summary["dead_zone"] = r.surface.dead_zone;
+    summary["dead_zone_length"] = r.surface.dead_zone_length;
+  }
+  write_text(out / "profile.csv", profile.str());
+  write_text(out / "summary.json", summary.dump(2) + "\n");
+  std::cout << r.scenario << ": "
+            << (r.scenario == "drum" ? "regime " + engine::regime_name(r.regime) + ", " : "")
+            << "Fr = " << r.Fr << "; wrote " << out.string()
+            << "/{state,profile}.csv and summary.json\n";
+  return 0;
+}
+
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
+  if (config.slurry) return simulate_slurry(options, config);
   engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
                                                           : engine::read_state_csv(options.initial);
   engine::SimulationParams sim = config.sim;

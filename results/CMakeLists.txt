@@ -8,6 +8,7 @@ add_library(sweep_results
   src/hysteresis_figures.cpp
   src/run_figures.cpp
   src/snapshot_figure.cpp
+  src/slurry_figures.cpp
   src/phase_map_figures.cpp
   src/impulse_figures.cpp
   src/study_readme.cpp

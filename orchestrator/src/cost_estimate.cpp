@@ -13,7 +13,11 @@ RunCost run_cost(const RunConfig& config) {
   RunCost cost;
   cost.agents = config.sim.arena.agent_count();
   cost.dt_s = config.sim.time_step();
-  if (c.wait_for_steady) {
+  if (config.slurry) {
+    // A fixed window: equilibrate, then measure.
+    const engine::SlurryControl& s = config.slurry->control;
+    cost.expected_sim_time_s = cost.max_sim_time_s = s.equilibration_time + s.measurement_time;
+  } else if (c.wait_for_steady) {
     // The rule compares two windows after min_time: the earliest it can pass.
     cost.expected_sim_time_s =
         std::max(c.steady.min_time, 2 * c.steady.window) + c.measurement_time;
@@ -28,8 +32,25 @@ RunCost run_cost(const RunConfig& config) {
 
 double measure_throughput(const RunConfig& config, double seconds) {
   using clock = std::chrono::steady_clock;
-  engine::Simulation simulation(config.sim.model, config.sim.time_step(),
-                                engine::initial_state(config.sim), 1);
+  engine::ModelParams model = config.sim.model;
+  engine::ParticleState initial;
+  double skin = config.sim.skin;
+  if (config.slurry) {
+    // The scenario's own initial state and moving walls or tilted gravity, as SlurryRun
+    // sets them; the skin scales with the grains.
+    skin = model.d;
+    if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario)) {
+      model.wall_omega = drum->omega(model);
+      initial = engine::drum_state(model, *drum);
+    } else {
+      const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+      engine::set_incline_gravity(model, dam.angle_deg);
+      initial = engine::incline_dam_state(model, dam);
+    }
+  } else {
+    initial = engine::initial_state(config.sim);
+  }
+  engine::Simulation simulation(model, config.sim.time_step(), std::move(initial), 1, skin);
   simulation.advance(5);  // first force evaluation and cell build out of the timing
   const auto start = clock::now();
   long steps = 0;

@@ -53,6 +53,19 @@ const std::vector<std::string>& GridStudy::chainable_keys() {
   return keys;
 }
 
+const std::vector<std::string>& GridStudy::slurry_model_axis_keys() {
+  static const std::vector<std::string> keys = {"d",  "m",   "kn", "alpha",   "beta",
+                                                "Cv", "eta", "h",  "h_over_d"};
+  return keys;
+}
+
+std::vector<std::string> GridStudy::scenario_axis_keys(const std::string& kind) {
+  std::vector<std::string> keys;
+  for (const std::string& key : scenario_keys(kind))
+    if (key != "kind" && key != "seed") keys.push_back(key);
+  return keys;
+}
+
 std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::string& file) {
   std::unique_ptr<GridStudy> study(new GridStudy(parse_study_definition(document, file, keys())));
   if (!document.contains("axes"))
@@ -62,19 +75,39 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
   const json& axes = document.at("axes");
   if (!axes.is_object() || axes.empty())
     fail(file, "/axes", "expected a non-empty object {model key: values}, got " + axes.dump());
+  // A slurry grid sweeps the force law and the scenario; a crowd grid the model alone.
+  const std::optional<SlurryConfig>& slurry = study->definition().base_config.slurry;
+  const std::string scenario = slurry ? engine::scenario_name(slurry->scenario) : std::string();
+  const std::vector<std::string> model_axes = slurry ? slurry_model_axis_keys() : axis_keys();
+  const std::vector<std::string> scenario_axes =
+      slurry ? scenario_axis_keys(scenario) : std::vector<std::string>{};
+  std::vector<std::string> allowed = model_axes;
+  allowed.insert(allowed.end(), scenario_axes.begin(), scenario_axes.end());
+  const auto contains = [](const std::vector<std::string>& keys, const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
   for (const auto& [key, spec] : axes.items()) {
     const std::string path = "/axes/" + key;
     if (key == "seed") fail(file, path, "replicas are given by the top-level 'seeds' list");
-    if (std::find(axis_keys().begin(), axis_keys().end(), key) == axis_keys().end()) {
-      const std::string near = closest_key(key, axis_keys());
+    if (!contains(allowed, key)) {
+      const std::string near = closest_key(key, allowed);
       fail(file, path,
            "unknown axis '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
-               "; allowed axes: " + list_of(axis_keys()));
+               "; allowed axes" + (slurry ? " of a " + scenario + " grid" : std::string()) + ": " +
+               list_of(allowed));
     }
-    study->axes_.push_back({key, parse_value_list(spec, file, path)});
+    study->axes_.push_back({key, parse_value_list(spec, file, path),
+                            contains(scenario_axes, key) ? "scenario" : "model"});
   }
-  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
-           {"R", "R_over_d"}, {"h", "h_over_d"}, {"N", "density"}, {"dt", "dt_per_contact"}})
+  if (slurry && document.contains("chain_along"))
+    fail(file, "/chain_along",
+         "slurry runs start from their scenario's initial state; chains are for crowd grids");
+  for (const auto& [a, b] :
+       std::vector<std::pair<std::string, std::string>>{{"R", "R_over_d"},
+                                                        {"h", "h_over_d"},
+                                                        {"N", "density"},
+                                                        {"dt", "dt_per_contact"},
+                                                        {"rpm", "Fr"}})
     if (axes.contains(a) && axes.contains(b))
       fail(file, "/axes/" + b, "'" + a + "' and '" + b + "' are the same parameter; sweep one");
 
@@ -137,7 +170,8 @@ RunGraph GridStudy::expand(const ExternalRunLookup&) const {
       for (std::size_t a = 0; a < n_axes; ++a) {
         std::size_t k = digit[a];
         if (chained_ && a + 1 == n_axes && descending_) k = inner - 1 - k;
-        overrides.push_back({axes_[a].key, axes_[a].values[k], "/axes/" + axes_[a].key});
+        overrides.push_back(
+            {axes_[a].key, axes_[a].values[k], "/axes/" + axes_[a].key, axes_[a].section});
         const std::string value = axes_[a].key + "=" + format_value(axes_[a].values[k]);
         point += (point.empty() ? "" : " ") + value;
         if (chained_ && a + 1 < n_axes) outer_label += value + " ";

@@ -135,6 +135,209 @@ engine::RunControl parse_run(const json& j, const std::string& file, const std::
   return c;
 }
 
+// ---- slurry runs ----
+
+// Kept apart from the crowd's ModelParams parsing: another default set (slurry_model()) and
+// no arena; "g" is the drum's gravity, while the incline's comes from its angle.
+engine::ModelParams parse_slurry_model(const json& j, const std::string& file,
+                                       const std::string& path, bool gravity_allowed) {
+  engine::ModelParams model = engine::slurry_model();
+  const double h_over_d = model.h / model.d;
+  model.d = number_at(j, "d", model.d, file, path);
+  model.m = number_at(j, "m", model.m, file, path);
+  model.kn = number_at(j, "kn", model.kn, file, path);
+  model.alpha = number_at(j, "alpha", model.alpha, file, path);
+  model.beta = number_at(j, "beta", model.beta, file, path);
+  model.Cv = number_at(j, "Cv", model.Cv, file, path);
+  model.eta = number_at(j, "eta", model.eta, file, path);
+  reject_both(j, "h", "h_over_d", file, path);
+  model.h = j.contains("h_over_d") ? number_at(j, "h_over_d", h_over_d, file, path) * model.d
+                                   : number_at(j, "h", h_over_d * model.d, file, path);
+  model.walls_in_average = bool_at(j, "walls_in_average", model.walls_in_average, file, path);
+  if (j.contains("g")) {
+    const json& g = j.at("g");
+    if (!gravity_allowed)
+      fail(file, join_path(path, "g"),
+           "an incline_dam run's gravity is |g| = 9.81 m/s^2 tilted by /scenario/angle_deg; "
+           "leave 'g' out");
+    if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number())
+      fail(file, join_path(path, "g"), "expected [gx, gy] in m/s^2, got " + g.dump());
+    model.gx = g[0].get<double>();
+    model.gy = g[1].get<double>();
+  }
+  return model;
+}
+
+std::string scenario_kind(const json& scenario, const std::string& file, const std::string& path) {
+  const std::string kind_path = join_path(path, "kind");
+  if (!scenario.contains("kind"))
+    fail(file, kind_path, "missing; allowed values: drum, incline_dam");
+  const json& kind = scenario.at("kind");
+  if (!kind.is_string())
+    fail(file, kind_path, "expected a string (drum, incline_dam), got " + kind.dump());
+  const std::string name = kind.get<std::string>();
+  if (std::find(scenario_kinds().begin(), scenario_kinds().end(), name) == scenario_kinds().end()) {
+    const std::string near = closest_key(name, scenario_kinds());
+    fail(file, kind_path,
+         "unknown scenario \"" + name + "\"" +
+             (near.empty() ? "" : " (did you mean \"" + near + "\"?)") +
+             "; allowed values: drum, incline_dam");
+  }
+  return name;
+}
+
+engine::DrumParams parse_drum(const json& j, const std::string& file, const std::string& path) {
+  engine::DrumParams drum;
+  drum.D = number_at(j, "D", drum.D, file, path);
+  drum.fill = number_at(j, "fill", drum.fill, file, path);
+  drum.packing = number_at(j, "packing", drum.packing, file, path);
+  drum.N = static_cast<int>(integer_at(j, "N", 0, 1, file, path));
+  reject_both(j, "rpm", "Fr", file, path);
+  if (!j.contains("rpm") && !j.contains("Fr"))
+    fail(file, join_path(path, "rpm"),
+         "missing: give the drum's speed as 'rpm' [rev/min] or as the Froude number 'Fr' = "
+         "omega^2 (D/2) / |g|");
+  drum.rpm = number_at(j, "rpm", 0.0, file, path);
+  drum.Fr = number_at(j, "Fr", 0.0, file, path);
+  if (j.contains("rpm") && drum.rpm <= 0)
+    fail(file, join_path(path, "rpm"), "= " + j.at("rpm").dump() + ": must be > 0 rev/min");
+  if (j.contains("Fr") && drum.Fr <= 0)
+    fail(file, join_path(path, "Fr"), "= " + j.at("Fr").dump() + ": must be > 0");
+  drum.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
+  drum.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
+  return drum;
+}
+
+engine::InclineDamParams parse_dam(const json& j, const std::string& file,
+                                   const std::string& path) {
+  engine::InclineDamParams dam;
+  dam.angle_deg = number_at(j, "angle_deg", dam.angle_deg, file, path);
+  dam.flow_height = number_at(j, "flow_height", dam.flow_height, file, path);
+  dam.release_length = number_at(j, "release_length", dam.release_length, file, path);
+  dam.run_length = number_at(j, "run_length", dam.run_length, file, path);
+  dam.H_over_h = number_at(j, "H_over_h", dam.H_over_h, file, path);
+  dam.runout_length = number_at(j, "runout_length", dam.runout_length, file, path);
+  dam.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
+  dam.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
+  return dam;
+}
+
+engine::SlurryControl parse_slurry_run(const json& j, const std::string& file,
+                                       const std::string& path) {
+  engine::SlurryControl c;
+  reject_both(j, "dt", "dt_per_contact", file, path);
+  c.dt = number_at(j, "dt", 0.0, file, path);
+  if (j.contains("dt") && c.dt <= 0)
+    fail(file, join_path(path, "dt"), "= " + j.at("dt").dump() + ": must be > 0 s");
+  c.dt_per_contact = number_at(j, "dt_per_contact", c.dt_per_contact, file, path);
+  c.equilibration_time = number_at(j, "equilibration_time", c.equilibration_time, file, path);
+  c.measurement_time = number_at(j, "measurement_time", c.measurement_time, file, path);
+  c.sample_interval = number_at(j, "sample_interval", c.sample_interval, file, path);
+  c.depth_bins = static_cast<int>(integer_at(j, "depth_bins", c.depth_bins, 1, file, path));
+  c.surface_bins = static_cast<int>(integer_at(j, "surface_bins", c.surface_bins, 1, file, path));
+  return c;
+}
+
+// The engine names the parameter it rejects ("fill", maybe "drum.fill"); point at the key.
+std::string slurry_key_path(std::string parameter, const std::string& kind,
+                            const std::string& json_path) {
+  if (const std::size_t dot = parameter.rfind('.'); dot != std::string::npos)
+    parameter = parameter.substr(dot + 1);
+  const auto has = [&](const std::vector<std::string>& keys) {
+    return std::find(keys.begin(), keys.end(), parameter) != keys.end();
+  };
+  if (has(scenario_keys(kind))) return join_path(json_path, "scenario/" + parameter);
+  if (parameter == "omega" || parameter == "wall_omega")
+    return join_path(json_path, "scenario/rpm");
+  if (has(slurry_run_keys())) return join_path(json_path, "run/" + parameter);
+  return join_path(json_path, "model/" + parameter);
+}
+
+RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json& scenario_j,
+                              const std::string& file, const std::string& json_path) {
+  const std::string model_path = join_path(json_path, "model");
+  const std::string run_path = join_path(json_path, "run");
+  const std::string scenario_path = join_path(json_path, "scenario");
+  require_object(scenario_j, file, scenario_path);
+  const std::string kind = scenario_kind(scenario_j, file, scenario_path);
+  reject_unknown_keys(scenario_j, scenario_keys(kind), file, scenario_path);
+  reject_unknown_keys(model_j, slurry_model_keys(), file, model_path);
+  reject_unknown_keys(run_j, slurry_run_keys(), file, run_path);
+
+  RunConfig result;
+  engine::ModelParams model = parse_slurry_model(model_j, file, model_path, kind == "drum");
+  SlurryConfig slurry;
+  slurry.control = parse_slurry_run(run_j, file, run_path);
+  try {
+    engine::validate(model);
+    if (kind == "drum") {
+      const engine::DrumParams drum = parse_drum(scenario_j, file, scenario_path);
+      engine::validate(drum, model);
+      slurry.scenario = drum;
+      result.sim.arena.R = drum.D / 2;
+      result.sim.arena.seed = drum.seed;
+    } else {
+      const engine::InclineDamParams dam = parse_dam(scenario_j, file, scenario_path);
+      engine::validate(dam, model);
+      slurry.scenario = dam;
+      result.sim.arena.R = 0;
+      result.sim.arena.seed = dam.seed;
+    }
+    engine::validate(slurry.control, model);
+  } catch (const engine::ParameterError& error) {
+    throw ConfigError(file + ": " + slurry_key_path(error.parameter(), kind, json_path) + ": " +
+                      error.what());
+  }
+  result.sim.model = model;
+  result.sim.dt = slurry.control.dt;
+  result.sim.dt_per_contact = slurry.control.dt_per_contact;
+  result.slurry = slurry;
+  result.sim.arena.N = slurry_grain_count(result);
+  return result;
+}
+
+json canonical_slurry_json(const RunConfig& config) {
+  const engine::ModelParams& m = config.sim.model;
+  const engine::SlurryControl& c = config.slurry->control;
+  json model = {{"d", m.d},         {"m", m.m},       {"kn", m.kn},
+                {"alpha", m.alpha}, {"beta", m.beta}, {"Cv", m.Cv},
+                {"eta", m.eta},     {"h", m.h},       {"walls_in_average", m.walls_in_average}};
+  json run = {{"dt", config.sim.time_step()},
+              {"equilibration_time", c.equilibration_time},
+              {"measurement_time", c.measurement_time},
+              {"sample_interval", c.sample_interval}};
+  json scenario;
+  if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario)) {
+    model["g"] = {m.gx, m.gy};
+    run["depth_bins"] = c.depth_bins;
+    // The speed as given (rpm or Fr): either parses back to the same omega.
+    scenario = {{"kind", "drum"},
+                {"D", drum->D},
+                {"fill", drum->fill},
+                {"packing", drum->packing},
+                {"N", drum->grain_count(m)},
+                {"wall_spacing", drum->wall_spacing > 0 ? drum->wall_spacing : m.d / 2},
+                {"seed", drum->seed}};
+    if (drum->rpm > 0)
+      scenario["rpm"] = drum->rpm;
+    else
+      scenario["Fr"] = drum->Fr;
+  } else {
+    const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+    run["surface_bins"] = c.surface_bins;
+    scenario = {{"kind", "incline_dam"},
+                {"angle_deg", dam.angle_deg},
+                {"flow_height", dam.flow_height},
+                {"release_length", dam.release_length},
+                {"run_length", dam.run_length},
+                {"H_over_h", dam.H_over_h},
+                {"runout_length", dam.runout_length},
+                {"wall_spacing", dam.wall_spacing > 0 ? dam.wall_spacing : m.d / 2},
+                {"seed", dam.seed}};
+  }
+  return {{"model", model}, {"scenario", scenario}, {"run", run}};
+}
+
 // Engine messages read "name = value: allowed"; map the name back to the JSON key.
 std::string json_key_of_parameter(const std::string& parameter) {
   if (parameter.rfind("run.", 0) == 0) return "run/" + parameter.substr(4);
@@ -182,6 +385,43 @@ const std::vector<std::string>& run_keys() {
   return keys;
 }
 
+const std::vector<std::string>& slurry_model_keys() {
+  static const std::vector<std::string> keys = {
+      "d", "m", "kn", "alpha", "beta", "Cv", "eta", "h", "h_over_d", "walls_in_average", "g"};
+  return keys;
+}
+
+const std::vector<std::string>& slurry_run_keys() {
+  static const std::vector<std::string> keys = {
+      "dt",         "dt_per_contact", "equilibration_time", "measurement_time", "sample_interval",
+      "depth_bins", "surface_bins"};
+  return keys;
+}
+
+const std::vector<std::string>& scenario_kinds() {
+  static const std::vector<std::string> kinds = {"drum", "incline_dam"};
+  return kinds;
+}
+
+const std::vector<std::string>& scenario_keys(const std::string& kind) {
+  static const std::vector<std::string> drum = {"kind", "D",  "fill",         "packing", "N",
+                                                "rpm",  "Fr", "wall_spacing", "seed"};
+  static const std::vector<std::string> dam = {"kind",           "angle_deg",    "flow_height",
+                                               "release_length", "run_length",   "H_over_h",
+                                               "runout_length",  "wall_spacing", "seed"};
+  return kind == "drum" ? drum : dam;
+}
+
+int slurry_grain_count(const RunConfig& config) {
+  const engine::ModelParams& model = config.sim.model;
+  if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario))
+    return drum->grain_count(model);
+  const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+  const double grain_area = M_PI * model.d * model.d / 4;
+  return std::max(
+      1, static_cast<int>(std::lround(0.82 * dam.flow_height * dam.release_length / grain_area)));
+}
+
 void fail(const std::string& file, const std::string& json_path, const std::string& message) {
   throw ConfigError(file + ": " + (json_path.empty() ? "/" : json_path) + ": " + message);
 }
@@ -215,7 +455,7 @@ void reject_unknown_keys(const json& object, const std::vector<std::string>& kno
 RunConfig parse_run_config(const json& config, const std::string& file,
                            const std::string& json_path) {
   require_object(config, file, json_path);
-  reject_unknown_keys(config, {"model", "run", "description"}, file, json_path);
+  reject_unknown_keys(config, {"model", "run", "scenario", "description"}, file, json_path);
   RunConfig result;
   const json empty = json::object();
   const json& model = config.contains("model") ? config.at("model") : empty;
@@ -224,6 +464,8 @@ RunConfig parse_run_config(const json& config, const std::string& file,
   const std::string run_path = join_path(json_path, "run");
   require_object(model, file, model_path);
   require_object(run, file, run_path);
+  if (config.contains("scenario"))
+    return parse_slurry_config(model, run, config.at("scenario"), file, json_path);
   reject_unknown_keys(model, model_keys(), file, model_path);
   reject_unknown_keys(run, run_keys(), file, run_path);
   result.sim.model = parse_model(model, file, model_path, result.sim);
@@ -253,6 +495,7 @@ RunConfig load_run_config(const std::string& file) {
 }
 
 json canonical_json(const RunConfig& config) {
+  if (config.slurry) return canonical_slurry_json(config);
   const engine::SimulationParams& s = config.sim;
   const engine::ModelParams& m = s.model;
   const engine::RunControl& c = config.control;

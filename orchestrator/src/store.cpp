@@ -156,6 +156,92 @@ CREATE TABLE IF NOT EXISTS probes (
 );
 CREATE INDEX IF NOT EXISTS probes_by_search ON probes (study, search);
 
+-- Passive slurries (thesis ch. 4): lengths in m, speeds in m/s, omega in rad/s.
+CREATE TABLE IF NOT EXISTS slurry_runs (
+  run_id         TEXT PRIMARY KEY,
+  scenario       TEXT NOT NULL CHECK (scenario IN ('drum', 'incline_dam')),
+  D REAL, fill REAL, packing REAL, rpm REAL, Fr REAL, omega REAL,
+  angle_deg REAL, flow_height REAL, release_length REAL, run_length REAL, H_over_h REAL,
+  dam_height REAL, dam_position REAL, runout_length REAL,
+  wall_spacing   REAL,
+  seed           INTEGER,
+  equilibration_time_s REAL,
+  measurement_time_s   REAL,
+  scenario_json  TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS slurry_results (
+  run_id           TEXT PRIMARY KEY,
+  scenario         TEXT NOT NULL,
+  grains           INTEGER,
+  steps            INTEGER,
+  omega            REAL,
+  Fr               REAL,
+  regime           TEXT,
+  wall_follow      REAL,
+  airborne         REAL,
+  coverage         REAL,
+  bed_angle        REAL,
+  surface_speed    REAL,
+  V_s              REAL,
+  fluidized_depth  REAL,
+  incoming_height  REAL,
+  incoming_speed   REAL,
+  froude           REAL,
+  dead_zone        INTEGER,
+  dead_zone_length REAL
+);
+CREATE TABLE IF NOT EXISTS depth_profiles (
+  run_id   TEXT NOT NULL,
+  bin      INTEGER NOT NULL,
+  depth    REAL,
+  velocity REAL,
+  count    REAL,
+  PRIMARY KEY (run_id, bin)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS free_surface_profiles (
+  run_id TEXT NOT NULL,
+  bin    INTEGER NOT NULL,
+  x      REAL,
+  height REAL,
+  nfs    REAL,
+  L_star REAL,
+  PRIMARY KEY (run_id, bin)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS slurry_samples (
+  run_id         TEXT NOT NULL,
+  sample         INTEGER NOT NULL,
+  t_s            REAL,
+  wall_follow    REAL,
+  airborne       REAL,
+  coverage       REAL,
+  bed_angle      REAL,
+  surface_speed  REAL,
+  front          REAL,
+  froude         REAL,
+  kinetic_energy REAL,
+  PRIMARY KEY (run_id, sample)
+) WITHOUT ROWID;
+
+CREATE VIEW IF NOT EXISTS drum_regimes AS
+SELECT sr.study, r.Cv, s.Fr, s.rpm, s.omega, s.D, s.fill, r.d, r.seed, res.regime,
+       res.wall_follow, res.airborne, res.coverage, res.bed_angle, res.surface_speed,
+       res.V_s, res.fluidized_depth, res.grains, r.run_id
+FROM study_runs sr
+JOIN runs r ON r.run_id = sr.run_id
+JOIN slurry_runs s ON s.run_id = r.run_id AND s.scenario = 'drum'
+JOIN slurry_results res ON res.run_id = r.run_id
+ORDER BY sr.study, s.D, s.fill, r.Cv, s.Fr, r.seed;
+
+CREATE VIEW IF NOT EXISTS dam_froude AS
+SELECT sr.study, r.Cv, s.H_over_h, s.angle_deg, s.flow_height, s.dam_height, r.seed,
+       res.froude AS Fr, res.incoming_height, res.incoming_speed, res.dead_zone,
+       res.dead_zone_length, res.grains, r.run_id
+FROM study_runs sr
+JOIN runs r ON r.run_id = sr.run_id
+JOIN slurry_runs s ON s.run_id = r.run_id AND s.scenario = 'incline_dam'
+JOIN slurry_results res ON res.run_id = r.run_id
+ORDER BY sr.study, r.Cv, s.H_over_h, r.seed;
+
 CREATE VIEW IF NOT EXISTS hysteresis AS
 SELECT sr.study, r.R_over_d, r.seed, sr.direction, sr.position, r.Cv,
        res.Vavg, res.Vavg_err, res.G, res.speed, res.rotation_sense, res.phase,
@@ -343,6 +429,49 @@ const std::string& Store::path() const {
 
 namespace {
 
+const auto finite = [](double x) { return std::isfinite(x) ? std::optional(x) : std::nullopt; };
+
+void insert_slurry_run(SqliteStatement& q, const RunNode& node) {
+  const SlurryConfig& slurry = *node.config.slurry;
+  const engine::ModelParams& model = node.config.sim.model;
+  const nlohmann::json canonical = canonical_json(node.config);
+  q.bind(1, node.run_id).bind(2, engine::scenario_name(slurry.scenario));
+  for (int column = 3; column <= 17; ++column) q.bind(column, std::optional<double>());
+  if (const auto* drum = std::get_if<engine::DrumParams>(&slurry.scenario)) {
+    // Speed both ways, the one the config gave exactly (queries match it) and the other
+    // resolved: maps read Fr, people rpm.
+    const double omega = drum->omega(model);
+    const double g = std::hypot(model.gx, model.gy);
+    const std::optional<double> Fr = drum->Fr > 0 ? std::optional(drum->Fr)
+                                     : g > 0      ? std::optional(omega * omega * drum->D / 2 / g)
+                                                  : std::nullopt;
+    q.bind(3, drum->D)
+        .bind(4, drum->fill)
+        .bind(5, drum->packing)
+        .bind(6, drum->rpm > 0 ? drum->rpm : omega * 60 / (2 * M_PI))
+        .bind(7, Fr)
+        .bind(8, omega)
+        .bind(17, drum->wall_spacing > 0 ? drum->wall_spacing : model.d / 2)
+        .bind(18, static_cast<std::int64_t>(drum->seed));
+  } else {
+    const auto& dam = std::get<engine::InclineDamParams>(slurry.scenario);
+    q.bind(9, dam.angle_deg)
+        .bind(10, dam.flow_height)
+        .bind(11, dam.release_length)
+        .bind(12, dam.run_length)
+        .bind(13, dam.H_over_h)
+        .bind(14, dam.dam_height())
+        .bind(15, dam.dam_position())
+        .bind(16, dam.runout_length)
+        .bind(17, dam.wall_spacing > 0 ? dam.wall_spacing : model.d / 2)
+        .bind(18, static_cast<std::int64_t>(dam.seed));
+  }
+  q.bind(19, slurry.control.equilibration_time)
+      .bind(20, slurry.control.measurement_time)
+      .bind(21, canonical.at("scenario").dump());
+  q.run();
+}
+
 void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGraph& graph,
                  const std::vector<std::size_t>& indices) {
   SqliteStatement run = db.prepare(std::string(R"sql(
@@ -359,14 +488,27 @@ void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGr
     INSERT OR IGNORE INTO probes (run_id, study, search, direction, mode, r0_over_R, x0_over_R,
       y0_over_R, u, fraction, base_run_id)
     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11))sql");
+  SqliteStatement slurry = db.prepare(R"sql(
+    INSERT OR IGNORE INTO slurry_runs (run_id, scenario, D, fill, packing, rpm, Fr, omega,
+      angle_deg, flow_height, release_length, run_length, H_over_h, dam_height, dam_position,
+      runout_length, wall_spacing, seed, equilibration_time_s, measurement_time_s,
+      scenario_json)
+    VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
+      ?19, ?20, ?21))sql");
   const std::string version = engine_version();
   for (std::size_t index : indices) {
     const RunNode& node = graph.node(index);
     if (node.external) continue;
     const engine::SimulationParams& sim = node.config.sim;
     const int N = sim.arena.agent_count();
-    const double R = sim.arena.R;
-    const double density = sim.arena.N == 0 ? sim.arena.density : N / (M_PI * R * R);
+    // A slurry run has no arena: R is the drum's radius (none on the incline), no density.
+    const bool is_slurry = node.config.slurry.has_value();
+    const std::optional<double> R =
+        is_slurry && sim.arena.R <= 0 ? std::nullopt : std::optional(sim.arena.R);
+    const std::optional<double> density =
+        is_slurry ? std::nullopt
+                  : std::optional(sim.arena.N == 0 ? sim.arena.density
+                                                   : N / (M_PI * sim.arena.R * sim.arena.R));
     const std::string parent = node.parent ? graph.node(*node.parent).run_id : "";
     run.bind(1, node.run_id)
         .bind(2, study.name)
@@ -383,7 +525,7 @@ void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGr
         .bind(13, sim.model.eta)
         .bind(14, sim.model.h)
         .bind(15, R)
-        .bind(16, R / sim.model.d)
+        .bind(16, R ? std::optional(*R / sim.model.d) : std::nullopt)
         .bind(17, N)
         .bind(18, density)
         .bind(19, sim.time_step())
@@ -398,6 +540,7 @@ void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGr
         .bind_or_null(4, node.direction)
         .bind(5, node.position);
     member.run();
+    if (is_slurry) insert_slurry_run(slurry, node);
     if (!node.search.empty() && node.impulse) {
       const engine::ImpulseSpec& spec = *node.impulse;
       probe.bind(1, node.run_id)
@@ -641,6 +784,137 @@ void Store::record_done(const RunNode& node, const engine::RunResult& result, do
   transaction.commit();
 }
 
+void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& result,
+                               double wall_s, int threads, const OutputOptions& output,
+                               bool keep_final_state) {
+  std::lock_guard lock(impl_->mutex);
+  SqliteConnection& db = *impl_->db;
+  SqliteTransaction transaction(db);
+  const std::string& id = node.run_id;
+  const bool drum = result.scenario == "drum";
+  {
+    // N: the grains the scenario really built (the incline's is estimated at registration).
+    SqliteStatement q = db.prepare(std::string(R"sql(
+      UPDATE runs SET status = 'done', error = NULL, finished = )sql") +
+                                   kNow + R"sql(,
+        wall_s = ?2, threads = ?3, steps = ?4, sim_time_s = ?5, converged = 1, N = ?6
+        WHERE run_id = ?1)sql");
+    q.bind(1, id)
+        .bind(2, wall_s)
+        .bind(3, threads)
+        .bind(4, static_cast<std::int64_t>(result.steps))
+        .bind(5, result.final_state.time)
+        .bind(6, result.grains);
+    q.run();
+  }
+  {
+    SqliteStatement q = db.prepare(R"sql(
+      INSERT INTO slurry_results (run_id, scenario, grains, steps, omega, Fr, regime,
+        wall_follow, airborne, coverage, bed_angle, surface_speed, V_s, fluidized_depth,
+        incoming_height, incoming_speed, froude, dead_zone, dead_zone_length)
+      VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
+        ?19))sql");
+    const engine::DrumMetrics& m = result.drum_metrics;
+    const engine::FreeSurfaceProfile& f = result.surface;
+    const auto if_drum = [&](double x) { return drum ? finite(x) : std::nullopt; };
+    const auto if_dam = [&](double x) { return drum ? std::nullopt : finite(x); };
+    q.bind(1, id)
+        .bind(2, result.scenario)
+        .bind(3, result.grains)
+        .bind(4, static_cast<std::int64_t>(result.steps))
+        .bind(5, if_drum(result.omega))
+        .bind(6, finite(result.Fr))
+        .bind_or_null(7, drum ? engine::regime_name(result.regime) : std::string())
+        .bind(8, if_drum(m.wall_follow))
+        .bind(9, if_drum(m.airborne))
+        .bind(10, if_drum(m.coverage))
+        .bind(11, if_drum(m.bed_angle))
+        .bind(12, if_drum(m.surface_speed))
+        .bind(13, if_drum(result.depth.surface_velocity))
+        .bind(14, if_drum(result.depth.fluidized_depth))
+        .bind(15, if_dam(f.incoming_height))
+        .bind(16, if_dam(f.incoming_speed))
+        .bind(17, if_dam(f.froude))
+        .bind(18, drum ? std::optional<double>() : std::optional<double>(f.dead_zone ? 1 : 0))
+        .bind(19, if_dam(f.dead_zone_length));
+    q.run();
+  }
+  if (output.profiles && drum) {
+    const engine::DepthProfile& p = result.depth;
+    SqliteStatement q = db.prepare(
+        "INSERT INTO depth_profiles (run_id, bin, depth, velocity, count) "
+        "VALUES (?1, ?2, ?3, ?4, ?5)");
+    for (std::size_t i = 0; i < p.depth.size(); ++i) {
+      q.bind(1, id)
+          .bind(2, static_cast<std::int64_t>(i))
+          .bind(3, p.depth[i])
+          .bind(4, i < p.velocity.size() ? finite(p.velocity[i]) : std::nullopt)
+          .bind(5, i < p.count.size() ? finite(p.count[i]) : std::nullopt);
+      q.run();
+    }
+  }
+  if (output.profiles && !drum) {
+    const engine::FreeSurfaceProfile& p = result.surface;
+    SqliteStatement q = db.prepare(
+        "INSERT INTO free_surface_profiles (run_id, bin, x, height, nfs, L_star) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    const auto at = [](const std::vector<double>& xs, std::size_t i) {
+      return i < xs.size() && std::isfinite(xs[i]) ? std::optional(xs[i]) : std::nullopt;
+    };
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      q.bind(1, id)
+          .bind(2, static_cast<std::int64_t>(i))
+          .bind(3, p.x[i])
+          .bind(4, at(p.height, i))
+          .bind(5, at(p.nfs, i))
+          .bind(6, at(p.L_star, i));
+      q.run();
+    }
+  }
+  if (output.samples) {
+    SqliteStatement q = db.prepare(R"sql(
+      INSERT INTO slurry_samples (run_id, sample, t_s, wall_follow, airborne, coverage,
+        bed_angle, surface_speed, front, froude, kinetic_energy)
+      VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11))sql");
+    for (std::size_t i = 0; i < result.series.size(); ++i) {
+      const engine::SlurrySample& s = result.series[i];
+      const auto if_drum = [&](double x) { return drum ? finite(x) : std::nullopt; };
+      const auto if_dam = [&](double x) { return drum ? std::nullopt : finite(x); };
+      q.bind(1, id)
+          .bind(2, static_cast<std::int64_t>(i))
+          .bind(3, s.t)
+          .bind(4, if_drum(s.drum.wall_follow))
+          .bind(5, if_drum(s.drum.airborne))
+          .bind(6, if_drum(s.drum.coverage))
+          .bind(7, if_drum(s.drum.bed_angle))
+          .bind(8, if_drum(s.drum.surface_speed))
+          .bind(9, if_dam(s.front))
+          .bind(10, if_dam(s.froude))
+          .bind(11, finite(s.kinetic_energy));
+      q.run();
+    }
+  }
+  if (keep_final_state) {
+    SqliteStatement q = db.prepare(
+        "INSERT OR REPLACE INTO final_states (run_id, format_version, n_agents, n_walls, "
+        "sim_time_s, state) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    const engine::ParticleState& state = result.final_state;
+    q.bind(1, id)
+        .bind(2, static_cast<std::int64_t>(engine::kCheckpointVersion))
+        .bind(3, static_cast<std::int64_t>(state.n_agents))
+        .bind(4, static_cast<std::int64_t>(state.n_walls()))
+        .bind(5, state.time)
+        .bind(6, engine::encode_checkpoint(state));
+    q.run();
+  }
+  {
+    SqliteStatement q = db.prepare("DELETE FROM checkpoints WHERE run_id = ?1");
+    q.bind(1, id);
+    q.run();
+  }
+  transaction.commit();
+}
+
 void Store::record_failed(const std::string& run_id, const std::string& reason, double wall_s) {
   std::lock_guard lock(impl_->mutex);
   SqliteStatement q = impl_->db->prepare(
@@ -660,8 +934,11 @@ std::optional<engine::ParticleState> Store::final_state(const std::string& run_i
 
 std::optional<RunSummary> Store::summary(const std::string& run_id) {
   std::lock_guard lock(impl_->mutex);
-  SqliteStatement q =
-      impl_->db->prepare("SELECT Vavg, rotation_sense, phase FROM results WHERE run_id = ?1");
+  // A slurry run's regime (or its scenario, on the incline) stands for the phase.
+  SqliteStatement q = impl_->db->prepare(R"sql(
+    SELECT Vavg, rotation_sense, phase FROM results WHERE run_id = ?1
+    UNION ALL
+    SELECT 0, 0, COALESCE(regime, scenario) FROM slurry_results WHERE run_id = ?1)sql");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
   return RunSummary{q.is_null(0) ? 0.0 : q.column_double(0), static_cast<int>(q.column_int(1)),

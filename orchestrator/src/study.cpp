@@ -10,8 +10,11 @@ using nlohmann::json;
 
 // Keys that give the same parameter two ways: setting one drops the other from the base.
 const char* alternative_key(const std::string& key) {
-  static const std::vector<std::pair<const char*, const char*>> pairs = {
-      {"R", "R_over_d"}, {"h", "h_over_d"}, {"N", "density"}, {"dt", "dt_per_contact"}};
+  static const std::vector<std::pair<const char*, const char*>> pairs = {{"R", "R_over_d"},
+                                                                         {"h", "h_over_d"},
+                                                                         {"N", "density"},
+                                                                         {"dt", "dt_per_contact"},
+                                                                         {"rpm", "Fr"}};
   for (const auto& [a, b] : pairs) {
     if (key == a) return b;
     if (key == b) return a;
@@ -73,7 +76,7 @@ std::vector<std::uint64_t> parse_seeds(const json& j, const std::string& file) {
 
 const std::vector<std::string>& common_study_keys() {
   static const std::vector<std::string> keys = {"name", "kind",  "description", "model",
-                                                "run",  "seeds", "output"};
+                                                "run",  "seeds", "output",      "scenario"};
   return keys;
 }
 
@@ -101,6 +104,15 @@ StudyDefinition parse_study_definition(const json& document, const std::string& 
   study.base = json::object();
   if (document.contains("model")) study.base["model"] = document.at("model");
   if (document.contains("run")) study.base["run"] = document.at("run");
+  if (document.contains("scenario")) {
+    // Slurry runs have no arena to chain along or to kick: only grids sweep them.
+    if (study.kind != "grid")
+      fail(file, "/scenario",
+           "a slurry scenario is studied with \"kind\": \"grid\" (axes over Cv and the "
+           "scenario's keys); kind \"" +
+               study.kind + "\" is for crowds");
+    study.base["scenario"] = document.at("scenario");
+  }
   study.base_config = parse_run_config(study.base, file, "");
   if (!study.base.contains("model")) study.base["model"] = json::object();
 
@@ -108,7 +120,7 @@ StudyDefinition parse_study_definition(const json& document, const std::string& 
     study.seeds = parse_seeds(document.at("seeds"), file);
     study.seeds_given = true;
   } else {
-    study.seeds = {study.base_config.sim.arena.seed};
+    study.seeds = {study.base_config.sim.arena.seed};  // a slurry scenario's seed is there too
   }
   if (document.contains("output")) study.output = parse_output(document.at("output"), file);
   return study;
@@ -117,15 +129,16 @@ StudyDefinition parse_study_definition(const json& document, const std::string& 
 std::vector<ModelOverride> seed_override(const StudyDefinition& study, std::uint64_t seed,
                                          std::size_t seed_index) {
   if (!study.seeds_given) return {};
-  return {ModelOverride{"seed", json(seed), "/seeds/" + std::to_string(seed_index)}};
+  return {ModelOverride{"seed", json(seed), "/seeds/" + std::to_string(seed_index),
+                        study.base_config.slurry ? "scenario" : "model"}};
 }
 
 RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOverride>& overrides) {
   json config = study.base;
-  json& model = config["model"];
   for (const ModelOverride& o : overrides) {
-    if (const char* other = alternative_key(o.key)) model.erase(other);
-    model[o.key] = o.value;
+    json& section = config[o.section];
+    if (const char* other = alternative_key(o.key)) section.erase(other);
+    section[o.key] = o.value;
   }
   try {
     return parse_run_config(config, study.file, "");
@@ -138,7 +151,7 @@ RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOve
       // The engine names the parameter a key sets (R for R_over_d, N for density).
       const char* alternative = alternative_key(o.key);
       for (const std::string& key : {o.key, std::string(alternative ? alternative : o.key)}) {
-        const std::string model_path = "/model/" + key + ":";
+        const std::string model_path = "/" + o.section + "/" + key + ":";
         if (inner.rfind(model_path, 0) == 0)
           throw ConfigError(prefix + o.json_path + ":" + inner.substr(model_path.size()));
       }

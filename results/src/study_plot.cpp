@@ -11,6 +11,7 @@
 #include "sweep/results/impulse_figures.hpp"
 #include "sweep/results/phase_map_figures.hpp"
 #include "sweep/results/run_figures.hpp"
+#include "sweep/results/slurry_figures.hpp"
 
 namespace sweep::results {
 namespace fs = std::filesystem;
@@ -72,7 +73,28 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   const auto keep = [&figures](std::optional<Figure> f) {
     if (f) figures.push_back(std::make_unique<Figure>(std::move(*f)));
   };
-  if (study.kind == "hysteresis") {
+  const std::string scenario = study_scenario(db, study.name);
+  if (!scenario.empty()) {
+    // A slurry grid: its own figures, then snapshots of the chosen runs.
+    readme.scenario = scenario;
+    readme.chosen_runs = choose_slurry_runs(db, study.name, options.runs, readme.skipped_runs);
+    for (const std::string& skipped : readme.skipped_runs)
+      err << "warning: " << study.name << ": --runs " << skipped << "\n";
+    if (scenario == "drum") {
+      keep(drum_regime_map_figure(db, study.name));
+      keep(depth_profile_figure(db, study.name, readme.chosen_runs));
+    } else {
+      keep(dam_froude_figure(db, study.name));
+      for (Figure& f : free_surface_figures(db, study.name)) keep(std::move(f));
+    }
+    for (const ChosenRun& run : readme.chosen_runs) {
+      try {
+        keep(snapshot_figure(db, run, SnapshotColour::speed));
+      } catch (const std::exception& error) {
+        readme.skipped_runs.push_back(run.run_id + " (snapshot: " + error.what() + ")");
+      }
+    }
+  } else if (study.kind == "hysteresis") {
     const std::vector<LoopBranch> branches = read_loop_branches(db, study.name);
     keep(hysteresis_loop_figure(branches, study.name));
     keep(binder_cumulant_figure(branches, study.name));
@@ -87,19 +109,21 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
     for (Figure& f : impulse_figures(db, study.name)) keep(std::move(f));
   }
 
-  readme.chosen_runs = choose_runs(db, study.name, options.runs, readme.skipped_runs);
-  for (const std::string& skipped : readme.skipped_runs)
-    err << "warning: " << study.name << ": --runs " << skipped << "\n";
-  keep(radial_profile_figure(db, study.name, readme.chosen_runs));
-  keep(velocity_histogram_figure(db, study.name, readme.chosen_runs));
-  keep(msd_figure(db, study.name, readme.chosen_runs));
-  for (const ChosenRun& run : readme.chosen_runs) {
-    for (SnapshotColour colour : {SnapshotColour::vtheta, SnapshotColour::panic}) {
-      // One unreadable state blob or config costs its snapshot, not the other figures.
-      try {
-        keep(snapshot_figure(db, run, colour));
-      } catch (const std::exception& error) {
-        readme.skipped_runs.push_back(run.run_id + " (snapshot: " + error.what() + ")");
+  if (scenario.empty()) {
+    readme.chosen_runs = choose_runs(db, study.name, options.runs, readme.skipped_runs);
+    for (const std::string& skipped : readme.skipped_runs)
+      err << "warning: " << study.name << ": --runs " << skipped << "\n";
+    keep(radial_profile_figure(db, study.name, readme.chosen_runs));
+    keep(velocity_histogram_figure(db, study.name, readme.chosen_runs));
+    keep(msd_figure(db, study.name, readme.chosen_runs));
+    for (const ChosenRun& run : readme.chosen_runs) {
+      for (SnapshotColour colour : {SnapshotColour::vtheta, SnapshotColour::panic}) {
+        // One unreadable state blob or config costs its snapshot, not the other figures.
+        try {
+          keep(snapshot_figure(db, run, colour));
+        } catch (const std::exception& error) {
+          readme.skipped_runs.push_back(run.run_id + " (snapshot: " + error.what() + ")");
+        }
       }
     }
   }

@@ -96,9 +96,17 @@ std::string StudyReadme::markdown() const {
   if (critical_points) critical_point_section(md, *this);
 
   if (!chosen_runs.empty()) {
-    md << "## Runs of the per-run figures\n\n"
-       << "Profiles, histograms, MSD and snapshots show these runs (chosen with `--runs`, or by "
-          "default the most ordered, the median and the least ordered done run by Vavg):\n\n";
+    md << "## Runs of the per-run figures\n\n";
+    if (scenario == "drum")
+      md << "The velocity-depth profiles and snapshots show these runs (chosen with `--runs`, or "
+            "by default the first run of each regime by Cv, then Fr):\n\n";
+    else if (!scenario.empty())
+      md << "Snapshots show these runs (chosen with `--runs`, or by default the first, middle "
+            "and last done run by Cv, then H/h):\n\n";
+    else
+      md << "Profiles, histograms, MSD and snapshots show these runs (chosen with `--runs`, or "
+            "by default the most ordered, the median and the least ordered done run by "
+            "Vavg):\n\n";
     for (const ChosenRun& run : chosen_runs)
       md << "- " << run.label << ": `" << run.run_id << "`\n";
     md << "\n";

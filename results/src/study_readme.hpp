@@ -19,6 +19,7 @@ struct ReadmeFigure {
 
 struct StudyReadme {
   std::string study, kind, description, db_path;
+  std::string scenario;  ///< "drum" or "incline_dam" for a slurry study, else ""
   std::vector<std::pair<std::string, long>> runs_by_status;
   std::optional<CriticalPointAnalysis> critical_points;
   std::optional<SqlRows> critical_points_view;  ///< the `critical_points` view's rows

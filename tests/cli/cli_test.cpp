@@ -103,6 +103,26 @@ TEST_F(Cli, SimulateWritesEveryOutputAndChainsFromItsState) {
             sweep::engine::read_state_csv((dir_ / "a" / "state.csv").string()).n_agents);
 }
 
+TEST_F(Cli, SimulateRunsASlurryScenario) {
+  const std::string drum = file("drum.json", R"({
+    "scenario": {"kind": "drum", "D": 0.06, "fill": 0.4, "Fr": 0.3},
+    "run": {"equilibration_time": 0.1, "measurement_time": 0.1, "depth_bins": 10}})");
+  const Outcome r = sweep("simulate " + drum + " --out " + (dir_ / "d").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("drum: regime "), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir_ / "d" / "summary.json"));
+  for (const char* key : {"regime", "omega", "V_s", "fluidized_depth", "grains", "config"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["config"]["scenario"]["kind"], "drum");
+  EXPECT_TRUE(fs::exists(dir_ / "d" / "state.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "d" / "profile.csv"));
+  const Outcome initial =
+      sweep("simulate " + drum + " --initial " + (dir_ / "d" / "state.csv").string() + " --out " +
+            (dir_ / "e").string());
+  EXPECT_EQ(initial.code, 2) << initial.out;
+  EXPECT_NE(initial.out.find("--initial is for crowd configs"), std::string::npos);
+}
+
 TEST_F(Cli, BadInputGetsOneClearMessageAndExitCodeTwo) {
   struct Case {
     std::string config, expected;

@@ -2,6 +2,8 @@
 # run/status/query` command lines end to end (these run the built binary).
 sweep_test_binary(orchestrator_tests
   value_list_test.cpp
+  slurry_config_test.cpp
+  slurry_store_test.cpp
   study_expansion_test.cpp
   study_errors_test.cpp
   fraction_bisection_test.cpp

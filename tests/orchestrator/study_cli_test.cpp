@@ -100,6 +100,12 @@ TEST(StudyCli, BadInputExitsTwoAndCreatesNoDatabase) {
           "probe": {"duration": 1}, "directions": ["forward"]})",
        "/modes/0: unknown impulse mode"},
       {R"({"name": "a", "kind": "grid", "axes": {"kn": [-5]}})", "/axes/kn: kn = -5"},
+      {R"({"name": "a", "kind": "grid", "axes": {"Cv": [1]},
+          "scenario": {"kind": "drum", "rpm": 2, "fil": 0.5}})",
+       "/scenario/fil: unknown key 'fil' (did you mean 'fill'?)"},
+      {R"({"name": "a", "kind": "grid", "axes": {"H_over_h": [1, 20]},
+          "scenario": {"kind": "incline_dam"}})",
+       "/axes/H_over_h: H_over_h = 20: must be in (0, 10]"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string file = dir.write("bad.json", text);

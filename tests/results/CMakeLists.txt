@@ -7,6 +7,7 @@ sweep_test_binary(results_tests
   figure_writer_test.cpp
   figure_queries_test.cpp
   plot_command_test.cpp
+  slurry_figures_test.cpp
 )
 target_link_libraries(results_tests PRIVATE sweep_results sweep_orchestrator)
 target_compile_definitions(results_tests PRIVATE

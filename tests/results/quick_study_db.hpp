@@ -1,6 +1,7 @@
 #pragma once
 // A database made by real quick studies: the built `sweep run` on tests/results/tiny-*.json
-// (R/d 4-5, density 3, 2 s windows; about 5 s in all). Built once per build of `sweep`
+// (R/d 4-5, density 3, 2 s windows; a 50-grain drum and a 76-grain dam, 0.3 s windows;
+// about 8 s in all). Built once per build of `sweep`
 // into the build folder and shared by every test process (ctest runs each test alone),
 // under a file lock so that parallel tests wait for one builder.
 
@@ -15,7 +16,8 @@
 namespace sweep::results::testing {
 
 inline const std::vector<std::string>& quick_studies() {
-  static const std::vector<std::string> names = {"tiny-hysteresis", "tiny-grid", "tiny-impulse"};
+  static const std::vector<std::string> names = {"tiny-hysteresis", "tiny-grid", "tiny-impulse",
+                                                 "tiny-drum", "tiny-dam"};
   return names;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Executes a run on the engine: from its checkpoint if one is stored (resume), else from the
 // parent's final state (with the impulse, if any) or a fresh initial state; checkpoints to
-// the store every few minutes of wall time and when a stop is requested.
+// the store every few minutes of wall time and when a stop is requested. A config with a
+// slurry scenario runs engine::SlurryRun the same way (resume, checkpoints, threads).
 
 #include "sweep/orchestrator/scheduler.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -15,6 +16,8 @@ class EngineRunExecutor : public RunExecutor {
   RunOutcome execute(const RunTask& task, RunActivity& activity) override;
 
  private:
+  RunOutcome execute_slurry(const RunTask& task, RunActivity& activity);
+
   Store& store_;
   double checkpoint_interval_s_;
 };

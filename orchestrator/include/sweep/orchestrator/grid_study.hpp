@@ -13,8 +13,9 @@ namespace sweep::orchestrator {
 class GridStudy : public Study {
  public:
   struct Axis {
-    std::string key;  ///< model key
+    std::string key;  ///< model key, or a scenario key of a slurry grid
     std::vector<double> values;
+    std::string section = "model";  ///< "model" or "scenario"
   };
 
   /// Parses "axes" ({model key: values}), "chain_along" (an axis) and "chain_direction"
@@ -25,6 +26,9 @@ class GridStudy : public Study {
   /// a chained run inherits its parent's particles and walls).
   static const std::vector<std::string>& axis_keys();
   static const std::vector<std::string>& chainable_keys();
+  /// Axes of a slurry grid: the force law's keys and the scenario's numeric fields.
+  static const std::vector<std::string>& slurry_model_axis_keys();
+  static std::vector<std::string> scenario_axis_keys(const std::string& kind);
 
   /// Per seed, the product of the axes in key order, the chain axis (if any) innermost.
   RunGraph expand(const ExternalRunLookup& external) const override;

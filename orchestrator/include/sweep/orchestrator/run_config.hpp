@@ -1,16 +1,20 @@
 #pragma once
 // The JSON run configuration shared by `sweep simulate` and study files:
 //   {"model": {physical parameters, flat, MODEL.md names}, "run": {run control}}
+// or, for a passive slurry (thesis ch. 4), with a "scenario" that names its geometry:
+//   {"model": {...}, "scenario": {"kind": "drum" | "incline_dam", ...}, "run": {...}}
 // Parsed into the engine's typed parameters, with errors that name the file, the JSON path
 // of the field and what is allowed.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/slurry.hpp"
 
 namespace sweep::orchestrator {
 
@@ -20,14 +24,34 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A slurry run's scenario and run control (SlurryRun's inputs besides the model).
+struct SlurryConfig {
+  engine::SlurryScenario scenario;
+  engine::SlurryControl control;
+};
+
 struct RunConfig {
+  /// Crowd runs: everything. Slurry runs: the model (slurry_model() defaults), and for the
+  /// tables and cost estimates the grain count (arena.N), the drum radius (arena.R, 0 for
+  /// the incline), the seed and the time step.
   engine::SimulationParams sim;
-  engine::RunControl control;
+  engine::RunControl control;          ///< crowd runs only
+  std::optional<SlurryConfig> slurry;  ///< set when the config has a "scenario"
 };
 
 /// Keys accepted in "model" and "run" (for the README and for suggestions).
 const std::vector<std::string>& model_keys();
 const std::vector<std::string>& run_keys();
+/// The same for slurry runs: the force law's keys, SlurryControl's fields, and per
+/// scenario kind ("drum", "incline_dam") the fields of DrumParams / InclineDamParams.
+const std::vector<std::string>& slurry_model_keys();
+const std::vector<std::string>& slurry_run_keys();
+const std::vector<std::string>& scenario_kinds();
+const std::vector<std::string>& scenario_keys(const std::string& kind);
+
+/// Grains of a slurry run: the drum's grain_count(), or the released layer's estimate
+/// packing 0.82 x h x length / (pi d^2 / 4) for the incline (its state is not built here).
+int slurry_grain_count(const RunConfig& config);
 
 /// Parses a run config object found at `json_path` inside `file`. Missing keys take the
 /// defaults of the engine's structs; engine validation errors become ConfigErrors.
@@ -39,7 +63,8 @@ RunConfig load_run_config(const std::string& file);
 nlohmann::json read_json_file(const std::string& file);
 
 /// Fully resolved parameters (defaults applied, R and N derived), keys sorted: the identity
-/// of a run's physics, to be hashed.
+/// of a run's physics, to be hashed. A slurry config adds "scenario" (resolved: grain
+/// count, wall spacing) and its own "run"; it parses back to the same config.
 nlohmann::json canonical_json(const RunConfig& config);
 
 /// The known key nearest to `key` by edit distance ("" if none is close).

@@ -6,10 +6,12 @@
 
 #include <atomic>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/slurry.hpp"
 #include "sweep/orchestrator/progress_display.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -33,9 +35,10 @@ struct RunActivity {
 struct RunOutcome {
   enum class Kind { done, failed, interrupted };
   Kind kind = Kind::failed;
-  engine::RunResult result;  ///< when done
-  std::string error;         ///< when failed
-  double wall_s = 0;         ///< wall time of the run, earlier sessions included
+  engine::RunResult result;                    ///< when done (crowd runs)
+  std::optional<engine::SlurryResult> slurry;  ///< when done (slurry runs), instead of result
+  std::string error;                           ///< when failed
+  double wall_s = 0;                           ///< wall time of the run, earlier sessions included
 };
 
 /// Executes one run. Never throws: failures are outcomes. Returns `interrupted` (after

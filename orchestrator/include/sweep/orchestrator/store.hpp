@@ -1,8 +1,9 @@
 #pragma once
 // The results database (SQLite, WAL): studies, runs with their parameters and status, every
 // run's results, time series, profiles, histograms, MSD, final states, in-flight
-// checkpoints and bisection probes; views for hysteresis loops, critical points, phase maps
-// and impulse thresholds. The schema is in store.cpp and the README.
+// checkpoints and bisection probes, slurry runs and their profiles; views for hysteresis
+// loops, critical points, phase maps, impulse thresholds, drum regimes and dam Froude numbers. The
+// schema is in store.cpp and the README.
 //
 // One connection, one writer: every method takes the store's mutex, and each finished run
 // is written in one transaction (all of it, or none of it after a crash).
@@ -17,6 +18,7 @@
 
 #include "sweep/engine/particle_state.hpp"
 #include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/slurry.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
 #include "sweep/orchestrator/study.hpp"
 
@@ -91,6 +93,10 @@ class Store {
   void record_done(const RunNode& node, const engine::RunResult& result, double wall_s, int threads,
                    const OutputOptions& output, bool keep_final_state,
                    const std::optional<ProbeOutcome>& probe);
+  /// The same for a slurry run: runs, slurry_results, depth or free-surface profile
+  /// (output.profiles), slurry_samples (output.samples), the final state when kept.
+  void record_slurry_done(const RunNode& node, const engine::SlurryResult& result, double wall_s,
+                          int threads, const OutputOptions& output, bool keep_final_state);
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
 
   std::optional<engine::ParticleState> final_state(const std::string& run_id);

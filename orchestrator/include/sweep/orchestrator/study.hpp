@@ -31,7 +31,7 @@ struct StudyDefinition {
   std::string description;
   std::string file;                  ///< path it was read from (for messages)
   nlohmann::json document;           ///< the study file as read
-  nlohmann::json base;               ///< {"model": ..., "run": ...} as written
+  nlohmann::json base;               ///< {"model": ..., "run": ..., "scenario": ...} as written
   RunConfig base_config;             ///< `base` parsed and validated
   std::vector<std::uint64_t> seeds;  ///< replicas; each gives its own copy of the runs
   bool seeds_given = false;          ///< false: the base config's seed, not overridden
@@ -42,15 +42,17 @@ struct StudyDefinition {
 const std::vector<std::string>& common_study_keys();
 
 /// Parses name, kind, description, model, run, seeds and output. `kind_keys` are the keys
-/// the kind adds; any other key is rejected with the closest known one suggested.
+/// the kind adds; any other key is rejected with the closest known one suggested. A
+/// "scenario" (a slurry study) is one of them for grid studies only.
 StudyDefinition parse_study_definition(const nlohmann::json& document, const std::string& file,
                                        const std::vector<std::string>& kind_keys);
 
-/// One model key of the base config replaced by a swept value.
+/// One model (or scenario) key of the base config replaced by a swept value.
 struct ModelOverride {
-  std::string key;  ///< model key, e.g. "Cv" or "R_over_d"
+  std::string key;  ///< model key, e.g. "Cv" or "R_over_d", or a scenario key ("rpm")
   nlohmann::json value;
-  std::string json_path;  ///< where the value came from, for messages
+  std::string json_path;          ///< where the value came from, for messages
+  std::string section = "model";  ///< "model" or "scenario": the object `key` belongs to
 };
 
 /// The base config with `overrides` applied, parsed and validated by the same rules as

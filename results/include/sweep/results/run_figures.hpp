@@ -37,10 +37,12 @@ std::optional<Figure> velocity_histogram_figure(const ResultsDatabase& db, const
 std::optional<Figure> msd_figure(const ResultsDatabase& db, const std::string& study,
                                  const std::vector<ChosenRun>& runs);
 
-enum class SnapshotColour { vtheta, panic };
+/// speed: |v| in m/s over the particles' bounding box, for slurry runs (no arena, no U).
+enum class SnapshotColour { vtheta, panic, speed };
 /// The run's final state: agents as disks coloured by v_theta / U (or by the panic factor,
-/// which needs the crowd velocity of each agent, recomputed from the state), the wall, and
-/// the velocity coarse-grained on a grid as arrows. nullopt when no final state was kept.
+/// which needs the crowd velocity of each agent, recomputed from the state, or by speed),
+/// the wall, and the velocity coarse-grained on a grid as arrows. nullopt when no final
+/// state was kept.
 std::optional<Figure> snapshot_figure(const ResultsDatabase& db, const ChosenRun& run,
                                       SnapshotColour colour);
 

@@ -1,0 +1,225 @@
+// Slurry run configs and studies (a "scenario" beside "model" and "run"): parsing, every
+// kind of bad scenario input (file, JSON path, what is allowed), grids over Cv and scenario
+// keys, run identity; and crowd configs whose canonical JSON and run ids did not change.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/content_hash.hpp"
+#include "sweep/orchestrator/grid_study.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+
+const char* kDrum = R"({
+  "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
+  "run": {"equilibration_time": 1, "measurement_time": 1}
+})";
+
+const char* kDam = R"({
+  "model": {"Cv": 0.1},
+  "scenario": {"kind": "incline_dam", "angle_deg": 35, "flow_height": 0.02, "H_over_h": 1.5},
+  "run": {"equilibration_time": 1, "measurement_time": 1, "surface_bins": 40}
+})";
+
+const char* kDrumGrid = R"({
+  "name": "drums", "kind": "grid",
+  "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
+  "run": {"equilibration_time": 1, "measurement_time": 1},
+  "axes": {"Cv": [0.02, 0.2], "Fr": [0.01, 0.1, 1]}
+})";
+
+std::string error_of(const char* base, const char* patch) {
+  json config = json::parse(base);
+  config.merge_patch(json::parse(patch));
+  try {
+    if (config.contains("kind"))
+      parse_study(config, "studies/s.json");
+    else
+      parse_run_config(config, "studies/s.json");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+#define EXPECT_MESSAGE(message, ...)                                          \
+  do {                                                                        \
+    const std::string text = (message);                                       \
+    for (const char* part : {__VA_ARGS__})                                    \
+      EXPECT_NE(text.find(part), std::string::npos) << "in: " << text << "\n" \
+                                                    << "missing: " << part;   \
+  } while (0)
+
+TEST(SlurryConfig, DrumTakesTheSlurryModelsDefaults) {
+  const RunConfig config = parse_run_config(json::parse(kDrum), "drum.json");
+  ASSERT_TRUE(config.slurry);
+  const engine::ModelParams defaults = engine::slurry_model();
+  EXPECT_EQ(config.sim.model.d, defaults.d);
+  EXPECT_EQ(config.sim.model.Cv, defaults.Cv);
+  EXPECT_EQ(config.sim.model.gy, -9.81);
+  const auto& drum = std::get<engine::DrumParams>(config.slurry->scenario);
+  EXPECT_EQ(drum.D, 0.1);
+  EXPECT_EQ(drum.rpm, 2.3);
+  EXPECT_EQ(config.slurry->control.measurement_time, 1);
+  EXPECT_EQ(config.sim.arena.N, drum.grain_count(config.sim.model));
+  EXPECT_EQ(config.sim.arena.R, 0.05);
+
+  const RunConfig dam = parse_run_config(json::parse(kDam), "dam.json");
+  ASSERT_TRUE(dam.slurry);
+  EXPECT_EQ(dam.sim.model.Cv, 0.1);
+  EXPECT_EQ(std::get<engine::InclineDamParams>(dam.slurry->scenario).H_over_h, 1.5);
+  EXPECT_EQ(dam.slurry->control.surface_bins, 40);
+  EXPECT_GT(dam.sim.arena.N, 0) << "an estimate of the released grains, for costs";
+}
+
+TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
+  const RunConfig config = parse_run_config(json::parse(kDrum), "drum.json");
+  const json canonical = canonical_json(config);
+  EXPECT_EQ(canonical.at("scenario").at("kind"), "drum");
+  EXPECT_EQ(canonical.at("scenario").at("N"), config.sim.arena.N);
+  EXPECT_EQ(canonical_json(parse_run_config(canonical, "again")), canonical);
+  const json dam = canonical_json(parse_run_config(json::parse(kDam), "dam.json"));
+  EXPECT_EQ(canonical_json(parse_run_config(dam, "again")), dam);
+  EXPECT_FALSE(dam.at("model").contains("g")) << "the incline's gravity comes from its angle";
+
+  // The grain count given or derived is one run; another speed is another run.
+  json explicit_N = json::parse(kDrum);
+  explicit_N["scenario"]["N"] = config.sim.arena.N;
+  const std::string id = run_identity(config, "", std::nullopt);
+  EXPECT_EQ(run_identity(parse_run_config(explicit_N, "n"), "", std::nullopt), id);
+  json faster = json::parse(kDrum);
+  faster["scenario"]["rpm"] = 2.4;
+  EXPECT_NE(run_identity(parse_run_config(faster, "f"), "", std::nullopt), id);
+  json viscous = json::parse(kDrum);
+  viscous["model"]["Cv"] = 0.05;
+  EXPECT_NE(run_identity(parse_run_config(viscous, "v"), "", std::nullopt), id);
+}
+
+TEST(SlurryConfig, CrowdConfigsKeepTheirCanonicalJsonAndRunIds) {
+  // Pinned from the code before slurries existed: crowd run ids must not change.
+  const RunConfig config = parse_run_config(json::parse(R"({
+    "model": {"R_over_d": 6, "Cv": 10, "beta": 0.02, "seed": 3},
+    "run": {"sample_interval": 0.5, "steady_state": {"min_time": 10, "window": 5, "max_time": 40},
+            "measurement_time": 15}})"),
+                                            "crowd.json");
+  EXPECT_FALSE(config.slurry);
+  const json canonical = canonical_json(config);
+  EXPECT_EQ(canonical.dump(),
+            R"({"model":{"Cv":10.0,"N":113,"R":3.0,"alpha":0.0,"beta":0.02,"d":0.5,)"
+            R"("dt":0.0005141637906354431,"eta":1.0,"g":[0.0,0.0],"h":2.5,"kn":2800000.0,)"
+            R"("m":60.0,"seed":3,"skin":0.1,"v0":0.1,"wall_spacing":0.25,)"
+            R"("walls_in_average":true},"run":{"equilibration_time":0.0,"histogram_bins":40,)"
+            R"("histogram_range":3.0,"measurement_time":15.0,"msd_frames":256,)"
+            R"("profile_bins":20,"sample_interval":0.5,"steady_state":{"abs_tol":0.01,)"
+            R"("max_time":40.0,"min_time":10.0,"window":5.0,"z":2.0}}})");
+  EXPECT_EQ(content_hash(canonical), "652b742e4cdddb12");
+  // The run id of that config with the engine of that time; the identity's layout holds.
+  const json identity = {{"config", canonical},
+                         {"parent", nullptr},
+                         {"impulse", nullptr},
+                         {"engine", "sweep-engine 0.1.0, checkpoint v1, physics v1"}};
+  EXPECT_EQ(content_hash(identity), "1007013a2b90f08c");
+  json now = identity;
+  now["engine"] = engine_version();
+  EXPECT_EQ(run_identity(config, "", std::nullopt), content_hash(now));
+}
+
+TEST(SlurryConfig, BadScenarioInputNamesThePathAndWhatIsAllowed) {
+  EXPECT_EQ(error_of(kDrum, "{}"), "");
+  EXPECT_EQ(error_of(kDam, "{}"), "");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": 3})"),
+                 "studies/s.json: /scenario: expected a JSON object");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"kind": null}})"),
+                 "/scenario/kind: missing; allowed values: drum, incline_dam");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"kind": "drun"}})"),
+                 "/scenario/kind: unknown scenario \"drun\" (did you mean \"drum\"?)");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"kind": 1}})"),
+                 "/scenario/kind: expected a string");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"rmp": 2}})"),
+                 "/scenario/rmp: unknown key 'rmp' (did you mean 'rpm'?)", "allowed keys: kind, D");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"fil": 0.3}})"), "(did you mean 'fill'?)");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"H_over_h": 1}})"),
+                 "/scenario/H_over_h: unknown key");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"rpm": "fast"}})"),
+                 "/scenario/rpm: expected a number, got string");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"rpm": -1}})"),
+                 "/scenario/rpm: = -1: must be > 0");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"Fr": 0.1}})"),
+                 "/scenario/Fr: give either 'rpm' or 'Fr', not both");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"rpm": null}})"),
+                 "/scenario/rpm: missing: give the drum's speed as 'rpm'");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"N": 2.5}})"),
+                 "/scenario/N: expected a whole number");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"seed": -1}})"),
+                 "/scenario/seed: = -1: must be >= 0");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"fill": 5}})"), "/scenario/fill: fill = 5");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"D": -0.2}})"), "/scenario/D: D = -0.2");
+  EXPECT_MESSAGE(error_of(kDam, R"({"scenario": {"angle_deg": "35"}})"),
+                 "/scenario/angle_deg: expected a number");
+  EXPECT_MESSAGE(error_of(kDam, R"({"scenario": {"angle_deg": 95}})"), "/scenario/angle_deg:");
+  EXPECT_MESSAGE(error_of(kDam, R"({"scenario": {"H_over_h": -1}})"), "/scenario/H_over_h:");
+  EXPECT_MESSAGE(error_of(kDam, R"({"scenario": {"rpm": 2}})"), "/scenario/rpm: unknown key",
+                 "allowed keys: kind, angle_deg");
+  EXPECT_MESSAGE(error_of(kDam, R"({"model": {"g": [0, -9.81]}})"),
+                 "/model/g:", "tilted by /scenario/angle_deg");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"model": {"R_over_d": 5}})"), "/model/R_over_d: unknown key",
+                 "allowed keys: d, m, kn");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"model": {"Cv": -1}})"), "/model/Cv: Cv = -1");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"depth_bin": 3}})"),
+                 "/run/depth_bin: unknown key 'depth_bin' (did you mean 'depth_bins'?)");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"steady_state": false}})"),
+                 "/run/steady_state: unknown key");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"depth_bins": 0}})"),
+                 "/run/depth_bins: = 0: must be >= 1");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"dt": 0.01, "dt_per_contact": 20}})"),
+                 "/run/dt_per_contact: give either");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"dt": 0.01}})"), "/run/dt:");
+}
+
+TEST(SlurryConfig, BadSlurryStudies) {
+  EXPECT_EQ(error_of(kDrumGrid, "{}"), "");
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"rpn": [1, 2]}})"),
+                 "/axes/rpn: unknown axis 'rpn' (did you mean 'rpm'?)", "drum grid", "Cv");
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"R_over_d": [4]}})"),
+                 "/axes/R_over_d: unknown axis");
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"fill": [0.5, 1.5]}})"),
+                 "/axes/fill: fill = 1.5");
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"Fr": [0.1, -1]}})"), "/axes/Fr: = -1");
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"chain_along": "Cv"})"), "/chain_along: slurry runs");
+  EXPECT_MESSAGE(
+      error_of(kDrumGrid, R"({"kind": "hysteresis", "axes": null, "R_over_d": [4], "Cv": [1]})"),
+      "/scenario: a slurry scenario is studied with \"kind\": \"grid\"");
+}
+
+TEST(SlurryConfig, CvByFroudeGridExpands) {
+  json document = json::parse(kDrumGrid);
+  document["seeds"] = {1, 2};
+  const RunGraph graph = parse_study(document, "g.json")->expand({});
+  ASSERT_EQ(graph.run_count(), 12u);  // 2 seeds x 2 Cv x 3 Fr
+  EXPECT_EQ(graph.chain_count(), 12u);
+  std::set<std::string> ids;
+  for (const RunNode& node : graph.nodes()) {
+    ids.insert(node.run_id);
+    ASSERT_TRUE(node.config.slurry);
+    const auto& drum = std::get<engine::DrumParams>(node.config.slurry->scenario);
+    EXPECT_EQ(drum.rpm, 0) << "a swept Fr replaces the base's rpm";
+    EXPECT_GT(drum.Fr, 0);
+  }
+  EXPECT_EQ(ids.size(), 12u);
+  const RunNode& first = graph.node(0);
+  EXPECT_EQ(first.config.sim.model.Cv, 0.02);
+  EXPECT_EQ(std::get<engine::DrumParams>(first.config.slurry->scenario).Fr, 0.01);
+  EXPECT_EQ(first.point, "Cv=0.02 Fr=0.01");
+  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(6).config.slurry->scenario).seed, 2u);
+  EXPECT_EQ(graph.node(5).config.sim.model.Cv, 0.2);
+  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(5).config.slurry->scenario).Fr, 1);
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator

@@ -1,0 +1,235 @@
+// Slurry runs in the store: registration with their scenario, one transaction per finished
+// run (slurry_results, profiles, samples, final state), the views drum_regimes and
+// dam_froude, and the summary a resumed study reads back; and a real tiny drum run through
+// the executor and scheduler, stopped and resumed from its checkpoint.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/engine_run_executor.hpp"
+#include "sweep/orchestrator/stop_signal.hpp"
+#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+using testing::ScratchDir;
+
+std::string scalar(Store& store, const std::string& sql) {
+  const QueryTable t = store.query(sql);
+  return t.rows.empty() || !t.rows[0][0] ? "NULL" : *t.rows[0][0];
+}
+
+engine::SlurryResult fake_drum(engine::DrumRegime regime, double Fr) {
+  engine::SlurryResult r;
+  r.scenario = "drum";
+  r.omega = 0.24;
+  r.Fr = Fr;
+  r.grains = 3;
+  r.regime = regime;
+  r.drum_metrics = {0.95, 0.01, 0.4, 0.6, 0.8};
+  r.depth.depth = {0.005, 0.015, 0.025};
+  r.depth.velocity = {0.04, 0.01, -0.01};
+  r.depth.count = {5, 6, 0};
+  r.depth.surface_velocity = 0.04;
+  r.depth.fluidized_depth = 0.02;
+  for (int i = 0; i < 4; ++i) {
+    engine::SlurrySample s;
+    s.t = 0.05 * i;
+    s.drum = r.drum_metrics;
+    s.kinetic_energy = 1e-4 * i;
+    r.series.push_back(s);
+  }
+  r.steps = 500;
+  r.final_state.r = {{0, -0.01}, {0.01, -0.01}, {-0.01, -0.02}, {0, 0.05}};
+  r.final_state.v.assign(4, engine::Vec2::Zero());
+  r.final_state.a.assign(4, engine::Vec2::Zero());
+  r.final_state.n_agents = 3;
+  r.final_state.time = 2;
+  return r;
+}
+
+engine::SlurryResult fake_dam(double froude, bool dead_zone) {
+  engine::SlurryResult r;
+  r.scenario = "incline_dam";
+  r.Fr = froude;
+  r.grains = 2;
+  r.surface.x = {0.1, 0.3, 0.5};
+  r.surface.height = {0.02, 0.025, 0.04};
+  r.surface.incoming_height = 0.02;
+  r.surface.incoming_speed = 0.9;
+  r.surface.froude = froude;
+  r.surface.nfs = {1, 1.25, 2};
+  r.surface.L_star = {0, 0.5, 1};
+  r.surface.dead_zone = dead_zone;
+  r.surface.dead_zone_length = dead_zone ? 0.1 : 0;
+  r.final_state.r = {{0.1, 0.01}, {0.2, 0.01}, {0, 0}};
+  r.final_state.v.assign(3, engine::Vec2::Zero());
+  r.final_state.a.assign(3, engine::Vec2::Zero());
+  r.final_state.n_agents = 2;
+  return r;
+}
+
+TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(R"({
+    "name": "drums", "kind": "grid",
+    "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
+    "run": {"equilibration_time": 1, "measurement_time": 1},
+    "axes": {"Cv": [0.02, 0.2], "Fr": [0.01, 1]}
+  })"),
+                                 "drums.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  ASSERT_EQ(scalar(store, "SELECT COUNT(*) FROM slurry_runs"), "4");
+  const std::string id = graph.node(1).run_id;  // Cv 0.02, Fr 1
+  EXPECT_EQ(scalar(store,
+                   "SELECT scenario || ' ' || D || ' ' || fill || ' ' || Fr "
+                   "FROM slurry_runs WHERE run_id = '" +
+                       id + "'"),
+            "drum 0.1 0.5 1.0");
+  EXPECT_EQ(scalar(store, "SELECT R || ' ' || Cv FROM runs WHERE run_id = '" + id + "'"),
+            "0.05 0.02");
+  EXPECT_EQ(scalar(store, "SELECT density IS NULL FROM runs WHERE run_id = '" + id + "'"), "1");
+  EXPECT_GT(std::stod(scalar(store, "SELECT rpm FROM slurry_runs WHERE run_id = '" + id + "'")), 50)
+      << "rpm resolved from Fr = 1 for a 0.1 m drum";
+
+  store.mark_running(id, 2);
+  store.save_checkpoint(id, {1, 2}, 0.5, 0.1);
+  store.record_slurry_done(graph.node(1), fake_drum(engine::DrumRegime::centrifuging, 1), 3.5, 2,
+                           OutputOptions{}, true);
+  EXPECT_EQ(store.status(id), RunStatus::done);
+  EXPECT_FALSE(store.checkpoint(id));
+  EXPECT_EQ(store.summary(id)->phase, "centrifuging") << "a resumed study sees it done";
+  EXPECT_EQ(scalar(store,
+                   "SELECT regime || ' ' || V_s || ' ' || fluidized_depth || ' ' || "
+                   "grains FROM slurry_results"),
+            "centrifuging 0.04 0.02 3");
+  EXPECT_EQ(scalar(store, "SELECT froude IS NULL AND dead_zone IS NULL FROM slurry_results"), "1");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM depth_profiles"), "3");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM slurry_samples WHERE front IS NULL"), "4");
+  EXPECT_EQ(scalar(store, "SELECT N || ' ' || steps || ' ' || wall_s FROM runs WHERE run_id = '" +
+                              id + "'"),
+            "3 500 3.5");
+  EXPECT_EQ(store.final_state(id)->r, fake_drum(engine::DrumRegime::rolling, 0).final_state.r);
+  const QueryTable view = store.query("SELECT Cv, round(Fr, 6), regime, run_id FROM drum_regimes");
+  ASSERT_EQ(view.rows.size(), 1u);
+  EXPECT_EQ(*view.rows[0][2], "centrifuging");
+  EXPECT_EQ(*view.rows[0][3], id);
+
+  // Twice is refused, not duplicated; without profiles and samples only the results.
+  EXPECT_THROW(store.record_slurry_done(graph.node(1), fake_drum(engine::DrumRegime::rolling, 1), 1,
+                                        1, OutputOptions{}, true),
+               StoreError);
+  OutputOptions lean;
+  lean.profiles = lean.samples = false;
+  store.record_slurry_done(graph.node(0), fake_drum(engine::DrumRegime::rolling, 0.01), 1, 1, lean,
+                           false);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM depth_profiles"), "3");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "1");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM drum_regimes"), "2");
+  EXPECT_EQ(store.integrity_check(), "ok");
+}
+
+TEST(SlurryStore, DamRunsFillTheFroudeViewAndFreeSurfaces) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(R"({
+    "name": "dam", "kind": "grid",
+    "scenario": {"kind": "incline_dam", "flow_height": 0.02, "release_length": 0.3,
+                 "run_length": 0.3, "runout_length": 0.1},
+    "run": {"equilibration_time": 1, "measurement_time": 1},
+    "axes": {"H_over_h": [0.75, 2.5], "Cv": [0.05, 0.2]}
+  })"),
+                                 "dam.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  const std::string id = graph.node(0).run_id;  // H/h 0.75, Cv 0.05
+  EXPECT_EQ(
+      scalar(store, "SELECT R IS NULL AND R_over_d IS NULL FROM runs WHERE run_id = '" + id + "'"),
+      "1");
+  EXPECT_EQ(scalar(store,
+                   "SELECT H_over_h || ' ' || dam_height || ' ' || dam_position FROM "
+                   "slurry_runs WHERE run_id = '" +
+                       id + "'"),
+            "0.75 0.015 0.6");
+  store.record_slurry_done(graph.node(0), fake_dam(2.5, false), 1, 1, OutputOptions{}, true);
+  store.record_slurry_done(graph.node(1), fake_dam(0.8, true), 1, 1, OutputOptions{}, true);
+  EXPECT_EQ(store.summary(id)->phase, "incline_dam");
+  const QueryTable view =
+      store.query("SELECT Cv, H_over_h, Fr, dead_zone FROM dam_froude ORDER BY H_over_h");
+  ASSERT_EQ(view.rows.size(), 2u);
+  EXPECT_EQ(*view.rows[0][2], "2.5");
+  EXPECT_EQ(*view.rows[1][1], "2.5");
+  EXPECT_EQ(*view.rows[1][3], "1");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM free_surface_profiles WHERE run_id = '" + id + "'"),
+            "3");
+  EXPECT_EQ(scalar(store, "SELECT regime IS NULL FROM slurry_results WHERE run_id = '" + id + "'"),
+            "1");
+}
+
+TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  auto study = parse_study(json::parse(R"({
+    "name": "tiny-drum", "kind": "grid",
+    "scenario": {"kind": "drum", "D": 0.06, "fill": 0.4, "Fr": 0.3},
+    "run": {"equilibration_time": 0.2, "measurement_time": 0.2, "sample_interval": 0.02},
+    "axes": {"Cv": [0.02, 2]}
+  })"),
+                           "tiny-drum.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store, 0.0);  // checkpoint after every sample
+
+  RunActivity whole_activity;
+  const RunOutcome whole = executor.execute({graph.node(0), ""}, whole_activity);
+  ASSERT_EQ(whole.kind, RunOutcome::Kind::done) << whole.error;
+  ASSERT_TRUE(whole.slurry);
+  EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
+
+  RunNode copy = graph.node(0);
+  copy.run_id = "0000000000000001";
+  clear_stop_request();
+  RunActivity activity;
+  std::thread stopper([&] {
+    while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    activity.threads = 2;  // a thread change on the way changes nothing
+    request_stop();
+  });
+  const RunOutcome stopped = executor.execute({copy, ""}, activity);
+  stopper.join();
+  clear_stop_request();
+  ASSERT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
+  ASSERT_TRUE(store.checkpoint(copy.run_id));
+  RunActivity resumed_activity;
+  const RunOutcome resumed = executor.execute({copy, ""}, resumed_activity);
+  ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
+  EXPECT_EQ(resumed.slurry->steps, whole.slurry->steps);
+  EXPECT_EQ(resumed.slurry->final_state, whole.slurry->final_state);
+  EXPECT_EQ(resumed.slurry->depth.velocity, whole.slurry->depth.velocity);
+  EXPECT_EQ(resumed.slurry->drum_metrics.wall_follow, whole.slurry->drum_metrics.wall_follow);
+
+  // The scheduler records both runs; a second session executes nothing.
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
+  const SchedulerReport report = scheduler.run();
+  EXPECT_EQ(report.executed, 2u);
+  EXPECT_EQ(report.failed, 0u);
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM drum_regimes WHERE study = 'tiny-drum'"), "2");
+  EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM checkpoints WHERE run_id = '" +
+                              graph.node(0).run_id + "'"),
+            "0")
+      << "a recorded run drops its checkpoint";
+  Scheduler again(*study, graph, store, executor, SchedulerOptions{2, false});
+  const SchedulerReport second = again.run();
+  EXPECT_EQ(second.executed, 0u);
+  EXPECT_EQ(second.already_done, 2u);
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
