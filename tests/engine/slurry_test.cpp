@@ -343,6 +343,10 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
   EXPECT_GE(dam_column, static_cast<int>(H / (d / 2)));
   EXPECT_NEAR(dam_top, H - d / 2, 1e-12);  // the dam's body reaches y = H
   EXPECT_GT(end_top, 1.5 * std::tan(35 * std::numbers::pi / 180) * dam.end_position());
+  int roof = 0;  // over the runout, from the dam to the end wall, at the end wall's top
+  for (std::size_t k = s.n_agents; k < s.size(); ++k)
+    if (s.r[k].y() == end_top && s.r[k].x() >= dam.dam_position()) ++roof;
+  EXPECT_GE(roof, static_cast<int>(dam.runout_length / (d / 2)));
   ModelParams tilted = model;
   set_incline_gravity(tilted, 35);
   EXPECT_NEAR(tilted.gx, 9.81 * std::sin(35 * std::numbers::pi / 180), 1e-12);
