@@ -225,22 +225,24 @@ ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams
   const double spacing = dam.wall_spacing > 0 ? dam.wall_spacing : d / 2;
   const double x_dam = dam.dam_position() + d / 2, x_end = dam.end_position() + d / 2;
   const double grain_area = static_cast<double>(state.n_agents) * std::numbers::pi * d * d / 4;
-  // The end wall holds the whole release piled in the runout at packing 0.5 above the dam,
-  // and is higher than a grain flies on its own energy (released at rest at height <= h
-  // and x >= 0, it reaches at most h + tan(angle) x), 1.5x for energy passed on in
-  // collisions; a roof over the runout at that height catches the rare splash that gets
-  // more, which would otherwise fall past the end wall for ever.
+  // The box is closed: the end wall holds the whole release piled in the runout at packing
+  // 0.5 above the dam, and the back and end walls are higher than a grain flies on its own
+  // energy (released at rest at height <= h and x >= 0, it reaches at most
+  // h + tan(angle) x), 1.5x for energy passed on in collisions; a roof at that height
+  // catches the rare splash off the dam that gets more, which would otherwise fall past
+  // a wall for ever.
   const double pile = 2 * (dam.dam_height() + grain_area / (0.5 * dam.runout_length)) + 2 * h;
   const double flight =
       1.5 * (h + std::tan(dam.angle_deg * std::numbers::pi / 180) * dam.end_position());
   const double end_height = std::max(pile, flight);
   ParticleState walls;
-  add_wall_line(walls, Vec2(-d / 2, -d / 2), Vec2(x_end, -d / 2), spacing);            // floor
-  add_wall_line(walls, Vec2(-d / 2, 2 * h), Vec2(-d / 2, -d / 2 + spacing), spacing);  // back
+  add_wall_line(walls, Vec2(-d / 2, -d / 2), Vec2(x_end, -d / 2), spacing);  // floor
+  add_wall_line(walls, Vec2(-d / 2, end_height), Vec2(-d / 2, -d / 2 + spacing),
+                spacing);  // back
   add_wall_line(walls, Vec2(x_dam, -d / 2 + spacing), Vec2(x_dam, dam.dam_height() - d / 2),
                 spacing);                                                                 // dam
   add_wall_line(walls, Vec2(x_end, -d / 2 + spacing), Vec2(x_end, end_height), spacing);  // end
-  add_wall_line(walls, Vec2(x_end - spacing, end_height), Vec2(x_dam + spacing, end_height),
+  add_wall_line(walls, Vec2(x_end - spacing, end_height), Vec2(-d / 2 + spacing, end_height),
                 spacing);  // roof
 
   // Settled on the floor under the normal part of g, behind a gate at the layer's front

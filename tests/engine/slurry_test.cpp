@@ -334,7 +334,7 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
   for (std::size_t k = s.n_agents; k < s.size(); ++k) {
     const Vec2& r = s.r[k];
     if (std::abs(r.y() + d / 2) < 1e-12) ++floor, floor_end = std::max(floor_end, r.x());
-    if (std::abs(r.x() - dam.dam_position() - d / 2) < 1e-12)
+    if (std::abs(r.x() - dam.dam_position() - d / 2) < 1e-12 && r.y() < H)
       ++dam_column, dam_top = std::max(dam_top, r.y());
     if (std::abs(r.x() - dam.end_position() - d / 2) < 1e-12) end_top = std::max(end_top, r.y());
   }
@@ -343,10 +343,13 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
   EXPECT_GE(dam_column, static_cast<int>(H / (d / 2)));
   EXPECT_NEAR(dam_top, H - d / 2, 1e-12);  // the dam's body reaches y = H
   EXPECT_GT(end_top, 1.5 * std::tan(35 * std::numbers::pi / 180) * dam.end_position());
-  int roof = 0;  // over the runout, from the dam to the end wall, at the end wall's top
-  for (std::size_t k = s.n_agents; k < s.size(); ++k)
-    if (s.r[k].y() == end_top && s.r[k].x() >= dam.dam_position()) ++roof;
-  EXPECT_GE(roof, static_cast<int>(dam.runout_length / (d / 2)));
+  int roof = 0, back = 0;  // a closed box: the back wall and a roof as high as the end wall
+  for (std::size_t k = s.n_agents; k < s.size(); ++k) {
+    if (std::abs(s.r[k].y() - end_top) < 1e-12) ++roof;
+    if (std::abs(s.r[k].x() + d / 2) < 1e-12) ++back;
+  }
+  EXPECT_GE(roof, static_cast<int>(dam.end_position() / (d / 2)));
+  EXPECT_GE(back, static_cast<int>(end_top / (d / 2)));
   ModelParams tilted = model;
   set_incline_gravity(tilted, 35);
   EXPECT_NEAR(tilted.gx, 9.81 * std::sin(35 * std::numbers::pi / 180), 1e-12);

@@ -143,12 +143,12 @@ void validate(const InclineDamParams& dam, const ModelParams& model);
 
 /// The released layer at rest on a floor of wall particles along y = 0, closed upstream;
 /// the dam a column of wall particles at dam_position(); a runout floor and end wall
-/// beyond, roofed at the end wall's top (nothing can leave). Wall particle centres lie d/2 outside
-/// the free region (floor at y = -d/2, dam at x = dam_position() + d/2 up to y = H - d/2), so
-/// bodies meet the floor at y = 0 and the dam's face and top at dam_position() and H. The layer
-/// (triangular lattice, spacing 1.02 d) settles under the normal part of g behind a gate at its
-/// front, which is then removed (a dam break). Gravity comes from set_incline_gravity() (SlurryRun
-/// does so).
+/// beyond; the back wall, end wall and a roof close the box (nothing can leave). Wall particle
+/// centres lie d/2 outside the free region (floor at y = -d/2, dam at x = dam_position() + d/2 up
+/// to y = H - d/2), so bodies meet the floor at y = 0 and the dam's face and top at dam_position()
+/// and H. The layer (triangular lattice, spacing 1.02 d) settles under the normal part of g behind
+/// a gate at its front, which is then removed (a dam break). Gravity comes from
+/// set_incline_gravity() (SlurryRun does so).
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam);
 
 /// g rotated into the incline's frame: (|g| sin angle, -|g| cos angle).
