@@ -205,6 +205,8 @@ CREATE TABLE IF NOT EXISTS free_surface_profiles (
   height REAL,
   nfs    REAL,
   L_star REAL,
+  speed  REAL,
+  local_froude REAL,
   PRIMARY KEY (run_id, bin)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS slurry_samples (
@@ -856,8 +858,8 @@ void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& 
   if (output.profiles && !drum) {
     const engine::FreeSurfaceProfile& p = result.surface;
     SqliteStatement q = db.prepare(
-        "INSERT INTO free_surface_profiles (run_id, bin, x, height, nfs, L_star) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+        "INSERT INTO free_surface_profiles (run_id, bin, x, height, nfs, L_star, speed, "
+        "local_froude) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     const auto at = [](const std::vector<double>& xs, std::size_t i) {
       return i < xs.size() && std::isfinite(xs[i]) ? std::optional(xs[i]) : std::nullopt;
     };
@@ -867,7 +869,9 @@ void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& 
           .bind(3, p.x[i])
           .bind(4, at(p.height, i))
           .bind(5, at(p.nfs, i))
-          .bind(6, at(p.L_star, i));
+          .bind(6, at(p.L_star, i))
+          .bind(7, at(p.speed, i))
+          .bind(8, at(p.local_froude, i));
       q.run();
     }
   }

@@ -37,7 +37,8 @@ FROM depth_profiles p JOIN slurry_results res ON res.run_id = p.run_id
 WHERE p.run_id = ?1
 ORDER BY p.bin)sql";
 
-const char* const kFreeSurfaceSql = R"sql(SELECT bin, x, height, nfs, L_star
+const char* const kFreeSurfaceSql = R"sql(SELECT bin, x, height, nfs, L_star, speed,
+       local_froude
 FROM free_surface_profiles
 WHERE run_id = ?1
 ORDER BY bin)sql";
@@ -164,8 +165,10 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
       "Mean grain velocity along the free surface (downhill +) vs depth below it, through the "
       "middle of the bed, averaged over the measurement window: left V/V_s vs y/delta (V_s the "
       "velocity of the top bin, delta the depth where the velocity first crosses 0, the "
-      "fluidized layer; thesis fig. 4.2c, where delta = 27 mm in Liao et al.'s experiment), "
-      "right the same in m/s and m. Bins no grain visited are left out.";
+      "fluidized layer; thesis fig. 4.2c, where delta = 27 mm in Liao et al.'s experiment; "
+      "shown down to 3 delta), "
+      "right the same in m/s and m over the whole depth. Bins no grain visited are left "
+      "out.";
   figure.sql = kDepthProfileSql;
   for (const ChosenRun& run : runs) {
     const SqlRows rows = db.query(kDepthProfileSql, {run.run_id});
@@ -188,13 +191,14 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
   if (figure.series.empty()) return std::nullopt;
   std::ostringstream gp;
   gp << "set multiplot layout 1,2 title " << gnuplot_quote(figure.title) << "\n"
-     << "unset title\nset key bottom right font ',8'\nset yrange [*:*] reverse\n"
+     << "unset title\nset key bottom left font ',8'\nset yrange [0:3] reverse\n"
      << "set xlabel 'V / V_s'\nset ylabel 'y / delta (depth below the surface)'\n"
      << "set yzeroaxis\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\nplot ";
   for (std::size_t i = 0; i < figure.series.size(); ++i)
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:2 with linespoints lc "
        << i + 1 << " pt 7 ps 0.6 title " << gnuplot_quote(figure.series[i].title);
-  gp << "\nunset arrow\nunset key\nset xlabel 'V [m/s]'\nset ylabel 'depth [m]'\n"
+  gp << "\nunset arrow\nunset key\nset yrange [*:*] reverse\n"
+     << "set xlabel 'V [m/s]'\nset ylabel 'depth [m]'\n"
      << "plot ";
   for (std::size_t i = 0; i < figure.series.size(); ++i)
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using 3:4 with linespoints lc "
@@ -268,7 +272,7 @@ std::vector<Figure> free_surface_figures(const ResultsDatabase& db, const std::s
         "Normalized free surface NFS = height / h_in (h_in the incoming flow height at the "
         "gauge) vs L* = (x - x_gauge) / (x_dam - x_gauge), so that the gauge is at 0 and the "
         "dam at 1, time-averaged over the measurement window, one curve per H/h (thesis fig. "
-        "4.5, 4.6).";
+        "4.5, 4.6). The data file also holds each bin's mean speed and local Froude number.";
     figure.sql = kFreeSurfaceSql;
     std::ostringstream gp;
     gp << "set xlabel 'L*'\nset ylabel 'NFS'\nset xrange [0:1]\nset yrange [0:*]\n"
@@ -280,10 +284,12 @@ std::vector<Figure> free_surface_figures(const ResultsDatabase& db, const std::s
       if (figure.sql_parameters.empty()) figure.sql_parameters = {run_id};
       std::string title = "H/h = " + display_number(rows.number_or_nan(i, "H_over_h"));
       if (seeds) title += ", seed " + rows.text(i, "seed");
-      DataSeries s{title, {"L_star", "nfs", "x_m", "height_m"}, {}};
+      DataSeries s{title, {"L_star", "nfs", "x_m", "height_m", "speed_m_s", "local_froude"}, {}};
       for (std::size_t b = 0; b < profile.size(); ++b)
         s.rows.push_back({profile.number_or_nan(b, "L_star"), profile.number_or_nan(b, "nfs"),
-                          profile.number_or_nan(b, "x"), profile.number_or_nan(b, "height")});
+                          profile.number_or_nan(b, "x"), profile.number_or_nan(b, "height"),
+                          profile.number_or_nan(b, "speed"),
+                          profile.number_or_nan(b, "local_froude")});
       const std::size_t index = figure.add_series(std::move(s));
       gp << (index ? ", \\\n     " : "") << "data index " << index
          << " using 1:2 with lines lw 2 lc " << index + 1 << " title " << gnuplot_quote(title);

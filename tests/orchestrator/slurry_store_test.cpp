@@ -65,6 +65,8 @@ engine::SlurryResult fake_dam(double froude, bool dead_zone) {
   r.surface.froude = froude;
   r.surface.nfs = {1, 1.25, 2};
   r.surface.L_star = {0, 0.5, 1};
+  r.surface.speed = {0.9, 0.5, 0.01};
+  r.surface.local_froude = {2.4, 1.1, 0.02};
   r.surface.dead_zone = dead_zone;
   r.surface.dead_zone_length = dead_zone ? 0.1 : 0;
   r.final_state.r = {{0.1, 0.01}, {0.2, 0.01}, {0, 0}};
@@ -169,6 +171,11 @@ TEST(SlurryStore, DamRunsFillTheFroudeViewAndFreeSurfaces) {
   EXPECT_EQ(*view.rows[1][3], "1");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM free_surface_profiles WHERE run_id = '" + id + "'"),
             "3");
+  EXPECT_EQ(scalar(store,
+                   "SELECT speed || ' ' || local_froude FROM free_surface_profiles WHERE "
+                   "run_id = '" +
+                       id + "' AND bin = 1"),
+            "0.5 1.1");
   EXPECT_EQ(scalar(store, "SELECT regime IS NULL FROM slurry_results WHERE run_id = '" + id + "'"),
             "1");
 }
