@@ -37,7 +37,7 @@ struct Simulation::Impl {
         n_agents(state.n_agents),
         time(state.time),
         step_count(state.step),
-        team(std::make_unique<WorkerTeam>(std::max(1, threads))) {
+        team(std::make_unique<WorkerTeam>(useful_threads(threads, state.size()))) {
     particles.load(state, model);
     ring_radius = wall_ring_radius(state);
     wall_cos = std::cos(model.wall_omega * dt);
@@ -48,6 +48,15 @@ struct Simulation::Impl {
         std::any_of(state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
                     [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
     if (!has_accelerations) evaluate_forces();
+  }
+
+  // Below a few thousand particles per thread a step is shorter than a thread hand-off costs
+  // on a busy machine (a descheduled worker stalls the whole step), so small systems run on
+  // fewer threads than asked. Results do not depend on the thread count.
+  static int useful_threads(int requested, std::size_t particles) {
+    constexpr std::size_t kParticlesPerThread = 2000;
+    const auto most = static_cast<int>(std::max<std::size_t>(1, particles / kParticlesPerThread));
+    return std::clamp(requested, 1, most);
   }
 
   // The walls' common distance from the origin if they all lie on one circle, else 0.
@@ -253,6 +262,7 @@ int Simulation::threads() const {
   return impl_->team->size();
 }
 void Simulation::set_threads(int threads) {
+  threads = Impl::useful_threads(threads, impl_->particles.size());
   if (threads != impl_->team->size()) impl_->team = std::make_unique<WorkerTeam>(threads);
 }
 long Simulation::rebuilds() const {

@@ -89,17 +89,25 @@ TEST(Confinement, NoAgentLeavesTheArenaAtHighSpeed) {
 }
 
 TEST(Determinism, SameSeedSameRunAndThreadCountDoesNotMatter) {
-  SimulationParams p = small_arena(10, 0.3);
+  // Large enough (4,500 particles) that two threads are really used.
+  SimulationParams p = small_arena(36, 0.3);
   p.model.Cv = 0.5;
   Simulation one(p.model, p.time_step(), sweep::engine::initial_state(p), 1);
   Simulation again(p.model, p.time_step(), sweep::engine::initial_state(p), 1);
   Simulation two(p.model, p.time_step(), sweep::engine::initial_state(p), 2);
-  one.advance(3000);
-  again.advance(3000);
-  two.advance(3000);
+  ASSERT_EQ(two.threads(), 2);
+  one.advance(1500);
+  again.advance(1500);
+  two.advance(1500);
   EXPECT_EQ(one.state(), again.state());
   EXPECT_EQ(one.state(), two.state());
   EXPECT_GT(one.rebuilds(), 1);  // the bins were rebuilt along the way
+}
+
+TEST(Determinism, SmallSystemsUseFewerThreadsThanAsked) {
+  SimulationParams p = small_arena(10, 0.3);  // ~450 particles: a hand-off costs more
+  Simulation sim(p.model, p.time_step(), sweep::engine::initial_state(p), 4);
+  EXPECT_EQ(sim.threads(), 1);
 }
 
 TEST(Determinism, ContinuingFromAStateCopyIsBitwiseIdentical) {
