@@ -330,12 +330,25 @@ std::size_t CrowdKernel::tiles(const CellGrid& grid, int phase) {
   return phase == 0 ? (all + 1) / 2 : all / 2;
 }
 
-std::pair<std::size_t, std::size_t> CrowdKernel::tile_slots(const CellGrid& grid, int phase,
-                                                            std::size_t tile) {
-  const std::size_t row = (2 * tile + static_cast<std::size_t>(phase)) * kTileRows;
-  const std::size_t row_end = std::min(row + kTileRows, static_cast<std::size_t>(grid.ny));
-  const auto nx = static_cast<std::size_t>(grid.nx);
-  return {grid.start[row * nx], grid.start[row_end * nx]};
+double CrowdKernel::tile_cost(const CellGrid& grid, int phase, std::size_t tile) {
+  const int row = static_cast<int>((2 * tile + static_cast<std::size_t>(phase)) * kTileRows);
+  const std::uint32_t* start = grid.start.data();
+  const auto range = [&](int r, int c0, int c1) {  // slots in cells c0..c1 of row r
+    return static_cast<double>(start[r * grid.nx + c1 + 1] - start[r * grid.nx + c0]);
+  };
+  double cost = 0;
+  for (int cy = row; cy < std::min(row + kTileRows, grid.ny); ++cy) {
+    for (int cx = 0; cx < grid.nx; ++cx) {
+      const double in_cell = range(cy, cx, cx);
+      if (in_cell == 0) continue;
+      // Each particle of the cell sweeps the cell's half-neighbourhood block.
+      double block = range(cy, cx, std::min(cx + 2, grid.nx - 1));
+      for (int r = cy + 1; r <= std::min(cy + 2, grid.ny - 1); ++r)
+        block += range(r, std::max(cx - 2, 0), std::min(cx + 2, grid.nx - 1));
+      cost += in_cell * (block + kLanes);
+    }
+  }
+  return cost;
 }
 
 void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,

@@ -5,7 +5,6 @@
 // force, so any split of cells among threads gives bit-identical results.
 
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "sweep/engine/crowd_force.hpp"
@@ -72,9 +71,8 @@ class CrowdKernel {
   explicit CrowdKernel(const ModelParams& model);
   /// Tiles of the grid in `phase` (0 or 1).
   static std::size_t tiles(const CellGrid& grid, int phase);
-  /// Slots [first, last) of tile `tile` of `phase`.
-  static std::pair<std::size_t, std::size_t> tile_slots(const CellGrid& grid, int phase,
-                                                        std::size_t tile);
+  /// Work of tile `tile` of `phase`, in candidate pairs swept (to share tiles among threads).
+  static double tile_cost(const CellGrid& grid, int phase, std::size_t tile);
   /// Adds the pairs of tiles [tile_begin, tile_end) of `phase` to the particles' pair sums.
   void accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
                   std::size_t tile_begin, std::size_t tile_end) const;

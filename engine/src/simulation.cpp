@@ -1,6 +1,7 @@
 #include "sweep/engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -27,7 +28,8 @@ struct Simulation::Impl {
   CrowdParticles particles;
   CellGrid grid;
   std::unique_ptr<WorkerTeam> team;
-  std::vector<std::size_t> tile_load;  // particles in a phase's tiles, cumulative
+  std::vector<double> tile_load[2];            // work of each phase's tiles, cumulative
+  std::vector<std::atomic<bool>> phase0_done;  // phase-0 tiles finished in this evaluation
 
   Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
        double skin_in)
@@ -99,6 +101,7 @@ struct Simulation::Impl {
   void bin() {
     check_arena();
     grid.build(particles, (model.h + skin) / 2);
+    share_tiles();
     ++rebuild_count;
   }
 
@@ -126,27 +129,59 @@ struct Simulation::Impl {
   }
 
   // Each thread takes a contiguous run of a phase's tiles holding about its share of the
-  // particles (an arena's edge rows are nearly empty, so equal tile counts would not do).
+  // work (an arena's edge rows are nearly empty, so equal tile counts would not do). The
+  // shares depend on the bins alone, so they are set when the bins are built.
+  void share_tiles() {
+    for (int phase : {0, 1}) {
+      std::vector<double>& load = tile_load[phase];
+      const std::size_t tiles = CrowdKernel::tiles(grid, phase);
+      load.assign(tiles + 1, 0.0);
+      for (std::size_t t = 0; t < tiles; ++t)
+        load[t + 1] = load[t] + CrowdKernel::tile_cost(grid, phase, t);
+    }
+    phase0_done = std::vector<std::atomic<bool>>(tile_load[0].size() - 1);
+  }
+
+  // Both phases in one hand-off: a thread runs its phase-0 tiles, then its phase-1 tiles,
+  // each of which waits only for the two phase-0 tiles whose rows it shares (t and t + 1).
+  // Every row still gets its phase-0 sums before its phase-1 sums, so the order of each
+  // particle's sums is fixed; and a thread's share is balanced over both phases together.
   void accumulate_pairs(const CrowdKernel& kernel) {
     const auto threads = static_cast<std::size_t>(team->size());
-    for (int phase : {0, 1}) {
-      const std::size_t tiles = CrowdKernel::tiles(grid, phase);
-      tile_load.assign(tiles + 1, 0);
-      for (std::size_t t = 0; t < tiles; ++t) {
-        const auto [first, last] = CrowdKernel::tile_slots(grid, phase, t);
-        tile_load[t + 1] = tile_load[t] + (last - first);
+    const std::vector<double>&load0 = tile_load[0], &load1 = tile_load[1];
+    const std::size_t tiles0 = load0.size() - 1;
+    for (std::atomic<bool>& done : phase0_done) done.store(false, std::memory_order_relaxed);
+    const double total = load0.back() + load1.back();
+    // Tile boundaries of each thread's share: in phase 0 by its share of phase 0; in phase 1
+    // such that the thread's work over both phases is its share of the whole.
+    const auto boundary0 = [&](std::size_t share) {
+      const double target = load0.back() * static_cast<double>(share) / threads;
+      return static_cast<std::size_t>(std::lower_bound(load0.begin(), load0.end() - 1, target) -
+                                      load0.begin());
+    };
+    const auto boundary1 = [&](std::size_t share) {
+      const double target = total * static_cast<double>(share) / threads - load0[boundary0(share)];
+      return static_cast<std::size_t>(std::lower_bound(load1.begin(), load1.end() - 1, target) -
+                                      load1.begin());
+    };
+    team->run(threads, [&](int thread, std::size_t, std::size_t) {
+      const auto share = static_cast<std::size_t>(thread);
+      // Top tile first (the next thread's phase 1 starts on it), except on the last thread.
+      const std::size_t begin0 = boundary0(share), end0 = boundary0(share + 1);
+      const bool downwards = share + 1 < threads;
+      for (std::size_t k = begin0; k < end0; ++k) {
+        const std::size_t t = downwards ? end0 - 1 - (k - begin0) : k;
+        kernel.accumulate(particles, grid, 0, t, t + 1);
+        phase0_done[t].store(true, std::memory_order_release);
       }
-      const std::size_t total = tile_load[tiles];
-      team->run(threads, [&](int thread, std::size_t, std::size_t) {
-        const auto chunk = static_cast<std::size_t>(thread);
-        const auto tile_at = [&](std::size_t share) {
-          return static_cast<std::size_t>(
-              std::lower_bound(tile_load.begin(), tile_load.end() - 1, total * share / threads) -
-              tile_load.begin());
-        };
-        kernel.accumulate(particles, grid, phase, tile_at(chunk), tile_at(chunk + 1));
-      });
-    }
+      const std::size_t end1 = share + 1 == threads ? load1.size() - 1 : boundary1(share + 1);
+      for (std::size_t t = share == 0 ? 0 : boundary1(share); t < end1; ++t) {
+        for (std::size_t below : {t, t + 1})
+          while (below < tiles0 && !phase0_done[below].load(std::memory_order_acquire))
+            __builtin_ia32_pause();
+        kernel.accumulate(particles, grid, 1, t, t + 1);
+      }
+    });
   }
 
   void evaluate_forces() {

@@ -89,18 +89,19 @@ TEST(Confinement, NoAgentLeavesTheArenaAtHighSpeed) {
 }
 
 TEST(Determinism, SameSeedSameRunAndThreadCountDoesNotMatter) {
-  // Large enough (4,500 particles) that two threads are really used.
-  SimulationParams p = small_arena(36, 0.3);
+  // Large enough (6,900 particles) that three threads are really used.
+  SimulationParams p = small_arena(45, 0.3);
   p.model.Cv = 0.5;
   Simulation one(p.model, p.time_step(), sweep::engine::initial_state(p), 1);
   Simulation again(p.model, p.time_step(), sweep::engine::initial_state(p), 1);
   Simulation two(p.model, p.time_step(), sweep::engine::initial_state(p), 2);
+  Simulation three(p.model, p.time_step(), sweep::engine::initial_state(p), 3);
   ASSERT_EQ(two.threads(), 2);
-  one.advance(1500);
-  again.advance(1500);
-  two.advance(1500);
+  ASSERT_EQ(three.threads(), 3);
+  for (Simulation* sim : {&one, &again, &two, &three}) sim->advance(1000);
   EXPECT_EQ(one.state(), again.state());
   EXPECT_EQ(one.state(), two.state());
+  EXPECT_EQ(one.state(), three.state());
   EXPECT_GT(one.rebuilds(), 1);  // the bins were rebuilt along the way
 }
 
