@@ -56,7 +56,7 @@ struct Simulation::Impl {
   // on a busy machine (a descheduled worker stalls the whole step), so small systems run on
   // fewer threads than asked. Results do not depend on the thread count.
   static int useful_threads(int requested, std::size_t particles) {
-    constexpr std::size_t kParticlesPerThread = 2000;
+    constexpr std::size_t kParticlesPerThread = 1000;
     const auto most = static_cast<int>(std::max<std::size_t>(1, particles / kParticlesPerThread));
     return std::clamp(requested, 1, most);
   }

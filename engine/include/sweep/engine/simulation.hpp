@@ -45,7 +45,7 @@ class Simulation {
   double dt() const;
   const ModelParams& model() const;
   std::size_t n_agents() const;
-  /// Worker threads in use: as asked, but at most one per 2000 particles.
+  /// Worker threads in use: as asked, but at most one per 1000 particles.
   int threads() const;
   /// Changes the number of worker threads (results do not change).
   void set_threads(int threads);
