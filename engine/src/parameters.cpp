@@ -2,23 +2,10 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
+
+#include "parameter_checks.hpp"
 
 namespace sweep::engine {
-namespace {
-
-std::string format_value(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
-void require(bool ok, const std::string& name, double value, const std::string& allowed) {
-  if (!ok) throw ParameterError(name, value, allowed);
-}
-
-}  // namespace
 
 ParameterError::ParameterError(const std::string& parameter, double value,
                                const std::string& allowed)

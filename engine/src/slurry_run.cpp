@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "parameter_checks.hpp"
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
 #include "sweep/engine/state_io.hpp"
@@ -18,17 +19,6 @@ constexpr std::uint64_t kSlurryMagic = 0x524C535045455753ULL;
 constexpr std::uint32_t kSlurryVersion = 1;
 
 enum class Stage : std::uint32_t { equilibrating = 0, measuring = 1, done = 2 };
-
-void require(bool ok, const std::string& name, double value, const std::string& allowed) {
-  if (!ok) throw ParameterError(name, value, allowed);
-}
-
-std::string format_value(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
 
 double time_step(const SlurryControl& c, const ModelParams& model) {
   return c.dt > 0 ? c.dt : model.contact_time() / c.dt_per_contact;

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "parameter_checks.hpp"
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
 
@@ -16,17 +17,6 @@ namespace {
 
 // Area fraction of disks on a triangular lattice of spacing d: the densest 2-D packing.
 constexpr double kHexagonalPacking = std::numbers::pi / (2 * std::numbers::sqrt3);
-
-std::string format_value(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
-void require(bool ok, const std::string& name, double value, const std::string& allowed) {
-  if (!ok) throw ParameterError(name, value, allowed);
-}
 
 double gravity(const ModelParams& model) {
   return std::hypot(model.gx, model.gy);

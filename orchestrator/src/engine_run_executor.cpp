@@ -17,6 +17,46 @@ using clock = std::chrono::steady_clock;
 double seconds_since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
+
+struct RunPosition {
+  double fraction, time;
+};
+RunPosition position(const engine::RunProtocol& run) {
+  const engine::RunProgress progress = run.progress();
+  return {progress.fraction, progress.time};
+}
+RunPosition position(const engine::SlurryRun& run) {
+  return {run.fraction_done(), run.time()};
+}
+
+// Advances a resumable run (crowd or slurry) to its end: reports progress, follows the
+// scheduler's thread count, checkpoints every `interval` s and on a stop request. Returns
+// false if it was stopped.
+template <typename Run>
+bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& activity,
+                int threads, double interval, double earlier_wall_s, clock::time_point started) {
+  auto last_checkpoint = clock::now();
+  const auto save = [&] {
+    store.save_checkpoint(run_id, run.checkpoint(), position(run).time,
+                          earlier_wall_s + seconds_since(started));
+    last_checkpoint = clock::now();
+  };
+  while (!run.advance(1)) {
+    const RunPosition at = position(run);
+    activity.fraction = at.fraction;
+    activity.sim_time_s = at.time;
+    if (const int wanted = activity.threads.load(); wanted != threads) {
+      threads = wanted;
+      run.set_threads(threads);
+    }
+    if (stop_requested()) {
+      save();
+      return false;
+    }
+    if (seconds_since(last_checkpoint) >= interval) save();
+  }
+  return true;
+}
 }  // namespace
 
 RunOutcome EngineRunExecutor::execute_slurry(const RunTask& task, RunActivity& activity) {
@@ -40,26 +80,11 @@ RunOutcome EngineRunExecutor::execute_slurry(const RunTask& task, RunActivity& a
     }
     if (!run) run.emplace(model, slurry.scenario, slurry.control, engine::ParticleState{}, threads);
 
-    auto last_checkpoint = clock::now();
-    const auto save = [&] {
-      store_.save_checkpoint(node.run_id, run->checkpoint(), run->time(),
-                             earlier_wall_s + seconds_since(started));
-      last_checkpoint = clock::now();
-    };
-    while (!run->advance(1)) {
-      activity.fraction = run->fraction_done();
-      activity.sim_time_s = run->time();
-      if (const int wanted = activity.threads.load(); wanted != threads) {
-        threads = wanted;
-        run->set_threads(threads);
-      }
-      if (stop_requested()) {
-        save();
-        outcome.kind = RunOutcome::Kind::interrupted;
-        outcome.wall_s = earlier_wall_s + seconds_since(started);
-        return outcome;
-      }
-      if (seconds_since(last_checkpoint) >= checkpoint_interval_s_) save();
+    if (!run_to_end(*run, node.run_id, store_, activity, threads, checkpoint_interval_s_,
+                    earlier_wall_s, started)) {
+      outcome.kind = RunOutcome::Kind::interrupted;
+      outcome.wall_s = earlier_wall_s + seconds_since(started);
+      return outcome;
     }
     outcome.slurry = run->result();
     outcome.kind = RunOutcome::Kind::done;
@@ -110,27 +135,11 @@ RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity
       protocol.emplace(sim, node.config.control, std::move(initial), threads);
     }
 
-    auto last_checkpoint = clock::now();
-    const auto save = [&] {
-      store_.save_checkpoint(node.run_id, protocol->checkpoint(), protocol->progress().time,
-                             earlier_wall_s + seconds_since(started));
-      last_checkpoint = clock::now();
-    };
-    while (!protocol->advance(1)) {
-      const engine::RunProgress progress = protocol->progress();
-      activity.fraction = progress.fraction;
-      activity.sim_time_s = progress.time;
-      if (const int wanted = activity.threads.load(); wanted != threads) {
-        threads = wanted;
-        protocol->set_threads(threads);
-      }
-      if (stop_requested()) {
-        save();
-        outcome.kind = RunOutcome::Kind::interrupted;
-        outcome.wall_s = earlier_wall_s + seconds_since(started);
-        return outcome;
-      }
-      if (seconds_since(last_checkpoint) >= checkpoint_interval_s_) save();
+    if (!run_to_end(*protocol, node.run_id, store_, activity, threads, checkpoint_interval_s_,
+                    earlier_wall_s, started)) {
+      outcome.kind = RunOutcome::Kind::interrupted;
+      outcome.wall_s = earlier_wall_s + seconds_since(started);
+      return outcome;
     }
     outcome.result = protocol->result();
     outcome.kind = RunOutcome::Kind::done;

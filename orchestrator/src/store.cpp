@@ -474,6 +474,21 @@ void insert_slurry_run(SqliteStatement& q, const RunNode& node) {
   q.run();
 }
 
+// The state a run ended in, in the checkpoint encoding (later runs start from it).
+void insert_final_state(SqliteConnection& db, const std::string& id,
+                        const engine::ParticleState& state) {
+  SqliteStatement q = db.prepare(
+      "INSERT OR REPLACE INTO final_states (run_id, format_version, n_agents, n_walls, "
+      "sim_time_s, state) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  q.bind(1, id)
+      .bind(2, static_cast<std::int64_t>(engine::kCheckpointVersion))
+      .bind(3, static_cast<std::int64_t>(state.n_agents))
+      .bind(4, static_cast<std::int64_t>(state.n_walls()))
+      .bind(5, state.time)
+      .bind(6, engine::encode_checkpoint(state));
+  q.run();
+}
+
 void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGraph& graph,
                  const std::vector<std::size_t>& indices) {
   SqliteStatement run = db.prepare(std::string(R"sql(
@@ -757,17 +772,7 @@ void Store::record_done(const RunNode& node, const engine::RunResult& result, do
     }
   }
   if (keep_final_state) {
-    SqliteStatement q = db.prepare(
-        "INSERT OR REPLACE INTO final_states (run_id, format_version, n_agents, n_walls, "
-        "sim_time_s, state) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-    const engine::ParticleState& state = result.final_state;
-    q.bind(1, id)
-        .bind(2, static_cast<std::int64_t>(engine::kCheckpointVersion))
-        .bind(3, static_cast<std::int64_t>(state.n_agents))
-        .bind(4, static_cast<std::int64_t>(state.n_walls()))
-        .bind(5, state.time)
-        .bind(6, engine::encode_checkpoint(state));
-    q.run();
+    insert_final_state(db, id, result.final_state);
   }
   if (probe) {
     SqliteStatement q = db.prepare(
@@ -899,17 +904,7 @@ void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& 
     }
   }
   if (keep_final_state) {
-    SqliteStatement q = db.prepare(
-        "INSERT OR REPLACE INTO final_states (run_id, format_version, n_agents, n_walls, "
-        "sim_time_s, state) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-    const engine::ParticleState& state = result.final_state;
-    q.bind(1, id)
-        .bind(2, static_cast<std::int64_t>(engine::kCheckpointVersion))
-        .bind(3, static_cast<std::int64_t>(state.n_agents))
-        .bind(4, static_cast<std::int64_t>(state.n_walls()))
-        .bind(5, state.time)
-        .bind(6, engine::encode_checkpoint(state));
-    q.run();
+    insert_final_state(db, id, result.final_state);
   }
   {
     SqliteStatement q = db.prepare("DELETE FROM checkpoints WHERE run_id = ?1");
