@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,6 +31,8 @@ struct Simulation::Impl {
   std::unique_ptr<WorkerTeam> team;
   std::vector<double> tile_load[2];            // work of each phase's tiles, cumulative
   std::vector<std::atomic<bool>> phase0_done;  // phase-0 tiles finished in this evaluation
+  std::vector<double> split;  // cumulative share of the pair work per thread, 0 .. 1
+  std::vector<double> busy;   // seconds each thread spent summing pairs, last evaluation
 
   Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
        double skin_in)
@@ -147,41 +150,78 @@ struct Simulation::Impl {
   // Every row still gets its phase-0 sums before its phase-1 sums, so the order of each
   // particle's sums is fixed; and a thread's share is balanced over both phases together.
   void accumulate_pairs(const CrowdKernel& kernel) {
+    using clock = std::chrono::steady_clock;
     const auto threads = static_cast<std::size_t>(team->size());
+    if (split.size() != threads + 1) {
+      split.resize(threads + 1);
+      for (std::size_t k = 0; k <= threads; ++k) split[k] = static_cast<double>(k) / threads;
+    }
     const std::vector<double>&load0 = tile_load[0], &load1 = tile_load[1];
-    const std::size_t tiles0 = load0.size() - 1;
+    const std::size_t tiles0 = load0.size() - 1, tiles1 = load1.size() - 1;
     for (std::atomic<bool>& done : phase0_done) done.store(false, std::memory_order_relaxed);
     const double total = load0.back() + load1.back();
     // Tile boundaries of each thread's share: in phase 0 by its share of phase 0; in phase 1
     // such that the thread's work over both phases is its share of the whole.
     const auto boundary0 = [&](std::size_t share) {
-      const double target = load0.back() * static_cast<double>(share) / threads;
-      return static_cast<std::size_t>(std::lower_bound(load0.begin(), load0.end() - 1, target) -
-                                      load0.begin());
+      if (share == threads) return tiles0;
+      return static_cast<std::size_t>(
+          std::lower_bound(load0.begin(), load0.end() - 1, load0.back() * split[share]) -
+          load0.begin());
     };
     const auto boundary1 = [&](std::size_t share) {
-      const double target = total * static_cast<double>(share) / threads - load0[boundary0(share)];
+      if (share == 0) return std::size_t{0};
+      if (share == threads) return tiles1;
+      const double target = total * split[share] - load0[boundary0(share)];
       return static_cast<std::size_t>(std::lower_bound(load1.begin(), load1.end() - 1, target) -
                                       load1.begin());
     };
+    busy.assign(threads, 0.0);
     team->run(threads, [&](int thread, std::size_t, std::size_t) {
       const auto share = static_cast<std::size_t>(thread);
+      double& seconds = busy[share];
+      const auto timed = [&](int phase, std::size_t t) {
+        const auto start = clock::now();
+        kernel.accumulate(particles, grid, phase, t, t + 1);
+        seconds += std::chrono::duration<double>(clock::now() - start).count();
+      };
       // Top tile first (the next thread's phase 1 starts on it), except on the last thread.
       const std::size_t begin0 = boundary0(share), end0 = boundary0(share + 1);
       const bool downwards = share + 1 < threads;
       for (std::size_t k = begin0; k < end0; ++k) {
         const std::size_t t = downwards ? end0 - 1 - (k - begin0) : k;
-        kernel.accumulate(particles, grid, 0, t, t + 1);
+        timed(0, t);
         phase0_done[t].store(true, std::memory_order_release);
       }
-      const std::size_t end1 = share + 1 == threads ? load1.size() - 1 : boundary1(share + 1);
-      for (std::size_t t = share == 0 ? 0 : boundary1(share); t < end1; ++t) {
+      for (std::size_t t = boundary1(share); t < boundary1(share + 1); ++t) {
         for (std::size_t below : {t, t + 1})
           while (below < tiles0 && !phase0_done[below].load(std::memory_order_acquire))
             __builtin_ia32_pause();
-        kernel.accumulate(particles, grid, 1, t, t + 1);
+        timed(1, t);
       }
     });
+    if (threads > 1) rebalance(boundary0, boundary1);
+  }
+
+  // The cost model misses cache and memory effects: move the split toward equal busy times,
+  // share by share as each thread's measured speed (work per second) says. The split
+  // decides only who sums which tile, never the order of any particle's sums.
+  template <typename Boundary0, typename Boundary1>
+  void rebalance(const Boundary0& boundary0, const Boundary1& boundary1) {
+    const std::size_t threads = busy.size();
+    std::vector<double> speed(threads);
+    double all = 0;
+    for (std::size_t k = 0; k < threads; ++k) {
+      const double work = tile_load[0][boundary0(k + 1)] - tile_load[0][boundary0(k)] +
+                          tile_load[1][boundary1(k + 1)] - tile_load[1][boundary1(k)];
+      if (!(busy[k] > 0) || !(work > 0)) return;
+      speed[k] = work / busy[k];
+      all += speed[k];
+    }
+    for (std::size_t k = 0; k < threads; ++k) {
+      const double share = split[k + 1] - split[k];
+      split[k + 1] = split[k] + 0.9 * share + 0.1 * speed[k] / all;
+    }
+    split[threads] = 1.0;
   }
 
   void evaluate_forces() {
