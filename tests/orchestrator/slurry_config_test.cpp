@@ -6,6 +6,7 @@
 
 #include <set>
 
+#include "expect_message.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/content_hash.hpp"
 #include "sweep/orchestrator/grid_study.hpp"
@@ -47,14 +48,6 @@ std::string error_of(const char* base, const char* patch) {
   }
   return "";
 }
-
-#define EXPECT_MESSAGE(message, ...)                                          \
-  do {                                                                        \
-    const std::string text = (message);                                       \
-    for (const char* part : {__VA_ARGS__})                                    \
-      EXPECT_NE(text.find(part), std::string::npos) << "in: " << text << "\n" \
-                                                    << "missing: " << part;   \
-  } while (0)
 
 TEST(SlurryConfig, DrumTakesTheSlurryModelsDefaults) {
   const RunConfig config = parse_run_config(json::parse(kDrum), "drum.json");

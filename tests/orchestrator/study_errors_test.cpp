@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_message.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -41,14 +42,6 @@ std::string error_of(const char* base, const char* patch) {
   }
   return "";
 }
-
-#define EXPECT_MESSAGE(message, ...)                                          \
-  do {                                                                        \
-    const std::string text = (message);                                       \
-    for (const char* part : {__VA_ARGS__})                                    \
-      EXPECT_NE(text.find(part), std::string::npos) << "in: " << text << "\n" \
-                                                    << "missing: " << part;   \
-  } while (0)
 
 TEST(StudyErrors, ValidStudiesParse) {
   EXPECT_EQ(error_of(kHysteresis, "{}"), "");
