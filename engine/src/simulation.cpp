@@ -76,11 +76,15 @@ struct Simulation::Impl {
 
   // A rotating wall moves with the drum: v = omega z x r.
   void set_wall_velocities() {
-    for (std::size_t s = 0; s < particles.size(); ++s) {
-      if (particles.is_agent(s)) continue;
-      particles.vx[s] = -model.wall_omega * particles.y[s];
-      particles.vy[s] = model.wall_omega * particles.x[s];
-    }
+    for (std::size_t s = 0; s < particles.size(); ++s)
+      if (!particles.is_agent(s)) set_wall_velocity(s);
+  }
+
+  // v = omega z x r, and the momentum the crowd average sees.
+  void set_wall_velocity(std::size_t s) {
+    particles.vx[s] = -model.wall_omega * particles.y[s];
+    particles.vy[s] = model.wall_omega * particles.x[s];
+    particles.update_momenta(s, s + 1);
   }
 
   // Rotates the walls by wall_omega dt exactly (a rigid rotation, not a drift along the
@@ -93,11 +97,10 @@ struct Simulation::Impl {
       const double x = particles.x[s], y = particles.y[s];
       particles.x[s] = wall_cos * x - wall_sin * y;
       particles.y[s] = wall_sin * x + wall_cos * y;
+      set_wall_velocity(s);
       const double dx = particles.x[s] - particles.bx[s], dy = particles.y[s] - particles.by[s];
       largest = std::max(largest, dx * dx + dy * dy);
     }
-    set_wall_velocities();
-    particles.update_momenta(0, particles.size());  // the walls' new velocities
     return largest;
   }
 
@@ -208,18 +211,17 @@ struct Simulation::Impl {
   template <typename Boundary0, typename Boundary1>
   void rebalance(const Boundary0& boundary0, const Boundary1& boundary1) {
     const std::size_t threads = busy.size();
-    std::vector<double> speed(threads);
     double all = 0;
     for (std::size_t k = 0; k < threads; ++k) {
       const double work = tile_load[0][boundary0(k + 1)] - tile_load[0][boundary0(k)] +
                           tile_load[1][boundary1(k + 1)] - tile_load[1][boundary1(k)];
       if (!(busy[k] > 0) || !(work > 0)) return;
-      speed[k] = work / busy[k];
-      all += speed[k];
+      busy[k] = work / busy[k];  // from here on: the thread's speed
+      all += busy[k];
     }
     for (std::size_t k = 0; k < threads; ++k) {
       const double share = split[k + 1] - split[k];
-      split[k + 1] = split[k] + 0.9 * share + 0.1 * speed[k] / all;
+      split[k + 1] = split[k] + 0.9 * share + 0.1 * busy[k] / all;
     }
     split[threads] = 1.0;
   }

@@ -57,37 +57,34 @@ bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& 
   }
   return true;
 }
-}  // namespace
 
-RunOutcome EngineRunExecutor::execute_slurry(const RunTask& task, RunActivity& activity) {
+// One run of either kind: resumed from its checkpoint if the store holds one this engine
+// can read, else started afresh; then run to its end (or to a stop request).
+template <typename Run, typename Resume, typename Start, typename Keep>
+RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, double interval,
+                 const Resume& resume, const Start& start, const Keep& keep) {
   const auto started = clock::now();
-  const RunNode& node = task.node;
-  const engine::ModelParams& model = node.config.sim.model;
-  const SlurryConfig& slurry = *node.config.slurry;
   RunOutcome outcome;
   double earlier_wall_s = 0;
   try {
-    int threads = activity.threads.load();
-    std::optional<engine::SlurryRun> run;
-    if (std::optional<InFlightCheckpoint> saved = store_.checkpoint(node.run_id)) {
+    const int threads = activity.threads.load();
+    std::optional<Run> run;
+    if (std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id)) {
       try {
-        run.emplace(engine::SlurryRun::resume(model, slurry.scenario, slurry.control, saved->blob,
-                                              threads));
+        run.emplace(resume(saved->blob, threads));
         earlier_wall_s = saved->wall_s;
       } catch (const std::exception&) {
-        run.reset();  // a checkpoint this engine cannot read: start over
+        run.reset();  // a checkpoint this engine cannot read (an older format): start over
       }
     }
-    if (!run) run.emplace(model, slurry.scenario, slurry.control, engine::ParticleState{}, threads);
-
-    if (!run_to_end(*run, node.run_id, store_, activity, threads, checkpoint_interval_s_,
-                    earlier_wall_s, started)) {
+    if (!run) run.emplace(start(threads));
+    if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s,
+                   started)) {
+      keep(*run, outcome);
+      outcome.kind = RunOutcome::Kind::done;
+    } else {
       outcome.kind = RunOutcome::Kind::interrupted;
-      outcome.wall_s = earlier_wall_s + seconds_since(started);
-      return outcome;
     }
-    outcome.slurry = run->result();
-    outcome.kind = RunOutcome::Kind::done;
   } catch (const std::exception& error) {
     outcome.kind = RunOutcome::Kind::failed;
     outcome.error = error.what();
@@ -95,60 +92,48 @@ RunOutcome EngineRunExecutor::execute_slurry(const RunTask& task, RunActivity& a
   outcome.wall_s = earlier_wall_s + seconds_since(started);
   return outcome;
 }
+}  // namespace
 
 RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity) {
-  if (task.node.config.slurry) return execute_slurry(task, activity);
-  const auto started = clock::now();
   const RunNode& node = task.node;
   const engine::SimulationParams& sim = node.config.sim;
-  RunOutcome outcome;
-  double earlier_wall_s = 0;
-  try {
-    int threads = activity.threads.load();
-    std::optional<engine::RunProtocol> protocol;
-    if (std::optional<InFlightCheckpoint> saved = store_.checkpoint(node.run_id)) {
-      try {
-        protocol.emplace(
-            engine::RunProtocol::resume(sim, node.config.control, saved->blob, threads));
-        earlier_wall_s = saved->wall_s;
-      } catch (const std::exception&) {
-        // A checkpoint this engine cannot read (an older format): start the run over.
-        protocol.reset();
-      }
-    }
-    if (!protocol) {
-      engine::ParticleState initial;
-      if (!task.parent_run_id.empty()) {
-        std::optional<engine::ParticleState> parent = store_.final_state(task.parent_run_id);
-        if (!parent)
-          throw std::runtime_error("the final state of parent run " + task.parent_run_id +
-                                   " is not in the database");
-        initial = std::move(*parent);
-        // A new run: its own clock, and forces recomputed under its own parameters.
-        initial.time = 0;
-        initial.step = 0;
-        for (engine::Vec2& a : initial.a) a.setZero();
-        if (node.impulse) engine::apply_impulse(initial, *node.impulse, sim.model, sim.arena.R);
-      } else {
-        initial = engine::initial_state(sim);
-      }
-      protocol.emplace(sim, node.config.control, std::move(initial), threads);
-    }
-
-    if (!run_to_end(*protocol, node.run_id, store_, activity, threads, checkpoint_interval_s_,
-                    earlier_wall_s, started)) {
-      outcome.kind = RunOutcome::Kind::interrupted;
-      outcome.wall_s = earlier_wall_s + seconds_since(started);
-      return outcome;
-    }
-    outcome.result = protocol->result();
-    outcome.kind = RunOutcome::Kind::done;
-  } catch (const std::exception& error) {
-    outcome.kind = RunOutcome::Kind::failed;
-    outcome.error = error.what();
+  if (const std::optional<SlurryConfig>& slurry = node.config.slurry) {
+    return drive<engine::SlurryRun>(
+        node, store_, activity, checkpoint_interval_s_,
+        [&](const std::vector<std::uint8_t>& blob, int threads) {
+          return engine::SlurryRun::resume(sim.model, slurry->scenario, slurry->control, blob,
+                                           threads);
+        },
+        [&](int threads) {
+          return engine::SlurryRun(sim.model, slurry->scenario, slurry->control,
+                                   engine::ParticleState{}, threads);
+        },
+        [](const engine::SlurryRun& run, RunOutcome& outcome) { outcome.slurry = run.result(); });
   }
-  outcome.wall_s = earlier_wall_s + seconds_since(started);
-  return outcome;
+  return drive<engine::RunProtocol>(
+      node, store_, activity, checkpoint_interval_s_,
+      [&](const std::vector<std::uint8_t>& blob, int threads) {
+        return engine::RunProtocol::resume(sim, node.config.control, blob, threads);
+      },
+      [&](int threads) {
+        engine::ParticleState initial;
+        if (!task.parent_run_id.empty()) {
+          std::optional<engine::ParticleState> parent = store_.final_state(task.parent_run_id);
+          if (!parent)
+            throw std::runtime_error("the final state of parent run " + task.parent_run_id +
+                                     " is not in the database");
+          initial = std::move(*parent);
+          // A new run: its own clock, and forces recomputed under its own parameters.
+          initial.time = 0;
+          initial.step = 0;
+          for (engine::Vec2& a : initial.a) a.setZero();
+          if (node.impulse) engine::apply_impulse(initial, *node.impulse, sim.model, sim.arena.R);
+        } else {
+          initial = engine::initial_state(sim);
+        }
+        return engine::RunProtocol(sim, node.config.control, std::move(initial), threads);
+      },
+      [](const engine::RunProtocol& run, RunOutcome& outcome) { outcome.result = run.result(); });
 }
 
 }  // namespace sweep::orchestrator

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "scratch_dir.hpp"
+#include "stop_and_resume.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
 #include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -41,20 +42,7 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   // The same run again under another id: stop it half way, then resume it.
   RunNode copy = graph.node(0);
   copy.run_id = "0000000000000001";
-  clear_stop_request();
-  RunActivity activity;
-  std::thread stopper([&] {
-    while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    request_stop();
-  });
-  const RunOutcome stopped = executor.execute({copy, ""}, activity);
-  stopper.join();
-  clear_stop_request();
-  ASSERT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
-  ASSERT_TRUE(store.checkpoint(copy.run_id));
-
-  RunActivity resumed_activity;
-  const RunOutcome resumed = executor.execute({copy, ""}, resumed_activity);
+  const RunOutcome resumed = testing::stop_midway_and_resume(executor, store, copy);
   ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
   EXPECT_EQ(resumed.result.Vavg, uninterrupted.result.Vavg);
   EXPECT_EQ(resumed.result.G, uninterrupted.result.G);

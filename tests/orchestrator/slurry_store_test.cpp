@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "scratch_dir.hpp"
+#include "stop_and_resume.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
 #include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -202,20 +203,8 @@ TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) 
 
   RunNode copy = graph.node(0);
   copy.run_id = "0000000000000001";
-  clear_stop_request();
-  RunActivity activity;
-  std::thread stopper([&] {
-    while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    activity.threads = 2;  // a thread change on the way changes nothing
-    request_stop();
-  });
-  const RunOutcome stopped = executor.execute({copy, ""}, activity);
-  stopper.join();
-  clear_stop_request();
-  ASSERT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
-  ASSERT_TRUE(store.checkpoint(copy.run_id));
-  RunActivity resumed_activity;
-  const RunOutcome resumed = executor.execute({copy, ""}, resumed_activity);
+  const RunOutcome resumed =
+      testing::stop_midway_and_resume(executor, store, copy, /*change_threads=*/true);
   ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
   EXPECT_EQ(resumed.slurry->steps, whole.slurry->steps);
   EXPECT_EQ(resumed.slurry->final_state, whole.slurry->final_state);

@@ -16,8 +16,6 @@ class EngineRunExecutor : public RunExecutor {
   RunOutcome execute(const RunTask& task, RunActivity& activity) override;
 
  private:
-  RunOutcome execute_slurry(const RunTask& task, RunActivity& activity);
-
   Store& store_;
   double checkpoint_interval_s_;
 };
