@@ -23,54 +23,59 @@ void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order,
 constexpr std::size_t kLanes = 8;
 constexpr double kFarAway = 1e10;  // padding particles: beyond any cutoff
 
-// The candidates of one cell's half neighbourhood: the cell itself, the two cells to its
-// right and the five cells in each of the two rows above, copied into contiguous arrays and
-// padded to a multiple of kLanes with far-away weightless dummies. Every pair of particles
-// within two cells meets in exactly one block: each pair is evaluated once, and its share
-// for the second particle collects in the block's own sums until scatter().
-struct NeighbourBlock {
+// The rows of cells one tile reads (its own kTileRows rows and the two above), copied once
+// per tile into contiguous arrays, each row followed by at least kLanes far-away weightless
+// dummies, so that a chunk running past the end of a window in the last particles of a row
+// reads only dummies. The candidates' shares of each pair collect in the copy's own sums
+// until scatter().
+struct TileBlock {
   // Position, weight m_j in the average, momentum m_j v_j, and 1 if m_j > 0 (a neighbour).
   std::vector<double> x, y, weight, mvx, mvy, counts;
   std::vector<double> sw, swx, swy, count, fx, fy;  // pair sums of the candidates
-  struct Segment {
-    std::uint32_t slot, offset, length;
-  };
-  std::vector<Segment> segments;
+  int row0 = 0, rows = 0;
+  std::vector<std::uint32_t> first_slot, offset, length;  // per copied row
 
-  void clear() {
-    for (auto* v : {&x, &y, &weight, &mvx, &mvy, &counts}) v->clear();
-    segments.clear();
-  }
-  void append(const CrowdParticles& p, std::uint32_t lo, std::uint32_t hi) {
-    if (hi <= lo) return;
-    segments.push_back({lo, static_cast<std::uint32_t>(x.size()), hi - lo});
-    x.insert(x.end(), p.x.begin() + lo, p.x.begin() + hi);
-    y.insert(y.end(), p.y.begin() + lo, p.y.begin() + hi);
-    weight.insert(weight.end(), p.weight.begin() + lo, p.weight.begin() + hi);
-    mvx.insert(mvx.end(), p.mvx.begin() + lo, p.mvx.begin() + hi);
-    mvy.insert(mvy.end(), p.mvy.begin() + lo, p.mvy.begin() + hi);
-    counts.insert(counts.end(), p.counts.begin() + lo, p.counts.begin() + hi);
-  }
-  void pad() {
-    while (x.size() % kLanes != 0) {
-      x.push_back(kFarAway), y.push_back(kFarAway);
-      weight.push_back(0), mvx.push_back(0), mvy.push_back(0), counts.push_back(0);
+  void build(const CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end) {
+    row0 = row_begin, rows = row_end - row_begin;
+    first_slot.resize(static_cast<std::size_t>(rows));
+    offset.resize(static_cast<std::size_t>(rows));
+    length.resize(static_cast<std::size_t>(rows));
+    std::size_t size = 0;
+    for (int r = 0; r < rows; ++r) {
+      const std::uint32_t lo = grid.start[static_cast<std::size_t>(row0 + r) * grid.nx];
+      const std::uint32_t hi = grid.start[static_cast<std::size_t>(row0 + r + 1) * grid.nx];
+      first_slot[r] = lo, offset[r] = static_cast<std::uint32_t>(size), length[r] = hi - lo;
+      size += (hi - lo + 2 * kLanes - 1) / kLanes * kLanes;  // >= kLanes dummies after
     }
-    for (auto* v : {&sw, &swx, &swy, &count, &fx, &fy}) v->assign(x.size(), 0.0);
+    for (auto* v : {&x, &y}) v->assign(size, kFarAway);
+    for (auto* v : {&weight, &mvx, &mvy, &counts, &sw, &swx, &swy, &count, &fx, &fy})
+      v->assign(size, 0.0);
+    for (int r = 0; r < rows; ++r) {
+      const std::size_t lo = first_slot[r], n = length[r], o = offset[r];
+      std::copy_n(p.x.begin() + lo, n, x.begin() + o);
+      std::copy_n(p.y.begin() + lo, n, y.begin() + o);
+      std::copy_n(p.weight.begin() + lo, n, weight.begin() + o);
+      std::copy_n(p.mvx.begin() + lo, n, mvx.begin() + o);
+      std::copy_n(p.mvy.begin() + lo, n, mvy.begin() + o);
+      std::copy_n(p.counts.begin() + lo, n, counts.begin() + o);
+    }
   }
-  // Adds the candidates' sums to the particles' sums, segment by segment.
+  // Position in the copy of `slot`, which lies in grid row `row`.
+  std::size_t at(int row, std::uint32_t slot) const {
+    const auto r = static_cast<std::size_t>(row - row0);
+    return offset[r] + (slot - first_slot[r]);
+  }
+  // Adds the candidates' sums to the particles' sums, row by row.
   void scatter(CrowdParticles& p) const {
-    for (const Segment& g : segments) {
-      const std::size_t n = g.length;
-      double* __restrict out[] = {p.sum_w.data() + g.slot,   p.sum_wvx.data() + g.slot,
-                                  p.sum_wvy.data() + g.slot, p.sum_count.data() + g.slot,
-                                  p.sum_fx.data() + g.slot,  p.sum_fy.data() + g.slot};
-      const double* __restrict in[] = {sw.data() + g.offset,  swx.data() + g.offset,
-                                       swy.data() + g.offset, count.data() + g.offset,
-                                       fx.data() + g.offset,  fy.data() + g.offset};
+    for (int r = 0; r < rows; ++r) {
+      const std::size_t n = length[r];
+      double* __restrict out[] = {p.sum_w.data(),     p.sum_wvx.data(), p.sum_wvy.data(),
+                                  p.sum_count.data(), p.sum_fx.data(),  p.sum_fy.data()};
+      const double* __restrict in[] = {sw.data(),    swx.data(), swy.data(),
+                                       count.data(), fx.data(),  fy.data()};
       for (int a = 0; a < 6; ++a) {
-        double* __restrict o = out[a];
-        const double* __restrict v = in[a];
+        double* __restrict o = out[a] + first_slot[r];
+        const double* __restrict v = in[a] + offset[r];
 #pragma omp simd
         for (std::size_t k = 0; k < n; ++k) o[k] += v[k];
       }
@@ -82,19 +87,18 @@ struct PairSums {
   double weight = 0, weighted_vx = 0, weighted_vy = 0, count = 0, fx = 0, fy = 0;
 };
 
-// Lane sums of one particle's pairs, and the nearest squared distance seen (to find the
-// rare chunks with a contact).
+// Lane sums of one particle's pairs.
 struct LaneSums {
   double sw[kLanes] = {}, swx[kLanes] = {}, swy[kLanes] = {}, count[kLanes] = {};
 };
 
-// One chunk of kLanes candidates for the particle at block position i. kFirst: the chunk
-// holding i itself, where only the candidates after i count (each pair once). kUnitRange:
-// eta <= 1, so the exponent lies in [-1, 0] and a short polynomial replaces exp().
-template <bool kFirst, bool kUnitRange>
-[[gnu::always_inline]] inline double pair_chunk(NeighbourBlock& block, std::size_t base,
-                                                std::size_t i, LaneSums& lanes,
-                                                const KernelConstants& k) {
+// One chunk of kLanes candidates from block position `base` on, for the particle at block
+// position i < base; returns the nearest squared distance seen (to find the rare chunks
+// with a contact). kUnitRange: eta <= 1, so the exponent lies in [-1, 0] and a short
+// polynomial replaces exp().
+template <bool kUnitRange>
+[[gnu::always_inline]] inline double pair_chunk(TileBlock& block, std::size_t base, std::size_t i,
+                                                LaneSums& lanes, const KernelConstants& k) {
   const double* __restrict x = block.x.data();
   const double* __restrict y = block.y.data();
   const double* __restrict weight = block.weight.data();
@@ -114,8 +118,7 @@ template <bool kFirst, bool kUnitRange>
     const std::size_t j = base + l;
     const double dx = xi - x[j];
     const double dy = yi - y[j];
-    double r2 = dx * dx + dy * dy;
-    if constexpr (kFirst) r2 = j > i ? r2 : kFarAway;
+    const double r2 = dx * dx + dy * dy;
     const double inside = r2 <= h2 ? 1.0 : 0.0;  // a 0/1 factor: selects would not vectorize
     const double r2_in = r2 < h2 ? r2 : h2;      // keeps the exponent in [-eta, 0]
     const double w =
@@ -134,11 +137,10 @@ template <bool kFirst, bool kUnitRange>
 }
 
 // Contact forces of the chunk's overlapping pairs (sqrt and divide, rare).
-[[gnu::always_inline]] inline void contact_chunk(NeighbourBlock& block, std::size_t base,
-                                                 std::size_t i, PairSums& sums,
-                                                 const KernelConstants& k) {
+[[gnu::always_inline]] inline void contact_chunk(TileBlock& block, std::size_t base, std::size_t i,
+                                                 PairSums& sums, const KernelConstants& k) {
   const double xi = block.x[i], yi = block.y[i];
-  for (std::size_t j = std::max(base, i + 1); j < base + kLanes; ++j) {
+  for (std::size_t j = base; j < base + kLanes; ++j) {
     const double dx = xi - block.x[j];
     const double dy = yi - block.y[j];
     const double r2 = dx * dx + dy * dy;
@@ -152,60 +154,61 @@ template <bool kFirst, bool kUnitRange>
   }
 }
 
-// Pairs of the particle at block position i with the candidates after it: its own sums are
-// returned, the candidates' shares go to the block's sums (the pair's Gaussian weight and
-// contact force are symmetric). The Gaussian part runs for every candidate in fixed lanes.
+// Pairs of the particle at block position i with the candidates [begin, end) of the block:
+// its own sums go to `lanes` and `sums`, the candidates' shares to the block's sums (the
+// pair's Gaussian weight and contact force are symmetric).
 template <bool kUnitRange>
-[[gnu::always_inline]] inline PairSums sum_pairs(NeighbourBlock& block, std::size_t i,
-                                                 const KernelConstants& k) {
-  LaneSums lanes;
-  PairSums sums;
-  const std::size_t first = i / kLanes * kLanes, n = block.x.size();
-  if (pair_chunk<true, kUnitRange>(block, first, i, lanes, k) < k.d2)
-    contact_chunk(block, first, i, sums, k);
-  for (std::size_t base = first + kLanes; base < n; base += kLanes)
-    if (pair_chunk<false, kUnitRange>(block, base, i, lanes, k) < k.d2)
+[[gnu::always_inline]] inline void sum_range(TileBlock& block, std::size_t i, std::size_t begin,
+                                             std::size_t end, LaneSums& lanes, PairSums& sums,
+                                             const KernelConstants& k) {
+  for (std::size_t base = begin; base < end; base += kLanes)
+    if (pair_chunk<kUnitRange>(block, base, i, lanes, k) < k.d2)
       contact_chunk(block, base, i, sums, k);
-  for (std::size_t l = 0; l < kLanes; ++l) {
-    sums.weight += lanes.sw[l];
-    sums.weighted_vx += lanes.swx[l];
-    sums.weighted_vy += lanes.swy[l];
-    sums.count += lanes.count[l];
-  }
-  return sums;
 }
 
 // Compiled for AVX-512, AVX2 and baseline x86-64; the loader picks the best the CPU has.
+// A particle's candidates are its windows (CellGrid::window): each pair within h + skin
+// meets in exactly one, so each pair is evaluated once. A chunk running past a window's end
+// reaches particles farther than h + skin in binned distance (more than h away now, so they
+// add nothing) or the dummies after the row.
 template <bool kUnitRange>
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void accumulate_rows(
-    CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end, const KernelConstants& k) {
-  NeighbourBlock block;
-  const std::uint32_t* start = grid.start.data();
-  for (int cy = row_begin; cy < row_end; ++cy) {
-    for (int cx = 0; cx < grid.nx; ++cx) {
-      const std::size_t c = static_cast<std::size_t>(cy) * grid.nx + cx;
-      if (start[c] == start[c + 1]) continue;
-      block.clear();
-      // The cell and the two to its right, then the two rows above.
-      block.append(p, start[c], start[cy * grid.nx + std::min(cx + 2, grid.nx - 1) + 1]);
-      const int col_lo = std::max(cx - 2, 0), col_hi = std::min(cx + 2, grid.nx - 1);
-      for (int row = cy + 1; row <= std::min(cy + 2, grid.ny - 1); ++row)
-        block.append(p, start[row * grid.nx + col_lo], start[row * grid.nx + col_hi + 1]);
-      block.pad();
-      const std::uint32_t in_cell = start[c + 1] - start[c];
-      for (std::uint32_t i = 0; i < in_cell; ++i) {
-        const PairSums sums = sum_pairs<kUnitRange>(block, i, k);
-        const std::size_t s = start[c] + i;
-        p.sum_w[s] += sums.weight;
-        p.sum_wvx[s] += sums.weighted_vx;
-        p.sum_wvy[s] += sums.weighted_vy;
-        p.sum_count[s] += sums.count;
-        p.sum_fx[s] += sums.fx;
-        p.sum_fy[s] += sums.fy;
+    CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end, TileBlock& block,
+    const KernelConstants& k) {
+  block.build(p, grid, row_begin, std::min(row_end + 2, grid.ny));
+  for (int row = row_begin; row < row_end; ++row) {
+    const auto r = static_cast<std::size_t>(row - row_begin);
+    const std::size_t first = block.offset[r], last = first + block.length[r];
+    std::size_t lo[2] = {0, 0}, hi[2] = {0, 0};  // windows in the rows above; none beyond
+    const std::uint32_t* window = grid.window.data();
+    for (std::size_t i = first; i < last; ++i) {
+      const std::uint32_t* w = window + CellGrid::kWindows * (block.first_slot[r] + (i - first));
+      const std::size_t own_hi = block.at(row, w[0]);
+      for (std::size_t q = 0; q < 2; ++q) {
+        if (row + 1 + static_cast<int>(q) >= grid.ny) continue;
+        lo[q] = block.at(row + 1 + static_cast<int>(q), w[1 + 2 * q]);
+        hi[q] = block.at(row + 1 + static_cast<int>(q), w[2 + 2 * q]);
       }
-      block.scatter(p);
+      LaneSums lanes;
+      PairSums sums;
+      sum_range<kUnitRange>(block, i, i + 1, own_hi, lanes, sums, k);
+      sum_range<kUnitRange>(block, i, lo[0], hi[0], lanes, sums, k);
+      sum_range<kUnitRange>(block, i, lo[1], hi[1], lanes, sums, k);
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        sums.weight += lanes.sw[l];
+        sums.weighted_vx += lanes.swx[l];
+        sums.weighted_vy += lanes.swy[l];
+        sums.count += lanes.count[l];
+      }
+      block.sw[i] += sums.weight;
+      block.swx[i] += sums.weighted_vx;
+      block.swy[i] += sums.weighted_vy;
+      block.count[i] += sums.count;
+      block.fx[i] += sums.fx;
+      block.fy[i] += sums.fy;
     }
   }
+  block.scatter(p);
 }
 
 }  // namespace
@@ -277,7 +280,7 @@ void CrowdParticles::permute(const std::vector<std::uint32_t>& order) {
   reorder(id, order, id_scratch);
 }
 
-void CellGrid::build(CrowdParticles& particles, double min_side) {
+void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
   const std::size_t n = particles.size();
   const auto [xmin, xmax] = std::minmax_element(particles.bx.begin(), particles.bx.end());
   const auto [ymin, ymax] = std::minmax_element(particles.by.begin(), particles.by.end());
@@ -302,13 +305,47 @@ void CellGrid::build(CrowdParticles& particles, double min_side) {
     slot_of_id[particles.id[s]] = static_cast<std::uint32_t>(s);
   }
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
-  // Counting sort visiting particles by id: within a cell they are ordered by id.
+  // Counting sort by cell, then each cell by binned x (ties by id): a row of cells is then
+  // sorted by x, and each particle's candidates in a row are one window of it.
   std::vector<std::uint32_t> order(n);
   std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
   for (std::uint32_t s : slot_of_id) order[next[static_cast<std::size_t>(cell_of[s])]++] = s;
+  for (std::size_t c = 0; c < cells; ++c)
+    std::sort(order.begin() + start[c], order.begin() + start[c + 1],
+              [&](std::uint32_t a, std::uint32_t b) {
+                const double xa = particles.bx[a], xb = particles.bx[b];
+                return xa < xb || (xa == xb && particles.id[a] < particles.id[b]);
+              });
   particles.permute(order);
   cell.resize(n);
   for (std::size_t k = 0; k < n; ++k) cell[k] = cell_of[order[k]];
+
+  // Windows: in the own row, the particles after s up to reach in binned x; in a row above,
+  // those within the half-width that reach leaves over the gap dy from s to the row's edge.
+  window.assign(kWindows * n, 0);
+  const std::vector<double>&bx = particles.bx, &by = particles.by;
+  for (int row = 0; row < ny; ++row) {
+    const std::uint32_t first = start[static_cast<std::size_t>(row) * nx];
+    const std::uint32_t last = start[static_cast<std::size_t>(row + 1) * nx];
+    for (std::uint32_t s = first; s < last; ++s) {
+      std::uint32_t* w = window.data() + kWindows * s;
+      w[0] = static_cast<std::uint32_t>(
+          std::upper_bound(bx.begin() + s + 1, bx.begin() + last, bx[s] + reach) - bx.begin());
+      for (int q = 0; q < 2; ++q) {
+        const int above = row + 1 + q;
+        if (above >= ny) continue;
+        const auto lo = bx.begin() + start[static_cast<std::size_t>(above) * nx];
+        const auto hi = bx.begin() + start[static_cast<std::size_t>(above + 1) * nx];
+        const double gap = std::max(0.0, y0 + above * side - by[s]);
+        const double half = std::sqrt(std::max(0.0, reach * reach - gap * gap));
+        w[1 + 2 * q] =
+            static_cast<std::uint32_t>(std::lower_bound(lo, hi, bx[s] - half) - bx.begin());
+        w[2 + 2 * q] =
+            static_cast<std::uint32_t>(std::upper_bound(lo, hi, bx[s] + half) - bx.begin());
+        if (!(half > 0)) w[2 + 2 * q] = w[1 + 2 * q];
+      }
+    }
+  }
 }
 
 CrowdKernel::CrowdKernel(const ModelParams& model)
@@ -356,10 +393,11 @@ void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, in
   for (std::size_t t = tile_begin; t < tile_end; ++t) {
     const int row = static_cast<int>((2 * t + static_cast<std::size_t>(phase)) * kTileRows);
     const int row_end = std::min(row + kTileRows, grid.ny);
+    thread_local TileBlock block;  // reused: a tile's copy is a few hundred kB
     if (unit_range_)
-      accumulate_rows<true>(particles, grid, row, row_end, k_);
+      accumulate_rows<true>(particles, grid, row, row_end, block, k_);
     else
-      accumulate_rows<false>(particles, grid, row, row_end, k_);
+      accumulate_rows<false>(particles, grid, row, row_end, block, k_);
   }
 }
 

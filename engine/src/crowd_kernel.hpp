@@ -1,8 +1,11 @@
 #pragma once
-// The pair loop, written once: particles sorted by cell in structure-of-arrays form; per
-// cell, the particles of the 5 x 5 cells around it are gathered into one contiguous block,
-// and each agent of the cell sweeps it in fixed SIMD lanes. Each agent sums only its own
-// force, so any split of cells among threads gives bit-identical results.
+// The pair loop, written once: particles sorted by cell row and binned x in structure-of-
+// arrays form. Each particle's candidates are three windows in binned x (its own row after
+// it, the two rows above), fixed at each rebuild of the bins; a tile of rows is copied once
+// into padded contiguous arrays and each particle sweeps its windows in fixed SIMD lanes,
+// each pair once, the second particle's share collecting in the copy. Each particle's sums
+// are added in an order fixed by the bins alone: any split of tiles among threads gives
+// bit-identical results.
 
 #include <cstdint>
 #include <vector>
@@ -47,12 +50,17 @@ struct CellGrid {
   int nx = 0, ny = 0;
   std::vector<std::uint32_t> start;  ///< slots of cell c: [start[c], start[c+1])
   std::vector<std::int32_t> cell;    ///< cell of each slot at build time
+  /// Each slot's candidate windows, kWindows slots per slot: [s + 1, w0) in its own row and
+  /// [w1, w2), [w3, w4) in the two rows above (rows are sorted by binned x, so a window is a
+  /// contiguous range): the particles within `reach` in binned distance, and a few beyond.
+  std::vector<std::uint32_t> window;
+  static constexpr std::size_t kWindows = 5;
 
   std::size_t cells() const { return start.empty() ? 0 : start.size() - 1; }
 
-  /// Bins by the particles' binning positions (bx, by) and sorts by (cell, id), so the
-  /// order depends on those positions alone.
-  void build(CrowdParticles& particles, double min_side);
+  /// Bins by the particles' binning positions (bx, by) and sorts by (cell, bx, id), so the
+  /// order depends on those positions alone; `reach` (<= 2 min_side) sets the windows.
+  void build(CrowdParticles& particles, double min_side, double reach);
 };
 
 struct KernelConstants {
@@ -69,6 +77,11 @@ class CrowdKernel {
   static constexpr int kTileRows = 2;  ///< >= 2, the reach of a cell's neighbourhood
 
   explicit CrowdKernel(const ModelParams& model);
+  /// Reach of the candidate windows for cutoff h and skin: h + skin and a margin far above
+  /// round-off, so that a particle just beyond a window is surely more than h away.
+  static double reach(const ModelParams& model, double skin) {
+    return (model.h + skin) * (1 + 1e-9);
+  }
   /// Tiles of the grid in `phase` (0 or 1).
   static std::size_t tiles(const CellGrid& grid, int phase);
   /// Work of tile `tile` of `phase`, in candidate pairs swept (to share tiles among threads).

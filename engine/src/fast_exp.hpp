@@ -43,20 +43,20 @@ namespace sweep::engine {
 /// exp(x) for x in [-1, 0] (the Gaussian weight when eta <= 1): one near-minimax degree-12
 /// polynomial (Chebyshev fit on [-1, 0]), no range reduction; error below 4 ulp.
 [[gnu::always_inline]] inline double exp_unit_interval(double x) {
-  double p = 1.2719039650810423e-09;
-  p = p * x + 2.2905624278899246e-08;
-  p = p * x + 2.721363367981267e-07;
-  p = p * x + 2.7521178006932173e-06;
-  p = p * x + 2.4798998659720724e-05;
-  p = p * x + 0.00019841141919339013;
-  p = p * x + 0.0013888884549085943;
-  p = p * x + 0.008333333234481316;
-  p = p * x + 0.041666666652193346;
-  p = p * x + 0.16666666666540417;
-  p = p * x + 0.4999999999999427;
-  p = p * x + 0.999999999999999;
-  p = p * x + 1.0;
-  return p;
+  // Estrin's scheme: the same polynomial in a tree of depth 4 instead of a chain of 12
+  // dependent FMAs, so that the pair loop is not bound by FMA latency.
+  constexpr double c0 = 1.0, c1 = 0.999999999999999, c2 = 0.4999999999999427,
+                   c3 = 0.16666666666540417, c4 = 0.041666666652193346, c5 = 0.008333333234481316,
+                   c6 = 0.0013888884549085943, c7 = 0.00019841141919339013,
+                   c8 = 2.4798998659720724e-05, c9 = 2.7521178006932173e-06,
+                   c10 = 2.721363367981267e-07, c11 = 2.2905624278899246e-08,
+                   c12 = 1.2719039650810423e-09;
+  const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+  const double q0 = c1 * x + c0, q1 = c3 * x + c2, q2 = c5 * x + c4, q3 = c7 * x + c6;
+  const double q4 = c9 * x + c8, q5 = c11 * x + c10;
+  const double r0 = q1 * x2 + q0, r1 = q3 * x2 + q2, r2 = q5 * x2 + q4;
+  const double s0 = r1 * x4 + r0, s1 = c12 * x4 + r2;
+  return s1 * x8 + s0;
 }
 
 }  // namespace sweep::engine

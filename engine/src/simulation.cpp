@@ -106,7 +106,8 @@ struct Simulation::Impl {
 
   void bin() {
     check_arena();
-    grid.build(particles, (model.h + skin) / 2);
+    // The margin keeps every pair within h + skin inside two cells despite round-off.
+    grid.build(particles, CrowdKernel::reach(model, skin) / 2, CrowdKernel::reach(model, skin));
     share_tiles();
     ++rebuild_count;
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "reference_forces.hpp"
 #include "sweep/engine/crowd_force.hpp"
@@ -147,5 +148,31 @@ TEST_P(KernelVersusBruteForce, EqualToRoundOffOnRandomDenseStates) {
 INSTANTIATE_TEST_SUITE_P(Models, KernelVersusBruteForce,
                          ::testing::Values(std::tuple{true, 1.0, 5.0}, std::tuple{false, 1.0, 5.0},
                                            std::tuple{true, 3.0, 3.0}, std::tuple{true, 0.5, 1.0}));
+
+// The bins are rebuilt only after a particle has moved skin/2 (0.1 m by default), so the
+// kernel must see every pair within h however the particles drifted since: its candidate
+// windows are cut in binned x, and chunks running past a window's end must add nothing.
+TEST(KernelVersusBruteForce, EqualToRoundOffAfterDriftSinceBinning) {
+  ModelParams m;
+  m.Cv = 0.8;
+  for (unsigned seed : {3u, 4u, 5u}) {
+    ParticleState s = sweep::test::random_dense_state(20, 1.0, seed);
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> angle(0.0, 2 * std::acos(-1.0));
+    s.r_binned = s.r;
+    for (std::size_t i = 0; i < s.n_agents; ++i) {  // walls stay where they were binned
+      const double a = angle(random);
+      s.r_binned[i] -= 0.0499 * Vec2(std::cos(a), std::sin(a));  // just under skin/2
+    }
+    const auto fast = compute_forces(m, s);
+    const auto reference = sweep::test::brute_force_forces(m, s);
+    for (std::size_t i = 0; i < s.n_agents; ++i) {
+      const double scale = 1.0 + reference.force[i].norm();
+      ASSERT_LT((fast.force[i] - reference.force[i]).norm(), 1e-12 * scale) << "agent " << i;
+      ASSERT_LT((fast.crowd_velocity[i] - reference.crowd_velocity[i]).norm(), 1e-13);
+      ASSERT_EQ(fast.neighbours[i], reference.neighbours[i]) << "agent " << i;
+    }
+  }
+}
 
 }  // namespace

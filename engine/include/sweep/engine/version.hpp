@@ -5,6 +5,6 @@
 
 namespace sweep::engine {
 
-inline constexpr int kEngineVersion = 2;
+inline constexpr int kEngineVersion = 3;
 
 }  // namespace sweep::engine
