@@ -276,19 +276,26 @@ struct Simulation::Impl {
     const double trigger = 0.25 * skin * skin;  // (skin/2)^2
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
     const CrowdKernel kernel(model);
+    const auto drift = [&](int chunk, std::size_t begin, std::size_t end) {
+      largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
+      particles.update_momenta(begin, end);
+    };
+    bool drifted = false;  // this step's kick and drift done with the last step's kick
     for (long k = 0; k < steps; ++k) {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
-      team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
-        largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
-        particles.update_momenta(begin, end);
-      });
+      if (!drifted) team->run(particles.size(), drift);
       double moved = *std::max_element(largest.begin(), largest.end());
       if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
       accumulate_pairs(kernel);
-      team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+      // Each particle's second half kick, and within a call the next step's first half kick
+      // and drift, in one pass: a hand-off fewer per step (the same operations in the same
+      // order per particle, so the same numbers).
+      drifted = k + 1 < steps;
+      team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
         kernel.finish(particles, begin, end);
         kick(begin, end);
+        if (drifted) drift(chunk, begin, end);
       });
       ++step_count;
       time = static_cast<double>(step_count) * dt;
