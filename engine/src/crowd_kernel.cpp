@@ -401,27 +401,50 @@ void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, in
   }
 }
 
-void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) const {
-  const KernelConstants& k = k_;
+namespace {
+
+// The loop of CrowdKernel::finish, branch-free so that it vectorizes: walls (mobile 0) get
+// a = 0, v_c = 0 and no neighbours.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void finish_slots(
+    CrowdParticles& p, std::size_t begin, std::size_t end, const KernelConstants& k) {
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict mobile = p.mobile.data();
+  double* __restrict sw = p.sum_w.data();
+  double* __restrict swx = p.sum_wvx.data();
+  double* __restrict swy = p.sum_wvy.data();
+  double* __restrict count = p.sum_count.data();
+  double* __restrict sfx = p.sum_fx.data();
+  double* __restrict sfy = p.sum_fy.data();
+  double* __restrict ax = p.ax.data();
+  double* __restrict ay = p.ay.data();
+  double* __restrict vcx_out = p.vcx.data();
+  double* __restrict vcy_out = p.vcy.data();
+  int* __restrict neighbours = p.neighbours.data();
+#pragma omp simd
   for (std::size_t s = begin; s < end; ++s) {
-    if (p.is_agent(s)) {
-      // v_c = sum m_j W_ij v_j / sum m_j W_ij; at rest (0) with fewer than 2 neighbours.
-      const bool crowded = p.sum_count[s] >= 2;
-      const double vcx = crowded ? p.sum_wvx[s] / p.sum_w[s] : 0.0;
-      const double vcy = crowded ? p.sum_wvy[s] / p.sum_w[s] : 0.0;
-      const double vxi = p.vx[s], vyi = p.vy[s];
-      const double speed = std::sqrt(vxi * vxi + vyi * vyi);
-      const double thrust = speed > 0 ? k.m * (k.beta - k.alpha * speed) / speed : 0.0;
-      const double fx = p.sum_fx[s] + thrust * vxi - k.drag * (vxi - vcx) + k.m * k.gx;
-      const double fy = p.sum_fy[s] + thrust * vyi - k.drag * (vyi - vcy) + k.m * k.gy;
-      p.ax[s] = fx / k.m;
-      p.ay[s] = fy / k.m;
-      p.vcx[s] = vcx;
-      p.vcy[s] = vcy;
-      p.neighbours[s] = static_cast<int>(p.sum_count[s]);
-    }
-    p.sum_w[s] = p.sum_wvx[s] = p.sum_wvy[s] = p.sum_count[s] = p.sum_fx[s] = p.sum_fy[s] = 0;
+    // v_c = sum m_j W_ij v_j / sum m_j W_ij; at rest (0) with fewer than 2 neighbours.
+    const bool crowded = count[s] >= 2;
+    const double vcx = crowded ? swx[s] / sw[s] : 0.0;
+    const double vcy = crowded ? swy[s] / sw[s] : 0.0;
+    const double vxi = vx[s], vyi = vy[s];
+    const double speed = std::sqrt(vxi * vxi + vyi * vyi);
+    const double thrust = speed > 0 ? k.m * (k.beta - k.alpha * speed) / speed : 0.0;
+    const double fx = sfx[s] + thrust * vxi - k.drag * (vxi - vcx) + k.m * k.gx;
+    const double fy = sfy[s] + thrust * vyi - k.drag * (vyi - vcy) + k.m * k.gy;
+    ax[s] = mobile[s] * (fx / k.m);
+    ay[s] = mobile[s] * (fy / k.m);
+    vcx_out[s] = mobile[s] * vcx;
+    vcy_out[s] = mobile[s] * vcy;
+    neighbours[s] = static_cast<int>(mobile[s] * count[s]);
+    sw[s] = swx[s] = swy[s] = count[s] = sfx[s] = sfy[s] = 0;
   }
+}
+
+}  // namespace
+
+void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) const {
+  finish_slots(p, begin, end, k_);
 }
 
 }  // namespace sweep::engine
