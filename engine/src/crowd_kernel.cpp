@@ -322,27 +322,39 @@ void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
 
   // Windows: in the own row, the particles after s up to reach in binned x; in a row above,
   // those within the half-width that reach leaves over the gap dy from s to the row's edge.
+  // Rows are sorted by bx, so each bound is found by walking from the previous particle's.
   window.assign(kWindows * n, 0);
   const std::vector<double>&bx = particles.bx, &by = particles.by;
+  const auto row_begin = [&](int row) { return start[static_cast<std::size_t>(row) * nx]; };
+  const auto lower = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
+    while (p > first && bx[p - 1] >= key) --p;  // first slot with bx >= key
+    while (p < last && bx[p] < key) ++p;
+    return p;
+  };
+  const auto upper = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
+    while (p > first && bx[p - 1] > key) --p;  // first slot with bx > key
+    while (p < last && bx[p] <= key) ++p;
+    return p;
+  };
   for (int row = 0; row < ny; ++row) {
-    const std::uint32_t first = start[static_cast<std::size_t>(row) * nx];
-    const std::uint32_t last = start[static_cast<std::size_t>(row + 1) * nx];
+    const std::uint32_t first = row_begin(row), last = row_begin(row + 1);
+    std::uint32_t own = first, lo[2] = {0, 0}, hi[2] = {0, 0};
+    for (int q = 0; q < 2; ++q)
+      if (row + 1 + q < ny) lo[q] = hi[q] = row_begin(row + 1 + q);
     for (std::uint32_t s = first; s < last; ++s) {
       std::uint32_t* w = window.data() + kWindows * s;
-      w[0] = static_cast<std::uint32_t>(
-          std::upper_bound(bx.begin() + s + 1, bx.begin() + last, bx[s] + reach) - bx.begin());
+      own = upper(std::max(own, s + 1), s + 1, last, bx[s] + reach);
+      w[0] = own;
       for (int q = 0; q < 2; ++q) {
         const int above = row + 1 + q;
         if (above >= ny) continue;
-        const auto lo = bx.begin() + start[static_cast<std::size_t>(above) * nx];
-        const auto hi = bx.begin() + start[static_cast<std::size_t>(above + 1) * nx];
+        const std::uint32_t a = row_begin(above), b = row_begin(above + 1);
         const double gap = std::max(0.0, y0 + above * side - by[s]);
         const double half = std::sqrt(std::max(0.0, reach * reach - gap * gap));
-        w[1 + 2 * q] =
-            static_cast<std::uint32_t>(std::lower_bound(lo, hi, bx[s] - half) - bx.begin());
-        w[2 + 2 * q] =
-            static_cast<std::uint32_t>(std::upper_bound(lo, hi, bx[s] + half) - bx.begin());
-        if (!(half > 0)) w[2 + 2 * q] = w[1 + 2 * q];
+        lo[q] = lower(lo[q], a, b, bx[s] - half);
+        hi[q] = std::max(lo[q], upper(hi[q], a, b, bx[s] + half));
+        w[1 + 2 * q] = lo[q];
+        w[2 + 2 * q] = half > 0 ? hi[q] : lo[q];
       }
     }
   }
