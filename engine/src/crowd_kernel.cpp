@@ -84,12 +84,20 @@ struct TileBlock {
 };
 
 struct PairSums {
-  double weight = 0, weighted_vx = 0, weighted_vy = 0, count = 0, fx = 0, fy = 0;
+  double fx = 0, fy = 0;  // contact force
 };
 
 // Lane sums of one particle's pairs.
 struct LaneSums {
   double sw[kLanes] = {}, swx[kLanes] = {}, swy[kLanes] = {}, count[kLanes] = {};
+
+  // Sum of the lanes by halving (a fixed order; a few vector adds, not 8 chained ones).
+  [[gnu::always_inline]] static double total(double (&lane)[kLanes]) {
+    for (std::size_t width = kLanes / 2; width > 0; width /= 2)
+#pragma omp simd
+      for (std::size_t l = 0; l < width; ++l) lane[l] += lane[l + width];
+    return lane[0];
+  }
 };
 
 // One chunk of kLanes candidates from block position `base` on, for the particle at block
@@ -194,16 +202,10 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
       sum_range<kUnitRange>(block, i, i + 1, own_hi, lanes, sums, k);
       sum_range<kUnitRange>(block, i, lo[0], hi[0], lanes, sums, k);
       sum_range<kUnitRange>(block, i, lo[1], hi[1], lanes, sums, k);
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        sums.weight += lanes.sw[l];
-        sums.weighted_vx += lanes.swx[l];
-        sums.weighted_vy += lanes.swy[l];
-        sums.count += lanes.count[l];
-      }
-      block.sw[i] += sums.weight;
-      block.swx[i] += sums.weighted_vx;
-      block.swy[i] += sums.weighted_vy;
-      block.count[i] += sums.count;
+      block.sw[i] += lanes.total(lanes.sw);
+      block.swx[i] += lanes.total(lanes.swx);
+      block.swy[i] += lanes.total(lanes.swy);
+      block.count[i] += lanes.total(lanes.count);
       block.fx[i] += sums.fx;
       block.fy[i] += sums.fy;
     }
