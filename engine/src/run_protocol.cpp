@@ -375,6 +375,10 @@ RunResult RunProtocol::result() const {
 std::vector<std::uint8_t> RunProtocol::checkpoint() const {
   return impl_->checkpoint();
 }
+int RunProtocol::threads() const {
+  return impl_->simulation.threads();
+}
+
 void RunProtocol::set_threads(int threads) {
   impl_->simulation.set_threads(threads);
 }

@@ -303,6 +303,10 @@ SlurryResult SlurryRun::result() const {
 std::vector<std::uint8_t> SlurryRun::checkpoint() const {
   return impl_->checkpoint();
 }
+int SlurryRun::threads() const {
+  return impl_->simulation.threads();
+}
+
 void SlurryRun::set_threads(int threads) {
   impl_->simulation.set_threads(std::max(1, threads));
 }

@@ -1,5 +1,6 @@
 #include "sweep/orchestrator/engine_run_executor.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -34,7 +35,9 @@ RunPosition position(const engine::SlurryRun& run) {
 // false if it was stopped.
 template <typename Run>
 bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& activity,
-                int threads, double interval, double earlier_wall_s, clock::time_point started) {
+                int threads, double interval, double earlier_wall_s, clock::time_point started,
+                int& most_threads) {
+  most_threads = std::max(most_threads, run.threads());
   auto last_checkpoint = clock::now();
   const auto save = [&] {
     store.save_checkpoint(run_id, run.checkpoint(), position(run).time,
@@ -48,6 +51,7 @@ bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& 
     if (const int wanted = activity.threads.load(); wanted != threads) {
       threads = wanted;
       run.set_threads(threads);
+      most_threads = std::max(most_threads, run.threads());
     }
     if (stop_requested()) {
       save();
@@ -78,8 +82,8 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, doubl
       }
     }
     if (!run) run.emplace(start(threads));
-    if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s,
-                   started)) {
+    if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s, started,
+                   outcome.threads)) {
       keep(*run, outcome);
       outcome.kind = RunOutcome::Kind::done;
     } else {

@@ -303,8 +303,9 @@ SchedulerReport Scheduler::run() {
   const auto finish = [&](Completion& c) {
     const std::size_t i = c.index;
     const RunNode& node = graph_.node(i);
-    const int threads = slots.at(i);
-    used_slots -= threads;
+    used_slots -= slots.at(i);
+    // The threads the engine used, if it said (it may use fewer than it was given).
+    const int threads = c.outcome.threads > 0 ? c.outcome.threads : slots.at(i);
     slots.erase(i);
     in_flight.erase(i);
     RunOutcome& outcome = c.outcome;

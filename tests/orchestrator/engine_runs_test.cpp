@@ -74,6 +74,29 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   EXPECT_NE(failed.error.find("ffffffffffffffff"), std::string::npos);
 }
 
+// The engine uses at most one thread per 1000 particles: a tiny chain given the idle cores
+// says so in its outcome, and the database records the threads it used.
+TEST(EngineRuns, ATinyRunRecordsTheThreadsTheEngineUsed) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(kTinyHysteresis), "tiny.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store);
+  RunActivity activity;
+  activity.threads = 4;
+  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity);
+  ASSERT_EQ(outcome.kind, RunOutcome::Kind::done) << outcome.error;
+  EXPECT_EQ(outcome.threads, 1);
+
+  clear_stop_request();
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{4, false});
+  EXPECT_EQ(scheduler.run().failed, 0u);
+  const QueryTable t = store.query("SELECT DISTINCT threads FROM runs WHERE status = 'done'");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(*t.rows[0][0], "1") << "one chain on 4 workers was given 4 threads, used 1";
+}
+
 TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);

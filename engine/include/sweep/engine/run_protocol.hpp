@@ -82,6 +82,8 @@ class RunProtocol {
                             const std::vector<std::uint8_t>& checkpoint, int threads = 1);
   /// Set the number of threads of the underlying simulation.
   void set_threads(int threads);
+  /// Threads the simulation uses: the ones asked for, at most one per 1000 particles.
+  int threads() const;
 
  private:
   struct Impl;

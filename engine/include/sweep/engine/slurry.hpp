@@ -268,6 +268,8 @@ class SlurryRun {
                           const SlurryControl& control, const std::vector<std::uint8_t>& blob,
                           int threads = 1);
   void set_threads(int threads);
+  /// Threads the simulation uses: the ones asked for, at most one per 1000 particles.
+  int threads() const;
 
  private:
   struct Impl;

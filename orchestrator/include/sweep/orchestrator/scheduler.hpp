@@ -39,6 +39,7 @@ struct RunOutcome {
   std::optional<engine::SlurryResult> slurry;  ///< when done (slurry runs), instead of result
   std::string error;                           ///< when failed
   double wall_s = 0;                           ///< wall time of the run, earlier sessions included
+  int threads = 0;  ///< most threads the engine used (it uses at most one per 1000 particles)
 };
 
 /// Executes one run. Never throws: failures are outcomes. Returns `interrupted` (after
