@@ -166,18 +166,21 @@ struct Simulation::Impl {
     const double total = load0.back() + load1.back();
     // Tile boundaries of each thread's share: in phase 0 by its share of phase 0; in phase 1
     // such that the thread's work over both phases is its share of the whole.
+    // The tile boundary whose cumulative load is nearest `target` (not the first above it:
+    // rounding one way in both phases would give one thread up to two tiles more).
+    const auto nearest = [](const std::vector<double>& load, double target) {
+      const auto above = std::lower_bound(load.begin(), load.end() - 1, target);
+      const auto b = static_cast<std::size_t>(above - load.begin());
+      return b > 0 && target - load[b - 1] < load[b] - target ? b - 1 : b;
+    };
     const auto boundary0 = [&](std::size_t share) {
       if (share == threads) return tiles0;
-      return static_cast<std::size_t>(
-          std::lower_bound(load0.begin(), load0.end() - 1, load0.back() * split[share]) -
-          load0.begin());
+      return nearest(load0, load0.back() * split[share]);
     };
     const auto boundary1 = [&](std::size_t share) {
       if (share == 0) return std::size_t{0};
       if (share == threads) return tiles1;
-      const double target = total * split[share] - load0[boundary0(share)];
-      return static_cast<std::size_t>(std::lower_bound(load1.begin(), load1.end() - 1, target) -
-                                      load1.begin());
+      return nearest(load1, total * split[share] - load0[boundary0(share)]);
     };
     busy.assign(threads, 0.0);
     team->run(threads, [&](int thread, std::size_t, std::size_t) {
