@@ -13,6 +13,55 @@
 #include "worker_team.hpp"
 
 namespace sweep::engine {
+namespace {
+
+// Velocity Verlet on slots [begin, end): if `second_kick`, the second half kick of the step
+// just evaluated; if `drift`, the next step's first half kick and drift (walls, mobile 0,
+// move only by rotation) and the momenta m v. Returns the largest squared distance from the
+// binning positions (NaN if a position is NaN, so that it triggers the blow-up check).
+// Branch-free and cloned like the pair loop, so that it vectorizes.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) double integrate(
+    CrowdParticles& p, std::size_t begin, std::size_t end, double dt, bool second_kick,
+    bool drift) {
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict mvx = p.mvx.data();
+  double* __restrict mvy = p.mvy.data();
+  const double* __restrict ax = p.ax.data();
+  const double* __restrict ay = p.ay.data();
+  const double* __restrict x0 = p.bx.data();
+  const double* __restrict y0 = p.by.data();
+  const double* __restrict mobile = p.mobile.data();
+  const double* __restrict weight = p.weight.data();
+  const double half = 0.5 * dt;
+  if (second_kick) {
+#pragma omp simd
+    for (std::size_t s = begin; s < end; ++s) {
+      vx[s] += half * ax[s];
+      vy[s] += half * ay[s];
+    }
+  }
+  if (!drift) return 0;
+  double largest = 0, total = 0;
+#pragma omp simd reduction(max : largest) reduction(+ : total)
+  for (std::size_t s = begin; s < end; ++s) {
+    vx[s] += half * ax[s];
+    vy[s] += half * ay[s];
+    x[s] += mobile[s] * dt * vx[s];
+    y[s] += mobile[s] * dt * vy[s];
+    mvx[s] = weight[s] * vx[s];
+    mvy[s] = weight[s] * vy[s];
+    const double dx = x[s] - x0[s], dy = y[s] - y0[s];
+    const double moved = dx * dx + dy * dy;
+    largest = largest > moved ? largest : moved;
+    total += moved;  // NaN if any is
+  }
+  return total == total ? largest : total;
+}
+
+}  // namespace
 
 struct Simulation::Impl {
   ModelParams model;
@@ -239,55 +288,19 @@ struct Simulation::Impl {
     });
   }
 
-  // Half kick and drift; returns the largest squared displacement since the last rebuild.
-  double kick_drift(std::size_t begin, std::size_t end) {
-    double* __restrict x = particles.x.data();
-    double* __restrict y = particles.y.data();
-    double* __restrict vx = particles.vx.data();
-    double* __restrict vy = particles.vy.data();
-    const double* __restrict ax = particles.ax.data();
-    const double* __restrict ay = particles.ay.data();
-    const double* __restrict x0 = particles.bx.data();
-    const double* __restrict y0 = particles.by.data();
-    const double* __restrict mobile = particles.mobile.data();
-    const double half = 0.5 * dt;
-    double largest = 0;
-    for (std::size_t s = begin; s < end; ++s) {
-      vx[s] += half * ax[s];
-      vy[s] += half * ay[s];
-      x[s] += mobile[s] * dt * vx[s];  // walls (mobile 0) move only by rotate_walls()
-      y[s] += mobile[s] * dt * vy[s];
-      const double dx = x[s] - x0[s], dy = y[s] - y0[s];
-      largest = std::max(largest, dx * dx + dy * dy);
-    }
-    return largest;
-  }
-
-  void kick(std::size_t begin, std::size_t end) {
-    double* __restrict vx = particles.vx.data();
-    double* __restrict vy = particles.vy.data();
-    const double* __restrict ax = particles.ax.data();
-    const double* __restrict ay = particles.ay.data();
-    const double half = 0.5 * dt;
-    for (std::size_t s = begin; s < end; ++s) {
-      vx[s] += half * ax[s];
-      vy[s] += half * ay[s];
-    }
-  }
-
   void advance(long steps) {
     const double trigger = 0.25 * skin * skin;  // (skin/2)^2
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
     const CrowdKernel kernel(model);
     const auto drift = [&](int chunk, std::size_t begin, std::size_t end) {
-      largest[static_cast<std::size_t>(chunk)] = kick_drift(begin, end);
-      particles.update_momenta(begin, end);
+      largest[static_cast<std::size_t>(chunk)] = integrate(particles, begin, end, dt, false, true);
     };
     bool drifted = false;  // this step's kick and drift done with the last step's kick
     for (long k = 0; k < steps; ++k) {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       if (!drifted) team->run(particles.size(), drift);
-      double moved = *std::max_element(largest.begin(), largest.end());
+      double moved = 0;
+      for (double chunk : largest) moved = chunk > moved || chunk != chunk ? chunk : moved;
       if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
       accumulate_pairs(kernel);
@@ -297,8 +310,8 @@ struct Simulation::Impl {
       drifted = k + 1 < steps;
       team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
         kernel.finish(particles, begin, end);
-        kick(begin, end);
-        if (drifted) drift(chunk, begin, end);
+        largest[static_cast<std::size_t>(chunk)] =
+            integrate(particles, begin, end, dt, true, drifted);
       });
       ++step_count;
       time = static_cast<double>(step_count) * dt;

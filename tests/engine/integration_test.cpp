@@ -15,6 +15,7 @@ using sweep::engine::ModelParams;
 using sweep::engine::ParticleState;
 using sweep::engine::Simulation;
 using sweep::engine::SimulationParams;
+using sweep::engine::Vec2;
 
 SimulationParams small_arena(double R_over_d, double v0) {
   SimulationParams p;
@@ -126,6 +127,17 @@ TEST(Simulation, BlowUpIsReportedNotHidden) {
   // dt twice the contact time: the integration is unstable and agents burst through.
   Simulation sim(p.model, 2 * p.model.contact_time(), sweep::engine::initial_state(p));
   EXPECT_THROW(sim.advance(5000), std::runtime_error);
+}
+
+TEST(Simulation, ANonFinitePositionStopsTheRunAtOnce) {
+  SimulationParams p = small_arena(4, 5.0);
+  ParticleState state = sweep::engine::initial_state(p);
+  state.a.assign(state.size(), Vec2::Zero());
+  state.a[0] = Vec2(std::nan(""), 0.0);  // as if the last force evaluation had failed
+  Simulation sim(p.model, p.time_step(), state);
+  // The NaN reaches the position in the first drift and must trigger the check then, not
+  // whenever the other agents next move far enough for a rebuild.
+  EXPECT_THROW(sim.advance(1), sweep::engine::BlowUpError);
 }
 
 }  // namespace
