@@ -1,6 +1,8 @@
 // `sweep bench`: particle-steps per second of the full crowd model (contact, thrust,
 // Gaussian alignment with walls, integration, bin upkeep, sampling) from a disordered state.
 
+#include <sched.h>
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -23,6 +25,7 @@ struct BenchOptions {
   long warmup = 2000;
   bool json = false;
   bool scan = false;
+  bool pin = true;
 };
 
 struct BenchResult {
@@ -34,7 +37,23 @@ struct BenchResult {
   long rebuilds = 0;
 };
 
-BenchResult measure(int N, int threads, long steps, long warmup) {
+// Restricts the process to `threads` of the CPUs it was given (like `mpirun --bind-to
+// core`): an unpinned single-threaded run that the kernel moves between cores loses its
+// cache and ran 25% slower in one run out of two on the 2-core machine.
+void pin_to_cpus(int threads) {
+  static cpu_set_t given;
+  static const bool known = sched_getaffinity(0, sizeof(given), &given) == 0;
+  if (!known) return;
+  cpu_set_t chosen;
+  CPU_ZERO(&chosen);
+  int taken = 0;
+  for (int cpu = 0; cpu < CPU_SETSIZE && taken < threads; ++cpu)
+    if (CPU_ISSET(cpu, &given)) CPU_SET(cpu, &chosen), ++taken;
+  sched_setaffinity(0, sizeof(chosen), &chosen);
+}
+
+BenchResult measure(int N, int threads, long steps, long warmup, bool pin) {
+  if (pin) pin_to_cpus(threads);
   engine::SimulationParams params;
   params.model.Cv = 0.34;  // thesis hysteresis point, disordered branch
   params.arena.density = 4.0;
@@ -90,10 +109,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();
   cmd->add_flag("--json", options->json, "Print one JSON object");
   cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
+  cmd->add_flag("!--no-pin", options->pin,
+                "Let the threads roam over all CPUs (default: as many CPUs as threads)");
   cmd->callback([options] {
     try {
       const BenchResult main =
-          measure(options->N, options->threads, options->steps, options->warmup);
+          measure(options->N, options->threads, options->steps, options->warmup, options->pin);
       if (options->json) {
         std::cout << nlohmann::json{{"N", main.N},
                                     {"R_m", main.R},
@@ -111,7 +132,8 @@ void add_bench_command(CLI::App& app) {
       for (int N : {1000, 3000, 10000, 30000, 100000})
         for (int threads : {1, 2}) {
           const long steps = std::max(50L, options->steps * 6000 / N);
-          print(measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N)));
+          print(
+              measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N), options->pin));
         }
     } catch (const std::exception& error) {
       std::cerr << "sweep bench: " << error.what() << '\n';
