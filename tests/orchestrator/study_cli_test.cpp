@@ -304,5 +304,21 @@ TEST(StudyCli, SigtermCheckpointsInFlightRunsAndResumes) {
   EXPECT_EQ(*store.query("SELECT COUNT(*) FROM checkpoints").rows[0][0], "0");
 }
 
+// `sweep bench --json` prints one object whose particle_steps_per_s is the figure of the
+// system asked for (a smoke test of the benchmark's interface, not a timing).
+TEST(BenchCli, JsonNamesTheSystemAndItsThroughput) {
+  ScratchDir dir;
+  const Finished f =
+      sweep(dir, {"bench", "--N", "300", "--steps", "20", "--warmup", "20", "--json"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  const nlohmann::json j = nlohmann::json::parse(f.out);
+  EXPECT_NEAR(j.at("N").get<double>(), 300, 15);  // the arena holds about N at density 4
+  EXPECT_EQ(j.at("threads"), 1);
+  EXPECT_EQ(j.at("steps"), 20);
+  EXPECT_GT(j.at("particle_steps_per_s").get<double>(), 0);
+  EXPECT_GT(j.at("neighbours_per_agent").get<double>(), 10);  // a dense crowd, h = 5 d
+  EXPECT_EQ(sweep(dir, {"bench", "--threads", "0"}).code, 2) << "threads must be positive";
+}
+
 }  // namespace
 }  // namespace sweep::orchestrator
