@@ -78,8 +78,10 @@ struct Simulation::Impl {
   CrowdParticles particles;
   CellGrid grid;
   std::unique_ptr<WorkerTeam> team;
-  std::vector<double> tile_load[2];            // work of each phase's tiles, cumulative
-  std::vector<std::atomic<bool>> phase0_done;  // phase-0 tiles finished in this evaluation
+  std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
+  // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
+  // 2t, phase-1 tile t is 2t + 1).
+  std::vector<std::atomic<bool>> tile_done;
   std::vector<double> split;  // cumulative share of the pair work per thread, 0 .. 1
   std::vector<double> busy;   // seconds each thread spent summing pairs, last evaluation
 
@@ -195,14 +197,18 @@ struct Simulation::Impl {
       for (std::size_t t = 0; t < tiles; ++t)
         load[t + 1] = load[t] + CrowdKernel::tile_cost(grid, phase, t);
     }
-    phase0_done = std::vector<std::atomic<bool>>(tile_load[0].size() - 1);
+    tile_done = std::vector<std::atomic<bool>>(tile_load[0].size() + tile_load[1].size() - 2);
   }
 
   // Both phases in one hand-off: a thread runs its phase-0 tiles, then its phase-1 tiles,
   // each of which waits only for the two phase-0 tiles whose rows it shares (t and t + 1).
   // Every row still gets its phase-0 sums before its phase-1 sums, so the order of each
   // particle's sums is fixed; and a thread's share is balanced over both phases together.
-  void accumulate_pairs(const CrowdKernel& kernel) {
+  // Then, in the same hand-off, rows_done(thread, begin, end) on the slots of each of its
+  // tiles' rows as soon as no tile reads or adds to them any more (that tile and the one
+  // below): a thread that finishes its pair sums first goes on with its particles.
+  template <typename RowsDone>
+  void accumulate_pairs(const CrowdKernel& kernel, const RowsDone& rows_done) {
     using clock = std::chrono::steady_clock;
     const auto threads = static_cast<std::size_t>(team->size());
     if (split.size() != threads + 1) {
@@ -211,7 +217,10 @@ struct Simulation::Impl {
     }
     const std::vector<double>&load0 = tile_load[0], &load1 = tile_load[1];
     const std::size_t tiles0 = load0.size() - 1, tiles1 = load1.size() - 1;
-    for (std::atomic<bool>& done : phase0_done) done.store(false, std::memory_order_relaxed);
+    for (std::atomic<bool>& done : tile_done) done.store(false, std::memory_order_relaxed);
+    const auto wait = [&](std::size_t tile) {
+      while (!tile_done[tile].load(std::memory_order_acquire)) __builtin_ia32_pause();
+    };
     const double total = load0.back() + load1.back();
     // Tile boundaries of each thread's share: in phase 0 by its share of phase 0; in phase 1
     // such that the thread's work over both phases is its share of the whole.
@@ -246,13 +255,28 @@ struct Simulation::Impl {
       for (std::size_t k = begin0; k < end0; ++k) {
         const std::size_t t = downwards ? end0 - 1 - (k - begin0) : k;
         timed(0, t);
-        phase0_done[t].store(true, std::memory_order_release);
+        tile_done[2 * t].store(true, std::memory_order_release);
       }
-      for (std::size_t t = boundary1(share); t < boundary1(share + 1); ++t) {
+      const std::size_t begin1 = boundary1(share), end1 = boundary1(share + 1);
+      for (std::size_t t = begin1; t < end1; ++t) {
         for (std::size_t below : {t, t + 1})
-          while (below < tiles0 && !phase0_done[below].load(std::memory_order_acquire))
-            __builtin_ia32_pause();
+          if (below < tiles0) wait(2 * below);
         timed(1, t);
+        tile_done[2 * t + 1].store(true, std::memory_order_release);
+      }
+      // Its tiles' rows, away from the other threads' tiles first (the last thread's from
+      // the top down).
+      const auto owns = [&](std::size_t tile) {
+        const std::size_t t = tile / 2;
+        return tile % 2 == 0 ? t >= begin0 && t < end0 : t >= begin1 && t < end1;
+      };
+      for (std::size_t k = 0; k < tile_done.size(); ++k) {
+        const std::size_t tile = share + 1 == threads ? tile_done.size() - 1 - k : k;
+        if (!owns(tile)) continue;
+        if (tile > 0) wait(tile - 1);
+        const auto row = static_cast<std::size_t>(tile * CrowdKernel::kTileRows);
+        const auto end = std::min(row + CrowdKernel::kTileRows, static_cast<std::size_t>(grid.ny));
+        rows_done(thread, grid.start[row * grid.nx], grid.start[end * grid.nx]);
       }
     });
     if (threads > 1) rebalance(boundary0, boundary1);
@@ -282,8 +306,7 @@ struct Simulation::Impl {
   void evaluate_forces() {
     const CrowdKernel kernel(model);
     particles.update_momenta(0, particles.size());
-    accumulate_pairs(kernel);
-    team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+    accumulate_pairs(kernel, [&](int, std::size_t begin, std::size_t end) {
       kernel.finish(particles, begin, end);
     });
   }
@@ -303,15 +326,16 @@ struct Simulation::Impl {
       for (double chunk : largest) moved = chunk > moved || chunk != chunk ? chunk : moved;
       if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
-      accumulate_pairs(kernel);
-      // Each particle's second half kick, and within a call the next step's first half kick
-      // and drift, in one pass: a hand-off fewer per step (the same operations in the same
-      // order per particle, so the same numbers).
+      // Each particle's forces and second half kick, and within a call the next step's
+      // first half kick and drift, in one pass as its rows' pair sums are complete (the same
+      // operations in the same order per particle, so the same numbers).
       drifted = k + 1 < steps;
-      team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
+      std::fill(largest.begin(), largest.end(), 0.0);
+      accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
         kernel.finish(particles, begin, end);
-        largest[static_cast<std::size_t>(chunk)] =
-            integrate(particles, begin, end, dt, true, drifted);
+        double& most = largest[static_cast<std::size_t>(thread)];
+        const double moved = integrate(particles, begin, end, dt, true, drifted);
+        most = moved > most || moved != moved ? moved : most;
       });
       ++step_count;
       time = static_cast<double>(step_count) * dt;
