@@ -383,21 +383,13 @@ std::size_t CrowdKernel::tiles(const CellGrid& grid, int phase) {
 
 double CrowdKernel::tile_cost(const CellGrid& grid, int phase, std::size_t tile) {
   const int row = static_cast<int>((2 * tile + static_cast<std::size_t>(phase)) * kTileRows);
-  const std::uint32_t* start = grid.start.data();
-  const auto range = [&](int r, int c0, int c1) {  // slots in cells c0..c1 of row r
-    return static_cast<double>(start[r * grid.nx + c1 + 1] - start[r * grid.nx + c0]);
-  };
+  const int row_end = std::min(row + kTileRows, grid.ny);
   double cost = 0;
-  for (int cy = row; cy < std::min(row + kTileRows, grid.ny); ++cy) {
-    for (int cx = 0; cx < grid.nx; ++cx) {
-      const double in_cell = range(cy, cx, cx);
-      if (in_cell == 0) continue;
-      // Each particle of the cell sweeps the cell's half-neighbourhood block.
-      double block = range(cy, cx, std::min(cx + 2, grid.nx - 1));
-      for (int r = cy + 1; r <= std::min(cy + 2, grid.ny - 1); ++r)
-        block += range(r, std::max(cx - 2, 0), std::min(cx + 2, grid.nx - 1));
-      cost += in_cell * (block + kLanes);
-    }
+  // Each particle sweeps its three windows, each ending in a chunk half full on average.
+  for (std::uint32_t s = grid.start[static_cast<std::size_t>(row) * grid.nx];
+       s < grid.start[static_cast<std::size_t>(row_end) * grid.nx]; ++s) {
+    const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
+    cost += (w[0] - s - 1.0) + (w[2] - w[1]) + (w[4] - w[3]) + 1.5 * kLanes;
   }
   return cost;
 }

@@ -84,7 +84,7 @@ class CrowdKernel {
   }
   /// Tiles of the grid in `phase` (0 or 1).
   static std::size_t tiles(const CellGrid& grid, int phase);
-  /// Work of tile `tile` of `phase`, in candidate pairs swept (to share tiles among threads).
+  /// Work of tile `tile` of `phase`, in candidates swept (to share tiles among threads).
   static double tile_cost(const CellGrid& grid, int phase, std::size_t tile);
   /// Adds the pairs of tiles [tile_begin, tile_end) of `phase` to the particles' pair sums.
   void accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
