@@ -25,7 +25,7 @@ struct BenchOptions {
   long warmup = 2000;
   bool json = false;
   bool scan = false;
-  bool pin = true;
+  bool no_pin = false;
 };
 
 struct BenchResult {
@@ -109,12 +109,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();
   cmd->add_flag("--json", options->json, "Print one JSON object");
   cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
-  cmd->add_flag("!--no-pin", options->pin,
+  cmd->add_flag("--no-pin", options->no_pin,
                 "Let the threads roam over all CPUs (default: as many CPUs as threads)");
   cmd->callback([options] {
     try {
       const BenchResult main =
-          measure(options->N, options->threads, options->steps, options->warmup, options->pin);
+          measure(options->N, options->threads, options->steps, options->warmup, !options->no_pin);
       if (options->json) {
         std::cout << nlohmann::json{{"N", main.N},
                                     {"R_m", main.R},
@@ -132,8 +132,8 @@ void add_bench_command(CLI::App& app) {
       for (int N : {1000, 3000, 10000, 30000, 100000})
         for (int threads : {1, 2}) {
           const long steps = std::max(50L, options->steps * 6000 / N);
-          print(
-              measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N), options->pin));
+          print(measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N),
+                        !options->no_pin));
         }
     } catch (const std::exception& error) {
       std::cerr << "sweep bench: " << error.what() << '\n';
