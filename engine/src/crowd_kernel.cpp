@@ -319,8 +319,6 @@ void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
                 return xa < xb || (xa == xb && particles.id[a] < particles.id[b]);
               });
   particles.permute(order);
-  cell.resize(n);
-  for (std::size_t k = 0; k < n; ++k) cell[k] = cell_of[order[k]];
 
   // Windows: in the own row, the particles after s up to reach in binned x; in a row above,
   // those within the half-width that reach leaves over the gap dy from s to the row's edge.
@@ -395,16 +393,14 @@ double CrowdKernel::tile_cost(const CellGrid& grid, int phase, std::size_t tile)
 }
 
 void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
-                             std::size_t tile_begin, std::size_t tile_end) const {
-  for (std::size_t t = tile_begin; t < tile_end; ++t) {
-    const int row = static_cast<int>((2 * t + static_cast<std::size_t>(phase)) * kTileRows);
-    const int row_end = std::min(row + kTileRows, grid.ny);
-    thread_local TileBlock block;  // reused: a tile's copy is a few hundred kB
-    if (unit_range_)
-      accumulate_rows<true>(particles, grid, row, row_end, block, k_);
-    else
-      accumulate_rows<false>(particles, grid, row, row_end, block, k_);
-  }
+                             std::size_t tile) const {
+  const int row = static_cast<int>((2 * tile + static_cast<std::size_t>(phase)) * kTileRows);
+  const int row_end = std::min(row + kTileRows, grid.ny);
+  thread_local TileBlock block;  // reused: a tile's copy is a few hundred kB
+  if (unit_range_)
+    accumulate_rows<true>(particles, grid, row, row_end, block, k_);
+  else
+    accumulate_rows<false>(particles, grid, row, row_end, block, k_);
 }
 
 namespace {

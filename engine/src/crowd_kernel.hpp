@@ -49,14 +49,11 @@ struct CellGrid {
   double x0 = 0, y0 = 0, side = 1;
   int nx = 0, ny = 0;
   std::vector<std::uint32_t> start;  ///< slots of cell c: [start[c], start[c+1])
-  std::vector<std::int32_t> cell;    ///< cell of each slot at build time
   /// Each slot's candidate windows, kWindows slots per slot: [s + 1, w0) in its own row and
   /// [w1, w2), [w3, w4) in the two rows above (rows are sorted by binned x, so a window is a
   /// contiguous range): the particles within `reach` in binned distance, and a few beyond.
   std::vector<std::uint32_t> window;
   static constexpr std::size_t kWindows = 5;
-
-  std::size_t cells() const { return start.empty() ? 0 : start.size() - 1; }
 
   /// Bins by the particles' binning positions (bx, by) and sorts by (cell, bx, id), so the
   /// order depends on those positions alone; `reach` (<= 2 min_side) sets the windows.
@@ -86,9 +83,9 @@ class CrowdKernel {
   static std::size_t tiles(const CellGrid& grid, int phase);
   /// Work of tile `tile` of `phase`, in candidates swept (to share tiles among threads).
   static double tile_cost(const CellGrid& grid, int phase, std::size_t tile);
-  /// Adds the pairs of tiles [tile_begin, tile_end) of `phase` to the particles' pair sums.
+  /// Adds the pairs of tile `tile` of `phase` to the particles' pair sums.
   void accumulate(CrowdParticles& particles, const CellGrid& grid, int phase,
-                  std::size_t tile_begin, std::size_t tile_end) const;
+                  std::size_t tile) const;
   /// Forces, v_c and neighbour counts of slots [begin, end) from their pair sums (agents),
   /// which are reset to zero.
   void finish(CrowdParticles& particles, std::size_t begin, std::size_t end) const;

@@ -15,6 +15,11 @@
 namespace sweep::engine {
 namespace {
 
+// The larger of two squared moves, or NaN if either is: a NaN must reach the rebuild test.
+double larger_move(double a, double b) {
+  return b > a || b != b ? b : a;
+}
+
 // Velocity Verlet on slots [begin, end): if `second_kick`, the second half kick of the step
 // just evaluated; if `drift`, the next step's first half kick and drift (walls, mobile 0,
 // move only by rotation) and the momenta m v. Returns the largest squared distance from the
@@ -158,7 +163,8 @@ struct Simulation::Impl {
   void bin() {
     check_arena();
     // The margin keeps every pair within h + skin inside two cells despite round-off.
-    grid.build(particles, CrowdKernel::reach(model, skin) / 2, CrowdKernel::reach(model, skin));
+    const double reach = CrowdKernel::reach(model, skin);
+    grid.build(particles, reach / 2, reach);
     share_tiles();
     ++rebuild_count;
   }
@@ -246,7 +252,7 @@ struct Simulation::Impl {
       double& seconds = busy[share];
       const auto timed = [&](int phase, std::size_t t) {
         const auto start = clock::now();
-        kernel.accumulate(particles, grid, phase, t, t + 1);
+        kernel.accumulate(particles, grid, phase, t);
         seconds += std::chrono::duration<double>(clock::now() - start).count();
       };
       // Top tile first (the next thread's phase 1 starts on it), except on the last thread.
@@ -323,8 +329,8 @@ struct Simulation::Impl {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       if (!drifted) team->run(particles.size(), drift);
       double moved = 0;
-      for (double chunk : largest) moved = chunk > moved || chunk != chunk ? chunk : moved;
-      if (model.wall_omega != 0) moved = std::max(moved, rotate_walls());
+      for (double chunk : largest) moved = larger_move(moved, chunk);
+      if (model.wall_omega != 0) moved = larger_move(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
       // Each particle's forces and second half kick, and within a call the next step's
       // first half kick and drift, in one pass as its rows' pair sums are complete (the same
@@ -334,8 +340,7 @@ struct Simulation::Impl {
       accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
         kernel.finish(particles, begin, end);
         double& most = largest[static_cast<std::size_t>(thread)];
-        const double moved = integrate(particles, begin, end, dt, true, drifted);
-        most = moved > most || moved != moved ? moved : most;
+        most = larger_move(most, integrate(particles, begin, end, dt, true, drifted));
       });
       ++step_count;
       time = static_cast<double>(step_count) * dt;
