@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <stdexcept>
 
 #include "fast_exp.hpp"
@@ -29,11 +31,34 @@ constexpr double kFarAway = 1e10;  // padding particles: beyond any cutoff
 // reads only dummies. The candidates' shares of each pair collect in the copy's own sums
 // until scatter().
 struct TileBlock {
+  // One array of the copy, in `storage`.
+  struct Array {
+    double* values = nullptr;
+    double* data() const { return values; }
+    double& operator[](std::size_t k) const { return values[k]; }
+  };
   // Position, weight m_j in the average, momentum m_j v_j, and 1 if m_j > 0 (a neighbour).
-  std::vector<double> x, y, weight, mvx, mvy, counts;
-  std::vector<double> sw, swx, swy, count, fx, fy;  // pair sums of the candidates
+  Array x, y, weight, mvx, mvy, counts;
+  Array sw, swx, swy, count, fx, fy;  // pair sums of the candidates
   int row0 = 0, rows = 0;
   std::vector<std::uint32_t> first_slot, offset, length;  // per copied row
+  // The arrays one after another, each 64 bytes further from a 4 kB boundary than the one
+  // before: the same element of two arrays never shares its address bits below 4 kB, which
+  // makes the core take a load for one after a store to the other (4K aliasing). With the
+  // arrays wherever the allocator put them, the kernel's speed varied by 6% from build to
+  // build.
+  std::vector<double> storage;
+
+  void lay_out(std::size_t size) {
+    constexpr std::size_t kPage = 4096 / sizeof(double), kLine = 64 / sizeof(double);
+    const std::size_t stride = (size + kPage - 1) / kPage * kPage + kLine;
+    Array* arrays[] = {&x, &y, &weight, &mvx, &mvy, &counts, &sw, &swx, &swy, &count, &fx, &fy};
+    storage.resize(std::size(arrays) * stride + kPage);
+    // Start on a page: the staggering is then relative to 4 kB boundaries.
+    const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+    double* base = storage.data() + (kPage - address / sizeof(double) % kPage) % kPage;
+    for (std::size_t a = 0; a < std::size(arrays); ++a) arrays[a]->values = base + a * stride;
+  }
 
   void build(const CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end) {
     row0 = row_begin, rows = row_end - row_begin;
@@ -47,17 +72,18 @@ struct TileBlock {
       first_slot[r] = lo, offset[r] = static_cast<std::uint32_t>(size), length[r] = hi - lo;
       size += (hi - lo + 2 * kLanes - 1) / kLanes * kLanes;  // >= kLanes dummies after
     }
-    for (auto* v : {&x, &y}) v->assign(size, kFarAway);
-    for (auto* v : {&weight, &mvx, &mvy, &counts, &sw, &swx, &swy, &count, &fx, &fy})
-      v->assign(size, 0.0);
+    lay_out(size);
+    for (const Array& v : {x, y}) std::fill_n(v.data(), size, kFarAway);
+    for (const Array& v : {weight, mvx, mvy, counts, sw, swx, swy, count, fx, fy})
+      std::fill_n(v.data(), size, 0.0);
     for (int r = 0; r < rows; ++r) {
       const std::size_t lo = first_slot[r], n = length[r], o = offset[r];
-      std::copy_n(p.x.begin() + lo, n, x.begin() + o);
-      std::copy_n(p.y.begin() + lo, n, y.begin() + o);
-      std::copy_n(p.weight.begin() + lo, n, weight.begin() + o);
-      std::copy_n(p.mvx.begin() + lo, n, mvx.begin() + o);
-      std::copy_n(p.mvy.begin() + lo, n, mvy.begin() + o);
-      std::copy_n(p.counts.begin() + lo, n, counts.begin() + o);
+      std::copy_n(p.x.begin() + lo, n, x.data() + o);
+      std::copy_n(p.y.begin() + lo, n, y.data() + o);
+      std::copy_n(p.weight.begin() + lo, n, weight.data() + o);
+      std::copy_n(p.mvx.begin() + lo, n, mvx.data() + o);
+      std::copy_n(p.mvy.begin() + lo, n, mvy.data() + o);
+      std::copy_n(p.counts.begin() + lo, n, counts.data() + o);
     }
   }
   // Position in the copy of `slot`, which lies in grid row `row`.
