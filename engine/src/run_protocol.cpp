@@ -95,7 +95,7 @@ struct RunProtocol::Impl {
         R(initial.n_walls() > 0 ? arena_radius(initial, p.model.d) : p.arena.R),
         U(p.model.characteristic_speed(R)),
         steps_per_sample(std::max(1L, std::lround(c.sample_interval / p.time_step()))),
-        simulation(p.model, p.time_step(), std::move(initial), threads, p.skin) {
+        simulation(p.model, p.time_step(), std::move(initial), threads, p.skin, p.crowd_interval) {
     validate(c);
     const long measure_samples = std::lround(c.measurement_time / c.sample_interval);
     frame_stride = std::max(1L, (measure_samples + c.msd_frames - 1) / c.msd_frames);

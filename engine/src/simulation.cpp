@@ -349,8 +349,10 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const ModelParams& model, double dt, ParticleState state, int threads,
-                       double skin)
-    : impl_(std::make_unique<Impl>(model, dt, state, threads, skin)) {}
+                       double skin, int crowd_interval)
+    : impl_(std::make_unique<Impl>(model, dt, state, threads, skin)) {
+  (void)crowd_interval;  // the second clock lands with the contact pass
+}
 
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;

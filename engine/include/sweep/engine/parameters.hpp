@@ -58,6 +58,9 @@ struct ArenaParams {
   double area_fraction(double d) const;
 };
 
+/// Largest crowd_interval accepted [steps].
+inline constexpr int kMaxCrowdInterval = 100000;
+
 /// Everything that determines a simulation's trajectory from its initial state.
 struct SimulationParams {
   ModelParams model;
@@ -65,6 +68,10 @@ struct SimulationParams {
   double dt = 0.0;               ///< time step [s]; 0 = contact_time() / dt_per_contact
   double dt_per_contact = 20.0;  ///< default steps per contact time when dt = 0
   double skin = 0.1;  ///< cell-list skin [m]: bins are rebuilt when an agent moved skin/2
+  /// Steps between refreshes of the crowd velocity v_c (docs/model.md "Two clocks"): contacts,
+  /// thrust and drag act every step, the drag toward the v_c of the last refresh. 1: every
+  /// step, the exact model.
+  int crowd_interval = 1;
 
   /// The time step in force, after the default is applied.
   double time_step() const { return dt > 0 ? dt : model.contact_time() / dt_per_contact; }

@@ -26,8 +26,10 @@ class Simulation {
  public:
   /// Starts from `state`; if its accelerations are all zero they are computed from it.
   /// `skin` [m]: the cell bins are rebuilt once an agent has moved skin/2.
+  /// `crowd_interval` [steps]: v_c is refreshed at steps that are multiples of it (1: every
+  /// step, the exact model).
   Simulation(const ModelParams& model, double dt, ParticleState state, int threads = 1,
-             double skin = 0.1);
+             double skin = 0.1, int crowd_interval = 1);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
