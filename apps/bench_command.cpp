@@ -26,12 +26,14 @@ struct BenchOptions {
   bool json = false;
   bool scan = false;
   bool no_pin = false;
+  int crowd_interval = engine::SimulationParams{}.crowd_interval;  // the default
 };
 
 struct BenchResult {
   int N = 0;
   double R = 0;
   int threads = 1;
+  int crowd_interval = 1;
   double particle_steps_per_s = 0;
   double neighbours = 0;
   long rebuilds = 0;
@@ -52,7 +54,7 @@ void pin_to_cpus(int threads) {
   sched_setaffinity(0, sizeof(chosen), &chosen);
 }
 
-BenchResult measure(int N, int threads, long steps, long warmup, bool pin) {
+BenchResult measure(int N, int threads, long steps, long warmup, bool pin, int crowd_interval) {
   if (pin) pin_to_cpus(threads);
   engine::SimulationParams params;
   params.model.Cv = 0.34;  // thesis hysteresis point, disordered branch
@@ -60,9 +62,10 @@ BenchResult measure(int N, int threads, long steps, long warmup, bool pin) {
   params.arena.R =
       N > 0 ? std::sqrt(N / (params.arena.density * std::numbers::pi)) : 45.1 * params.model.d;
   params.arena.v0 = 0.3;
+  params.crowd_interval = crowd_interval;
   engine::validate(params);
   engine::Simulation simulation(params.model, params.time_step(), engine::initial_state(params),
-                                threads);
+                                threads, params.skin, crowd_interval);
   simulation.advance(warmup);
   const double U = params.model.characteristic_speed(params.arena.R);
   const long per_sample = std::lround(0.5 / params.time_step());  // the default 0.5 s
@@ -80,6 +83,7 @@ BenchResult measure(int N, int threads, long steps, long warmup, bool pin) {
   r.N = static_cast<int>(simulation.n_agents());
   r.R = params.arena.R;
   r.threads = threads;
+  r.crowd_interval = crowd_interval;
   r.particle_steps_per_s = static_cast<double>(r.N) * static_cast<double>(steps) / wall;
   double total = 0;
   for (int n : simulation.last_forces().neighbours) total += n;
@@ -90,9 +94,10 @@ BenchResult measure(int N, int threads, long steps, long warmup, bool pin) {
 
 void print(const BenchResult& r) {
   std::cout << std::setw(8) << r.N << std::setw(10) << std::fixed << std::setprecision(2) << r.R
-            << std::setw(9) << r.threads << std::setw(14) << std::scientific << std::setprecision(3)
-            << r.particle_steps_per_s << std::setw(12) << std::fixed << std::setprecision(1)
-            << r.neighbours << std::setw(10) << r.rebuilds << '\n';
+            << std::setw(9) << r.threads << std::setw(7) << r.crowd_interval << std::setw(14)
+            << std::scientific << std::setprecision(3) << r.particle_steps_per_s << std::setw(12)
+            << std::fixed << std::setprecision(1) << r.neighbours << std::setw(10) << r.rebuilds
+            << '\n';
 }
 
 }  // namespace
@@ -107,33 +112,45 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--steps", options->steps, "Timed steps")->capture_default_str();
   cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();
+  cmd->add_option("--crowd-interval", options->crowd_interval,
+                  "Steps between refreshes of v_c for the main figure (1: exact; the exact "
+                  "figure is always measured too)")
+      ->check(CLI::Range(1, engine::kMaxCrowdInterval))
+      ->capture_default_str();
   cmd->add_flag("--json", options->json, "Print one JSON object");
   cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
   cmd->add_flag("--no-pin", options->no_pin,
                 "Let the threads roam over all CPUs (default: as many CPUs as threads)");
   cmd->callback([options] {
     try {
-      const BenchResult main =
-          measure(options->N, options->threads, options->steps, options->warmup, !options->no_pin);
+      const auto run = [&](int k) {
+        return measure(options->N, options->threads, options->steps, options->warmup,
+                       !options->no_pin, k);
+      };
+      const BenchResult main = run(options->crowd_interval);
+      const BenchResult exact = options->crowd_interval == 1 ? main : run(1);
       if (options->json) {
         std::cout << nlohmann::json{{"N", main.N},
                                     {"R_m", main.R},
                                     {"threads", main.threads},
                                     {"steps", options->steps},
+                                    {"crowd_interval", main.crowd_interval},
                                     {"particle_steps_per_s", main.particle_steps_per_s},
+                                    {"exact_particle_steps_per_s", exact.particle_steps_per_s},
                                     {"neighbours_per_agent", main.neighbours}}
                          .dump()
                   << '\n';
         return;
       }
-      std::cout << "       N       R_m  threads  p-steps/s    neighbours  rebuilds\n";
+      std::cout << "       N       R_m  threads      k  p-steps/s    neighbours  rebuilds\n";
       print(main);
+      if (options->crowd_interval != 1) print(exact);
       if (!options->scan) return;
       for (int N : {1000, 3000, 10000, 30000, 100000})
         for (int threads : {1, 2}) {
           const long steps = std::max(50L, options->steps * 6000 / N);
           print(measure(N, threads, steps, std::max(50L, options->warmup * 6000 / N),
-                        !options->no_pin));
+                        !options->no_pin, options->crowd_interval));
         }
     } catch (const std::exception& error) {
       std::cerr << "sweep bench: " << error.what() << '\n';

@@ -15,6 +15,7 @@ sweep_test_binary(engine_tests
   engine/force_law_test.cpp
   engine/parameters_test.cpp
   engine/integration_test.cpp
+  engine/two_clocks_test.cpp
   engine/observables_test.cpp
   engine/impulse_test.cpp
   engine/state_io_test.cpp

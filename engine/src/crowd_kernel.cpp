@@ -6,7 +6,6 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "fast_exp.hpp"
 #include "sweep/engine/simulation.hpp"
 
 namespace sweep::engine {
@@ -128,11 +127,10 @@ struct LaneSums {
 
 // One chunk of kLanes candidates from block position `base` on, for the particle at block
 // position i < base; returns the nearest squared distance seen (to find the rare chunks
-// with a contact). kUnitRange: eta <= 1, so the exponent lies in [-1, 0] and a short
-// polynomial replaces exp().
+// with a contact).
 template <bool kUnitRange>
 [[gnu::always_inline]] inline double pair_chunk(TileBlock& block, std::size_t base, std::size_t i,
-                                                LaneSums& lanes, const KernelConstants& k) {
+                                                LaneSums& lanes, const CrowdForceLaw& law_in) {
   const double* __restrict x = block.x.data();
   const double* __restrict y = block.y.data();
   const double* __restrict weight = block.weight.data();
@@ -145,7 +143,7 @@ template <bool kUnitRange>
   double* __restrict acc_count = block.count.data();
   const double xi = x[i], yi = y[i], wi = weight[i], wvxi = mvx[i], wvyi = mvy[i];
   const double ci = counts[i];
-  const double h2 = k.h2, gauss = k.gauss;
+  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
   double nearest = kFarAway;
 #pragma omp simd reduction(min : nearest)
   for (std::size_t l = 0; l < kLanes; ++l) {
@@ -153,10 +151,8 @@ template <bool kUnitRange>
     const double dx = xi - x[j];
     const double dy = yi - y[j];
     const double r2 = dx * dx + dy * dy;
-    const double inside = r2 <= h2 ? 1.0 : 0.0;  // a 0/1 factor: selects would not vectorize
-    const double r2_in = r2 < h2 ? r2 : h2;      // keeps the exponent in [-eta, 0]
-    const double w =
-        inside * (kUnitRange ? exp_unit_interval(-gauss * r2_in) : exp_nonpositive(-gauss * r2_in));
+    const double inside = law.within_h(r2);  // a 0/1 factor: selects would not vectorize
+    const double w = law.weight<kUnitRange>(r2);
     lanes.sw[l] += w * weight[j];
     lanes.swx[l] += w * mvx[j];
     lanes.swy[l] += w * mvy[j];
@@ -172,15 +168,14 @@ template <bool kUnitRange>
 
 // Contact forces of the chunk's overlapping pairs (sqrt and divide, rare).
 [[gnu::always_inline]] inline void contact_chunk(TileBlock& block, std::size_t base, std::size_t i,
-                                                 PairSums& sums, const KernelConstants& k) {
+                                                 PairSums& sums, const CrowdForceLaw& law) {
   const double xi = block.x[i], yi = block.y[i];
   for (std::size_t j = base; j < base + kLanes; ++j) {
     const double dx = xi - block.x[j];
     const double dy = yi - block.y[j];
     const double r2 = dx * dx + dy * dy;
-    if (!(r2 < k.d2 && r2 > 0)) continue;
-    const double r = std::sqrt(r2);
-    const double f = k.kn * (k.d - r) / r;  // kn (d - r) along the unit vector (dx, dy)/r
+    if (!law.in_contact(r2)) continue;
+    const double f = law.contact_over_r(r2);
     sums.fx += f * dx;
     sums.fy += f * dy;
     block.fx[j] -= f * dx;
@@ -194,7 +189,7 @@ template <bool kUnitRange>
 template <bool kUnitRange>
 [[gnu::always_inline]] inline void sum_range(TileBlock& block, std::size_t i, std::size_t begin,
                                              std::size_t end, LaneSums& lanes, PairSums& sums,
-                                             const KernelConstants& k) {
+                                             const CrowdForceLaw& k) {
   for (std::size_t base = begin; base < end; base += kLanes)
     if (pair_chunk<kUnitRange>(block, base, i, lanes, k) < k.d2)
       contact_chunk(block, base, i, sums, k);
@@ -208,7 +203,7 @@ template <bool kUnitRange>
 template <bool kUnitRange>
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void accumulate_rows(
     CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end, TileBlock& block,
-    const KernelConstants& k) {
+    const CrowdForceLaw& k) {
   block.build(p, grid, row_begin, std::min(row_end + 2, grid.ny));
   for (int row = row_begin; row < row_end; ++row) {
     const auto r = static_cast<std::size_t>(row - row_begin);
@@ -265,6 +260,8 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
     bx[k] = binned ? state.r_binned[k].x() : x[k];
     by[k] = binned ? state.r_binned[k].y() : y[k];
   }
+  if (state.vc.size() == n_agents)
+    for (std::size_t k = 0; k < n_agents; ++k) vcx[k] = state.vc[k].x(), vcy[k] = state.vc[k].y();
 }
 
 void CrowdParticles::update_momenta(std::size_t begin, std::size_t end) {
@@ -386,19 +383,7 @@ void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
   }
 }
 
-CrowdKernel::CrowdKernel(const ModelParams& model)
-    : k_{model.d,
-         model.d * model.d,
-         model.h * model.h,
-         model.eta / (model.h * model.h),
-         model.kn,
-         model.m,
-         model.beta,
-         model.alpha,
-         model.Cv * model.d,
-         model.gx,
-         model.gy},
-      unit_range_(model.eta <= 1) {}
+CrowdKernel::CrowdKernel(const ModelParams& model) : law_(model), unit_range_(model.eta <= 1) {}
 
 std::size_t CrowdKernel::tiles(const CellGrid& grid, int phase) {
   const std::size_t all = (static_cast<std::size_t>(grid.ny) + kTileRows - 1) / kTileRows;
@@ -424,9 +409,9 @@ void CrowdKernel::accumulate(CrowdParticles& particles, const CellGrid& grid, in
   const int row_end = std::min(row + kTileRows, grid.ny);
   thread_local TileBlock block;  // reused: a tile's copy is a few hundred kB
   if (unit_range_)
-    accumulate_rows<true>(particles, grid, row, row_end, block, k_);
+    accumulate_rows<true>(particles, grid, row, row_end, block, law_);
   else
-    accumulate_rows<false>(particles, grid, row, row_end, block, k_);
+    accumulate_rows<false>(particles, grid, row, row_end, block, law_);
 }
 
 namespace {
@@ -434,7 +419,8 @@ namespace {
 // The loop of CrowdKernel::finish, branch-free so that it vectorizes: walls (mobile 0) get
 // a = 0, v_c = 0 and no neighbours.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void finish_slots(
-    CrowdParticles& p, std::size_t begin, std::size_t end, const KernelConstants& k) {
+    CrowdParticles& p, std::size_t begin, std::size_t end, const CrowdForceLaw& law_in) {
+  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict mobile = p.mobile.data();
@@ -451,17 +437,9 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   int* __restrict neighbours = p.neighbours.data();
 #pragma omp simd
   for (std::size_t s = begin; s < end; ++s) {
-    // v_c = sum m_j W_ij v_j / sum m_j W_ij; at rest (0) with fewer than 2 neighbours.
-    const bool crowded = count[s] >= 2;
-    const double vcx = crowded ? swx[s] / sw[s] : 0.0;
-    const double vcy = crowded ? swy[s] / sw[s] : 0.0;
-    const double vxi = vx[s], vyi = vy[s];
-    const double speed = std::sqrt(vxi * vxi + vyi * vyi);
-    const double thrust = speed > 0 ? k.m * (k.beta - k.alpha * speed) / speed : 0.0;
-    const double fx = sfx[s] + thrust * vxi - k.drag * (vxi - vcx) + k.m * k.gx;
-    const double fy = sfy[s] + thrust * vyi - k.drag * (vyi - vcy) + k.m * k.gy;
-    ax[s] = mobile[s] * (fx / k.m);
-    ay[s] = mobile[s] * (fy / k.m);
+    double vcx, vcy;
+    CrowdForceLaw::crowd_velocity(sw[s], swx[s], swy[s], count[s], vcx, vcy);
+    law.acceleration(vx[s], vy[s], vcx, vcy, sfx[s], sfy[s], mobile[s], ax[s], ay[s]);
     vcx_out[s] = mobile[s] * vcx;
     vcy_out[s] = mobile[s] * vcy;
     neighbours[s] = static_cast<int>(mobile[s] * count[s]);
@@ -472,7 +450,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
 }  // namespace
 
 void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) const {
-  finish_slots(p, begin, end, k_);
+  finish_slots(p, begin, end, law_);
 }
 
 }  // namespace sweep::engine

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crowd_force_law.hpp"
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
@@ -60,10 +61,6 @@ struct CellGrid {
   void build(CrowdParticles& particles, double min_side, double reach);
 };
 
-struct KernelConstants {
-  double d, d2, h2, gauss, kn, m, beta, alpha, drag, gx, gy;
-};
-
 /// One force evaluation is accumulate() for phase 0 and then phase 1, then finish() over
 /// all slots. Rows of cells are grouped in tiles of kTileRows; a tile's pairs reach the
 /// kTileRows rows above it, so the tiles of one phase (every other tile) touch disjoint
@@ -91,7 +88,7 @@ class CrowdKernel {
   void finish(CrowdParticles& particles, std::size_t begin, std::size_t end) const;
 
  private:
-  KernelConstants k_;
+  CrowdForceLaw law_;
   bool unit_range_;  // eta <= 1: the Gaussian's exponent stays in [-1, 0]
 };
 

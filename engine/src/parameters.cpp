@@ -66,7 +66,8 @@ void validate(const SimulationParams& p) {
               " s (t_contact = pi sqrt(m/(2 kn)) = " + format_value(t_contact) + " s)");
   require(p.skin > 0 && p.skin <= p.model.h, "skin", p.skin, "must be in (0, h] m");
   require(p.crowd_interval >= 1 && p.crowd_interval <= kMaxCrowdInterval, "crowd_interval",
-          p.crowd_interval, "must be an integer in [1, " + std::to_string(kMaxCrowdInterval) + "] steps");
+          p.crowd_interval,
+          "must be an integer in [1, " + std::to_string(kMaxCrowdInterval) + "] steps");
 }
 
 }  // namespace sweep::engine

@@ -14,8 +14,8 @@ namespace {
 
 // "SWEEPRUN" as a little-endian 64-bit word.
 constexpr std::uint64_t kRunMagic = 0x4E55525045455753ULL;
-constexpr std::uint32_t kRunVersion = 1;
-constexpr double kCoreRadius = 0.15;  // r/R below which the central density is measured
+constexpr std::uint32_t kRunVersion = 2;  // 2: the particles carry the held v_c; 1 is read
+constexpr double kCoreRadius = 0.15;      // r/R below which the central density is measured
 
 enum class Stage : std::uint32_t { equilibrating = 0, measuring = 1, done = 2 };
 
@@ -389,13 +389,13 @@ RunProtocol RunProtocol::resume(const SimulationParams& params, const RunControl
   if (bytes.size() < 12 || in.u64() != kRunMagic)
     throw StateFileError("not a sweep run checkpoint (bad magic)");
   const std::uint32_t version = in.u32();
-  if (version != kRunVersion)
+  if (version < 1 || version > kRunVersion)
     throw StateFileError("run checkpoint version " + std::to_string(version) +
-                         " is not supported (this build reads " + std::to_string(kRunVersion) +
+                         " is not supported (this build reads 1 to " + std::to_string(kRunVersion) +
                          ")");
   const long steps_per_sample = in.i64();
   const double dt = in.f64();
-  ParticleState state = read_particles(in);
+  ParticleState state = read_particles(in, version >= 2);
   auto impl = std::make_unique<Impl>(params, control, std::move(state), threads);
   if (impl->steps_per_sample != steps_per_sample || impl->simulation.dt() != dt)
     throw StateFileError("run checkpoint was written with another dt or sample interval");

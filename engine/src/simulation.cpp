@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "contact_list.hpp"
 #include "crowd_kernel.hpp"
 #include "worker_team.hpp"
 
@@ -72,6 +73,7 @@ struct Simulation::Impl {
   ModelParams model;
   double dt;
   double skin;
+  int crowd_interval;  // v_c is refreshed in the steps whose count is a multiple of it
   std::size_t n_agents;
   double time;
   long step_count;
@@ -82,6 +84,7 @@ struct Simulation::Impl {
   double wall_cos = 1, wall_sin = 0;  // rotation of the walls per step (wall_omega dt)
   CrowdParticles particles;
   CellGrid grid;
+  ContactList contacts;  // used between refreshes of v_c (crowd_interval > 1)
   std::unique_ptr<WorkerTeam> team;
   std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
   // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
@@ -91,10 +94,11 @@ struct Simulation::Impl {
   std::vector<double> busy;   // seconds each thread spent summing pairs, last evaluation
 
   Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
-       double skin_in)
+       double skin_in, int crowd_interval_in)
       : model(model_in),
         dt(dt_in),
         skin(skin_in),
+        crowd_interval(crowd_interval_in),
         n_agents(state.n_agents),
         time(state.time),
         step_count(state.step),
@@ -108,7 +112,16 @@ struct Simulation::Impl {
     const bool has_accelerations =
         std::any_of(state.a.begin(), state.a.begin() + static_cast<long>(state.n_agents),
                     [](const Vec2& a) { return a.x() != 0 || a.y() != 0; });
-    if (!has_accelerations) evaluate_forces();
+    // v_c of a state from a run with a second clock is the one it held; a state without
+    // one gets v_c from itself (the accelerations it carries are kept).
+    const bool holds_crowd_velocity = state.vc.size() == state.n_agents;
+    if (!has_accelerations) {
+      evaluate_forces();
+    } else if (crowd_interval > 1 && !holds_crowd_velocity) {
+      const std::vector<double> ax = particles.ax, ay = particles.ay;
+      evaluate_forces();
+      particles.ax = ax, particles.ay = ay;
+    }
   }
 
   // Below a few thousand particles per thread a step is shorter than a thread hand-off costs
@@ -165,6 +178,7 @@ struct Simulation::Impl {
     // The margin keeps every pair within h + skin inside two cells despite round-off.
     const double reach = CrowdKernel::reach(model, skin);
     grid.build(particles, reach / 2, reach);
+    if (crowd_interval > 1) contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9));
     share_tiles();
     ++rebuild_count;
   }
@@ -321,6 +335,7 @@ struct Simulation::Impl {
     const double trigger = 0.25 * skin * skin;  // (skin/2)^2
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
     const CrowdKernel kernel(model);
+    const CrowdForceLaw law(model);
     const auto drift = [&](int chunk, std::size_t begin, std::size_t end) {
       largest[static_cast<std::size_t>(chunk)] = integrate(particles, begin, end, dt, false, true);
     };
@@ -335,13 +350,24 @@ struct Simulation::Impl {
       // Each particle's forces and second half kick, and within a call the next step's
       // first half kick and drift, in one pass as its rows' pair sums are complete (the same
       // operations in the same order per particle, so the same numbers).
-      drifted = k + 1 < steps;
       std::fill(largest.begin(), largest.end(), 0.0);
-      accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
-        kernel.finish(particles, begin, end);
-        double& most = largest[static_cast<std::size_t>(thread)];
-        most = larger_move(most, integrate(particles, begin, end, dt, true, drifted));
-      });
+      if ((step_count + 1) % crowd_interval == 0) {
+        drifted = k + 1 < steps;
+        accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
+          kernel.finish(particles, begin, end);
+          double& most = largest[static_cast<std::size_t>(thread)];
+          most = larger_move(most, integrate(particles, begin, end, dt, true, drifted));
+        });
+      } else {
+        // Between refreshes: contacts on the short list, thrust, drag toward the held v_c,
+        // and the second half kick; the next step's drift then runs in a pass of its own,
+        // since this one reads every particle's position.
+        drifted = false;
+        team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+          contacts.accelerations(particles, begin, end, law);
+          integrate(particles, begin, end, dt, true, false);
+        });
+      }
       ++step_count;
       time = static_cast<double>(step_count) * dt;
     }
@@ -350,9 +376,7 @@ struct Simulation::Impl {
 
 Simulation::Simulation(const ModelParams& model, double dt, ParticleState state, int threads,
                        double skin, int crowd_interval)
-    : impl_(std::make_unique<Impl>(model, dt, state, threads, skin)) {
-  (void)crowd_interval;  // the second clock lands with the contact pass
-}
+    : impl_(std::make_unique<Impl>(model, dt, state, threads, skin, crowd_interval)) {}
 
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -368,6 +392,12 @@ ParticleState Simulation::state() const {
   out.n_agents = impl_->n_agents;
   out.time = impl_->time;
   out.step = impl_->step_count;
+  if (impl_->crowd_interval > 1) {  // the v_c that the steps up to the next refresh hold
+    const CrowdParticles& p = impl_->particles;
+    out.vc.resize(impl_->n_agents);
+    for (std::size_t s = 0; s < p.size(); ++s)
+      if (p.is_agent(s)) out.vc[p.id[s]] = Vec2(p.vcx[s], p.vcy[s]);
+  }
   return out;
 }
 

@@ -16,7 +16,7 @@ namespace {
 
 // "SWEEPSLR" as a little-endian 64-bit word.
 constexpr std::uint64_t kSlurryMagic = 0x524C535045455753ULL;
-constexpr std::uint32_t kSlurryVersion = 1;
+constexpr std::uint32_t kSlurryVersion = 2;  // 2: the particles carry the held v_c; 1 is read
 
 enum class Stage : std::uint32_t { equilibrating = 0, measuring = 1, done = 2 };
 
@@ -318,17 +318,17 @@ SlurryRun SlurryRun::resume(const ModelParams& model, const SlurryScenario& scen
   if (bytes.size() < 12 || in.u64() != kSlurryMagic)
     throw StateFileError("not a sweep slurry checkpoint (bad magic)");
   const std::uint32_t version = in.u32();
-  if (version != kSlurryVersion)
+  if (version < 1 || version > kSlurryVersion)
     throw StateFileError("slurry checkpoint version " + std::to_string(version) +
-                         " is not supported (this build reads " + std::to_string(kSlurryVersion) +
-                         ")");
+                         " is not supported (this build reads 1 to " +
+                         std::to_string(kSlurryVersion) + ")");
   const std::string name = in.str();
   if (name != scenario_name(scenario))
     throw StateFileError("slurry checkpoint is of a '" + name + "' run, not '" +
                          scenario_name(scenario) + "'");
   const long steps_per_sample = in.i64();
   const double dt = in.f64();
-  ParticleState state = read_particles(in);
+  ParticleState state = read_particles(in, version >= 2);
   const ModelParams m = checked_model(model, scenario, control);
   auto impl = std::make_unique<Impl>(m, scenario, control, std::move(state), threads);
   if (impl->steps_per_sample != steps_per_sample || impl->simulation.dt() != dt)

@@ -176,9 +176,10 @@ void write_particles(BinaryWriter& out, const ParticleState& state) {
   out.vec2s(state.v);
   out.vec2s(state.a);
   out.vec2s(state.r_binned);
+  out.vec2s(state.vc);
 }
 
-ParticleState read_particles(BinaryReader& in) {
+ParticleState read_particles(BinaryReader& in, bool with_crowd_velocity) {
   ParticleState state;
   state.n_agents = in.u64();
   state.step = in.i64();
@@ -187,9 +188,10 @@ ParticleState read_particles(BinaryReader& in) {
   state.v = in.vec2s();
   state.a = in.vec2s();
   state.r_binned = in.vec2s();
+  if (with_crowd_velocity) state.vc = in.vec2s();
   if (state.v.size() != state.r.size() || state.a.size() != state.r.size() ||
       (!state.r_binned.empty() && state.r_binned.size() != state.r.size()) ||
-      state.n_agents > state.r.size())
+      (!state.vc.empty() && state.vc.size() != state.n_agents) || state.n_agents > state.r.size())
     throw StateFileError("checkpoint is inconsistent (array sizes differ)");
   return state;
 }
@@ -207,11 +209,12 @@ ParticleState decode_checkpoint(const std::vector<std::uint8_t>& bytes) {
   if (bytes.size() < 12 || in.u64() != kMagic)
     throw StateFileError("not a sweep checkpoint (bad magic)");
   const std::uint32_t version = in.u32();
-  if (version != kCheckpointVersion)
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion)
     throw StateFileError("checkpoint format version " + std::to_string(version) +
-                         " is not supported (this build reads version " +
+                         " is not supported (this build reads versions " +
+                         std::to_string(kOldestCheckpointVersion) + " to " +
                          std::to_string(kCheckpointVersion) + ")");
-  ParticleState state = read_particles(in);
+  ParticleState state = read_particles(in, version >= 2);
   if (!in.at_end()) throw StateFileError("checkpoint has trailing bytes");
   return state;
 }

@@ -10,8 +10,10 @@
 namespace sweep::orchestrator {
 
 std::string engine_version() {
+  // The oldest checkpoint format read, not the newest written: a new format that still
+  // reads the old ones changes no result, so it keeps every run's identity.
   return std::string("sweep-engine ") + SWEEP_VERSION + ", checkpoint v" +
-         std::to_string(engine::kCheckpointVersion) + ", physics v" +
+         std::to_string(engine::kOldestCheckpointVersion) + ", physics v" +
          std::to_string(engine::kEngineVersion);
 }
 

@@ -93,4 +93,19 @@ TEST(Checkpoint, RejectsForeignTruncatedAndFutureFiles) {
   }
 }
 
+// Version 1 (before the held crowd velocity): the same layout without the v_c array at the
+// end, which a v2 blob of a state without v_c has as a zero count.
+TEST(Checkpoint, ReadsVersionOneAndTheHeldCrowdVelocity) {
+  sweep::engine::ParticleState state = sweep::test::random_dense_state(4, 0.1, 1);
+  std::vector<std::uint8_t> v1 = encode_checkpoint(state);
+  ASSERT_EQ(v1[8], 2);
+  v1[8] = 1;
+  v1.resize(v1.size() - 8);
+  EXPECT_EQ(decode_checkpoint(v1), state);
+  state.vc.assign(state.n_agents, sweep::engine::Vec2(0.25, -1.5));
+  EXPECT_EQ(decode_checkpoint(encode_checkpoint(state)), state);
+  state.vc.pop_back();  // not one per agent
+  EXPECT_THROW(decode_checkpoint(encode_checkpoint(state)), StateFileError);
+}
+
 }  // namespace

@@ -18,6 +18,9 @@ struct ParticleState {
   /// Positions at the last rebuild of the engine's cell bins (empty: bin from r). Kept in
   /// checkpoints so that a resumed run sums pairs in the same order, bit for bit.
   std::vector<Vec2> r_binned;
+  /// Crowd velocity v_c of each agent at the last refresh, for a run whose v_c is refreshed
+  /// every crowd_interval > 1 steps (empty otherwise): a resumed run holds the same v_c.
+  std::vector<Vec2> vc;
   std::size_t n_agents = 0;
   double time = 0.0;      ///< simulated time [s]
   std::int64_t step = 0;  ///< steps taken since the run started

@@ -57,12 +57,18 @@ class BinaryReader {
 };
 
 /// Versioned checkpoint of a particle state: magic "SWEEPCKP", format version, particles
-/// (r, v, a and the binning positions), step, time. Round trip is bitwise. It holds no
-/// random-number state because none exists during a run: the dynamics are deterministic,
-/// and the seed that drew the initial state is part of the run's configuration.
-constexpr std::uint32_t kCheckpointVersion = 1;
+/// (r, v, a, the binning positions and, from version 2 on, the held crowd velocity), step,
+/// time. Round trip is bitwise. It holds no random-number state because none exists during
+/// a run: the dynamics are deterministic, and the seed that drew the initial state is part
+/// of the run's configuration. Version 1 (no crowd velocity) is still read.
+constexpr std::uint32_t kCheckpointVersion = 2;
+/// The oldest checkpoint format this build reads: a run's identity names it, since a stored
+/// state of any format from it on still works as a parent.
+constexpr std::uint32_t kOldestCheckpointVersion = 1;
 void write_particles(BinaryWriter& out, const ParticleState& state);
-ParticleState read_particles(BinaryReader& in);
+/// `with_crowd_velocity`: false for particle blocks written before the crowd velocity was
+/// (checkpoint version 1, run and slurry checkpoint version 1).
+ParticleState read_particles(BinaryReader& in, bool with_crowd_velocity = true);
 std::vector<std::uint8_t> encode_checkpoint(const ParticleState& state);
 ParticleState decode_checkpoint(const std::vector<std::uint8_t>& bytes);
 

@@ -1,0 +1,94 @@
+#include "contact_list.hpp"
+
+#include <utility>
+
+namespace sweep::engine {
+
+void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double reach) {
+  const std::size_t n = p.size();
+  const double reach2 = reach * reach;
+  const double* bx = p.bx.data();
+  const double* by = p.by.data();
+  // The windows hold each pair once, the later slot in the earlier one's windows, and list
+  // them in ascending slot order; so does the fill below for each particle's list.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  pairs.reserve(3 * n);
+  start_.assign(n + 1, 0);
+  for (std::uint32_t s = 0; s < n; ++s) {
+    const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
+    const std::uint32_t ranges[3][2] = {{s + 1, w[0]}, {w[1], w[2]}, {w[3], w[4]}};
+    for (const auto& range : ranges)
+      for (std::uint32_t j = range[0]; j < range[1]; ++j) {
+        const double dx = bx[s] - bx[j], dy = by[s] - by[j];
+        if (dx * dx + dy * dy >= reach2) continue;
+        pairs.emplace_back(s, j);
+        ++start_[s + 1], ++start_[j + 1];
+      }
+  }
+  for (std::size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
+  partner_.resize(start_[n]);
+  std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
+  for (const auto& [s, j] : pairs) {
+    partner_[next[s]++] = j;
+    partner_[next[j]++] = s;
+  }
+}
+
+namespace {
+
+// The per-particle part of accelerations(), branch-free and cloned like the pair loop so
+// that it vectorizes: thrust, drag toward the held v_c, the contact sums (reset to zero).
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void finish_held(
+    CrowdParticles& p, std::size_t begin, std::size_t end, const CrowdForceLaw& law_in) {
+  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vcx = p.vcx.data();
+  const double* __restrict vcy = p.vcy.data();
+  const double* __restrict mobile = p.mobile.data();
+  double* __restrict sfx = p.sum_fx.data();
+  double* __restrict sfy = p.sum_fy.data();
+  double* __restrict ax = p.ax.data();
+  double* __restrict ay = p.ay.data();
+#pragma omp simd
+  for (std::size_t s = begin; s < end; ++s) {
+    law.acceleration(vx[s], vy[s], vcx[s], vcy[s], sfx[s], sfy[s], mobile[s], ax[s], ay[s]);
+    sfx[s] = sfy[s] = 0;
+  }
+}
+
+}  // namespace
+
+void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_t end,
+                                const CrowdForceLaw& law_in) const {
+  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict mobile = p.mobile.data();
+  double* __restrict sfx = p.sum_fx.data();
+  double* __restrict sfy = p.sum_fy.data();
+  const std::uint32_t* __restrict partner = partner_.data();
+  for (std::size_t s = begin; s < end; ++s) {
+    if (mobile[s] == 0) continue;  // walls: the force law does not move them
+    const double xi = x[s], yi = y[s];
+    double fx = 0, fy = 0;
+    for (std::uint32_t q = start_[s]; q < start_[s + 1]; ++q) {
+      const std::uint32_t j = partner[q];
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r2 = dx * dx + dy * dy;
+      if (!law.in_contact(r2)) continue;
+      const double f = law.contact_over_r(r2);
+      fx += f * dx;
+      fy += f * dy;
+    }
+    sfx[s] = fx, sfy[s] = fy;
+  }
+  finish_held(p, begin, end, law);
+}
+
+double ContactList::mean_partners() const {
+  const std::size_t n = start_.empty() ? 0 : start_.size() - 1;
+  return n ? static_cast<double>(partner_.size()) / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace sweep::engine

@@ -1,0 +1,41 @@
+#pragma once
+// The short-range neighbour structure of the steps between refreshes of the crowd velocity
+// (docs/model.md "Two clocks"): for each particle, the particles within d + skin of it at
+// the last binning, in one list per particle (each pair in both lists). Those steps read
+// ~5 partners per agent instead of the ~80 candidates of the h-cutoff windows.
+//
+// A pair within d now was within d + skin at the last binning (each moved less than skin/2
+// since), so the list holds every contact until the bins are rebuilt; it is rebuilt with
+// them. It is built from the binning positions and the slot order alone, so a resumed run
+// builds the same list, and each particle's contact forces are summed in list order: the
+// results do not depend on the thread count.
+
+#include <cstdint>
+#include <vector>
+
+#include "crowd_force_law.hpp"
+#include "crowd_kernel.hpp"
+
+namespace sweep::engine {
+
+class ContactList {
+ public:
+  /// Partners of every slot from the grid's candidate windows (which hold every pair within
+  /// h + skin >= d + skin in binned distance), by binned distance < reach.
+  void build(const CrowdParticles& particles, const CellGrid& grid, double reach);
+
+  /// Accelerations of slots [begin, end) from the current positions and velocities and the
+  /// crowd velocity of the last refresh (vcx, vcy): the force law of the steps between
+  /// refreshes. Walls get a = 0.
+  void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
+                     const CrowdForceLaw& law) const;
+
+  /// Partners per particle on average (a cost figure).
+  double mean_partners() const;
+
+ private:
+  std::vector<std::uint32_t> start_;    ///< partners of slot s: partner_[start_[s], start_[s+1])
+  std::vector<std::uint32_t> partner_;  ///< slots, ascending within each list
+};
+
+}  // namespace sweep::engine
