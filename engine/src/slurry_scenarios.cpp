@@ -1,5 +1,5 @@
 // Parameters and initial states of the two slurry scenarios: the rotating drum and the
-// incline with a dam (MODEL.md "Passive slurry").
+// incline with a dam (docs/model.md "Passive slurry").
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// MODEL.md's force law written as plainly as possible, O(N^2): the yardstick for the
+// docs/model.md's "Force law" written as plainly as possible, O(N^2): the yardstick for the
 // engine's cell-sorted, vectorized kernel.
 
 #include "sweep/engine/crowd_force.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Geometry and initial state of the circular arena (MODEL.md "Agents and walls").
+// Geometry and initial state of the circular arena (docs/model.md "Agents and walls").
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The force law of MODEL.md evaluated for every agent: contact with agents and walls,
+// The force law of docs/model.md "Force law" evaluated for every agent: contact with agents and walls,
 // self-propulsion, and the drag toward the Gaussian-weighted crowd velocity v_c.
 
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Impulse perturbation of MODEL.md "Studies": a fraction f of the agents, chosen by a mode,
+// Impulse perturbation of docs/model.md "Studies": a fraction f of the agents, chosen by a mode,
 // gets a tangential velocity of magnitude u * sqrt(beta R).
 
 #include <cstdint>

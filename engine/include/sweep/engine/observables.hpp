@@ -1,5 +1,5 @@
 #pragma once
-// Measurements on a crowd in the circular arena (MODEL.md "Observables"). Velocities are
+// Measurements on a crowd in the circular arena (docs/model.md "Observables"). Velocities are
 // scaled by the characteristic speed U = sqrt(beta R); lengths by R.
 
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Typed, validated parameters of one simulation (MODEL.md names, SI units).
+// Typed, validated parameters of one simulation (docs/model.md "Notation and units" names, SI units).
 // Validation happens once, at the door; the inner code trusts these values.
 
 #include <cstdint>
@@ -19,7 +19,7 @@ class ParameterError : public std::invalid_argument {
   std::string parameter_;
 };
 
-/// Force law of MODEL.md: m dv/dt = F_contact + F_thrust + F_drag + m g.
+/// Force law of docs/model.md "Force law": m dv/dt = F_contact + F_thrust + F_drag + m g.
 struct ModelParams {
   double d = 0.5;      ///< particle diameter [m]
   double m = 60.0;     ///< particle mass [kg] (wall particles weigh the same in the average)
@@ -42,7 +42,7 @@ struct ModelParams {
   double characteristic_speed(double R) const;
 };
 
-/// Circular arena of MODEL.md: a free disk of radius R for the agents' bodies, closed by a
+/// Circular arena of docs/model.md "Agents and walls": a free disk of radius R for the agents' bodies, closed by a
 /// ring of fixed wall particles of diameter d whose centres lie on radius R + d/2.
 struct ArenaParams {
   double R = 6.0;             ///< radius of the free disk [m]

@@ -1,5 +1,5 @@
 #pragma once
-// One run from a given state: wait for a steady state, then measure (MODEL.md
+// One run from a given state: wait for a steady state, then measure (docs/model.md
 // "Observables"). Resumable: its whole progress fits in a checkpoint.
 
 #include <cstdint>

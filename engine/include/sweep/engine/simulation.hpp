@@ -17,7 +17,7 @@ class BlowUpError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Velocity Verlet with velocity-dependent forces (MODEL.md "Integration"):
+/// Velocity Verlet with velocity-dependent forces (docs/model.md "Integration"):
 ///   v(t+dt/2) = v(t) + a(t) dt/2;   r(t+dt) = r(t) + v(t+dt/2) dt
 ///   a(t+dt)   = F(r(t+dt), v(t+dt/2)) / m       (forces see the half-step velocity)
 ///   v(t+dt)   = v(t+dt/2) + a(t+dt) dt/2

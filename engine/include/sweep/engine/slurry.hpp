@@ -1,5 +1,5 @@
 #pragma once
-// Passive slurries (MODEL.md "Passive slurry", thesis ch. 2 and 4): the crowd force law
+// Passive slurries (docs/model.md "Passive slurry", thesis ch. 2 and 4): the crowd force law
 // with no thrust and gravity, Cv the fluid coupling. Two scenarios, each with its own
 // geometry, observables and resumable run:
 //   drum         a drum of rotating wall particles, partly filled (fig. 4.1, 4.2);

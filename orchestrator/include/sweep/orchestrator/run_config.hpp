@@ -1,6 +1,6 @@
 #pragma once
 // The JSON run configuration shared by `sweep simulate` and study files:
-//   {"model": {physical parameters, flat, MODEL.md names}, "run": {run control}}
+//   {"model": {physical parameters, flat, docs/model.md "Notation and units" names}, "run": {run control}}
 // or, for a passive slurry (thesis ch. 4), with a "scenario" that names its geometry:
 //   {"model": {...}, "scenario": {"kind": "drum" | "incline_dam", ...}, "run": {...}}
 // Parsed into the engine's typed parameters, with errors that name the file, the JSON path
