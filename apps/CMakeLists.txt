@@ -3,6 +3,7 @@ add_executable(sweep
   simulate_command.cpp
   forces_command.cpp
   bench_command.cpp
+  crowd_interval_accuracy.cpp
   study_commands.cpp
   plot_command.cpp
 )

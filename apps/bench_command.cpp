@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "crowd_interval_accuracy.hpp"
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/observables.hpp"
 #include "sweep/engine/simulation.hpp"
@@ -26,6 +27,8 @@ struct BenchOptions {
   bool json = false;
   bool scan = false;
   bool no_pin = false;
+  bool accuracy = false;
+  AccuracyOptions accuracy_options;
   int crowd_interval = engine::SimulationParams{}.crowd_interval;  // the default
 };
 
@@ -119,10 +122,26 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "Print one JSON object");
   cmd->add_flag("--scan", options->scan, "Also N = 1e3 .. 1e5 at 1 and 2 threads");
+  cmd->add_flag("--accuracy", options->accuracy,
+                "Instead: observables and 1 s divergence for crowd_interval 1..200 at R/d 12 "
+                "(Cv 3, 20) and 24 (Cv 10), from common states (minutes, all CPUs)");
+  cmd->add_option("--equilibration", options->accuracy_options.equilibration_s,
+                  "With --accuracy: simulated seconds at k = 1 to each common state")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--window", options->accuracy_options.measurement_s,
+                  "With --accuracy: simulated seconds of each measurement (>= 10)")
+      ->check(CLI::Range(10.0, 1e6))
+      ->capture_default_str();
   cmd->add_flag("--no-pin", options->no_pin,
                 "Let the threads roam over all CPUs (default: as many CPUs as threads)");
   cmd->callback([options] {
     try {
+      if (options->accuracy) {
+        options->accuracy_options.json = options->json;
+        print_crowd_interval_accuracy(options->accuracy_options);
+        return;
+      }
       const auto run = [&](int k) {
         return measure(options->N, options->threads, options->steps, options->warmup,
                        !options->no_pin, k);

@@ -67,6 +67,44 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) do
   return total == total ? largest : total;
 }
 
+// Both half kicks and the drift of slots [begin, end) like integrate(p, ..., true, true),
+// but writing the new positions to (x_out, y_out) instead of in place: a pass that still
+// reads every particle's position (the contact pass) can then drift its own slots.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) double
+kick_and_drift_into(CrowdParticles& p, std::size_t begin, std::size_t end, double dt,
+                    double* __restrict x_out, double* __restrict y_out) {
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict mvx = p.mvx.data();
+  double* __restrict mvy = p.mvy.data();
+  const double* __restrict ax = p.ax.data();
+  const double* __restrict ay = p.ay.data();
+  const double* __restrict x0 = p.bx.data();
+  const double* __restrict y0 = p.by.data();
+  const double* __restrict mobile = p.mobile.data();
+  const double* __restrict weight = p.weight.data();
+  const double half = 0.5 * dt;
+  double largest = 0, total = 0;
+#pragma omp simd reduction(max : largest) reduction(+ : total)
+  for (std::size_t s = begin; s < end; ++s) {
+    vx[s] += half * ax[s];  // the second half kick of this step ...
+    vy[s] += half * ay[s];
+    vx[s] += half * ax[s];  // ... and the first of the next, in the same order as integrate()
+    vy[s] += half * ay[s];
+    x_out[s] = x[s] + mobile[s] * dt * vx[s];
+    y_out[s] = y[s] + mobile[s] * dt * vy[s];
+    mvx[s] = weight[s] * vx[s];
+    mvy[s] = weight[s] * vy[s];
+    const double dx = x_out[s] - x0[s], dy = y_out[s] - y0[s];
+    const double moved = dx * dx + dy * dy;
+    largest = largest > moved ? largest : moved;
+    total += moved;  // NaN if any is
+  }
+  return total == total ? largest : total;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -84,7 +122,8 @@ struct Simulation::Impl {
   double wall_cos = 1, wall_sin = 0;  // rotation of the walls per step (wall_omega dt)
   CrowdParticles particles;
   CellGrid grid;
-  ContactList contacts;  // used between refreshes of v_c (crowd_interval > 1)
+  ContactList contacts;                // used between refreshes of v_c (crowd_interval > 1)
+  std::vector<double> next_x, next_y;  // positions the contact pass drifts into
   std::unique_ptr<WorkerTeam> team;
   std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
   // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
@@ -360,13 +399,21 @@ struct Simulation::Impl {
         });
       } else {
         // Between refreshes: contacts on the short list, thrust, drag toward the held v_c,
-        // and the second half kick; the next step's drift then runs in a pass of its own,
-        // since this one reads every particle's position.
-        drifted = false;
-        team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+        // the second half kick and the next step's kick and drift, in one pass; it reads
+        // every particle's position, so the new ones go to a second buffer.
+        drifted = k + 1 < steps;
+        next_x.resize(particles.size()), next_y.resize(particles.size());
+        team->run(particles.size(), [&](int thread, std::size_t begin, std::size_t end) {
           contacts.accelerations(particles, begin, end, law);
-          integrate(particles, begin, end, dt, true, false);
+          if (!drifted) {
+            integrate(particles, begin, end, dt, true, false);
+            return;
+          }
+          double& most = largest[static_cast<std::size_t>(thread)];
+          most = larger_move(
+              most, kick_and_drift_into(particles, begin, end, dt, next_x.data(), next_y.data()));
         });
+        if (drifted) particles.x.swap(next_x), particles.y.swap(next_y);
       }
       ++step_count;
       time = static_cast<double>(step_count) * dt;
