@@ -1,5 +1,6 @@
 add_library(sweep_orchestrator
   src/run_config.cpp
+  src/parameter_table.cpp
   src/content_hash.cpp
   src/value_list.cpp
   src/run_graph.cpp

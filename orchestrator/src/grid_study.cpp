@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "sweep/orchestrator/parameter_table.hpp"
 #include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
@@ -26,36 +27,20 @@ const std::vector<std::string>& GridStudy::keys() {
 }
 
 const std::vector<std::string>& GridStudy::axis_keys() {
-  static const std::vector<std::string> keys = {"d",
-                                                "m",
-                                                "kn",
-                                                "alpha",
-                                                "beta",
-                                                "Cv",
-                                                "eta",
-                                                "h",
-                                                "h_over_d",
-                                                "R",
-                                                "R_over_d",
-                                                "N",
-                                                "density",
-                                                "wall_spacing",
-                                                "v0",
-                                                "dt",
-                                                "dt_per_contact",
-                                                "skin"};
+  static const std::vector<std::string> keys =
+      parameter_keys([](const Parameter& p) { return p.axis; });
   return keys;
 }
 
 const std::vector<std::string>& GridStudy::chainable_keys() {
-  static const std::vector<std::string> keys = {
-      "m", "kn", "alpha", "beta", "Cv", "eta", "h", "h_over_d", "dt", "dt_per_contact", "skin"};
+  static const std::vector<std::string> keys =
+      parameter_keys([](const Parameter& p) { return p.chainable; });
   return keys;
 }
 
 const std::vector<std::string>& GridStudy::slurry_model_axis_keys() {
-  static const std::vector<std::string> keys = {"d",  "m",   "kn", "alpha",   "beta",
-                                                "Cv", "eta", "h",  "h_over_d"};
+  static const std::vector<std::string> keys =
+      parameter_keys([](const Parameter& p) { return p.axis && p.slurry; });
   return keys;
 }
 
@@ -102,14 +87,16 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
   if (slurry && document.contains("chain_along"))
     fail(file, "/chain_along",
          "slurry runs start from their scenario's initial state; chains are for crowd grids");
-  for (const auto& [a, b] :
-       std::vector<std::pair<std::string, std::string>>{{"R", "R_over_d"},
-                                                        {"h", "h_over_d"},
-                                                        {"N", "density"},
-                                                        {"dt", "dt_per_contact"},
-                                                        {"rpm", "Fr"}})
-    if (axes.contains(a) && axes.contains(b))
+  // Two spellings of one parameter (h and h_over_d, ...; the drum's rpm and Fr): the message
+  // points at the one listed later.
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    const std::string& a = allowed[i];
+    const std::string b = a == "rpm" ? "Fr" : alternative_parameter_key(a);
+    const bool later = std::find(allowed.begin() + static_cast<std::ptrdiff_t>(i), allowed.end(),
+                                 b) != allowed.end();
+    if (!b.empty() && later && axes.contains(a) && axes.contains(b))
       fail(file, "/axes/" + b, "'" + a + "' and '" + b + "' are the same parameter; sweep one");
+  }
 
   std::size_t runs = study->definition().seeds.size();
   for (const Axis& axis : study->axes_) runs *= axis.values.size();

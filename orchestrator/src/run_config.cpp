@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "sweep/orchestrator/parameter_table.hpp"
+
 namespace sweep::orchestrator {
 namespace {
 
@@ -53,6 +55,28 @@ long integer_at(const json& object, const std::string& key, long fallback, long 
   return static_cast<long>(x);
 }
 
+// A whole number within the parameter's bounds.
+std::int64_t whole_at(const Parameter& p, const json& value, const std::string& file,
+                      const std::string& key_path) {
+  const bool bounded = p.max_whole < INT32_MAX;
+  std::ostringstream range_text;
+  range_text << '[' << p.min_whole << ", " << p.max_whole << ']';
+  if (!p.unit.empty()) range_text << ' ' << p.unit;
+  const std::string range = range_text.str();
+  if (!value.is_number() || std::floor(value.get<double>()) != value.get<double>())
+    fail(file, key_path,
+         std::string("expected a whole number") + (bounded ? " in " + range : "") + ", got " +
+             type_name(value) + " " + value.dump());
+  const double x = value.get<double>();
+  if (bounded && (x < static_cast<double>(p.min_whole) || x > static_cast<double>(p.max_whole)))
+    fail(file, key_path, "= " + value.dump() + ": must be a whole number in " + range);
+  if (x < static_cast<double>(p.min_whole))
+    fail(file, key_path, "= " + value.dump() + ": must be >= " + std::to_string(p.min_whole));
+  if (x > static_cast<double>(p.max_whole))
+    fail(file, key_path, "= " + value.dump() + ": must be <= " + std::to_string(p.max_whole));
+  return static_cast<std::int64_t>(x);
+}
+
 void require_object(const json& value, const std::string& file, const std::string& path) {
   if (!value.is_object())
     fail(file, path, std::string("expected a JSON object, got ") + type_name(value));
@@ -64,46 +88,48 @@ void reject_both(const json& object, const std::string& a, const std::string& b,
     fail(file, join_path(path, b), "give either '" + a + "' or '" + b + "', not both");
 }
 
-engine::ModelParams parse_model(const json& j, const std::string& file, const std::string& path,
-                                engine::SimulationParams& sim) {
-  engine::ModelParams model;
-  model.d = number_at(j, "d", model.d, file, path);
-  model.m = number_at(j, "m", model.m, file, path);
-  model.kn = number_at(j, "kn", model.kn, file, path);
-  model.alpha = number_at(j, "alpha", model.alpha, file, path);
-  model.beta = number_at(j, "beta", model.beta, file, path);
-  model.Cv = number_at(j, "Cv", model.Cv, file, path);
-  model.eta = number_at(j, "eta", model.eta, file, path);
-  reject_both(j, "h", "h_over_d", file, path);
-  model.h = j.contains("h_over_d") ? number_at(j, "h_over_d", 5.0, file, path) * model.d
-                                   : number_at(j, "h", 5.0 * model.d, file, path);
-  model.walls_in_average = bool_at(j, "walls_in_average", model.walls_in_average, file, path);
-  if (j.contains("g")) {
-    const json& g = j.at("g");
-    if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number())
-      fail(file, join_path(path, "g"), "expected [gx, gy] in m/s^2, got " + g.dump());
-    model.gx = g[0].get<double>();
-    model.gy = g[1].get<double>();
+// Reads the parameter table's keys found in `j` into `sim`; a key left out keeps the value
+// `sim` holds (the engine struct's default), scaled with d where the table says so.
+void parse_parameters(const json& j, bool slurry, engine::SimulationParams& sim,
+                      const std::string& file, const std::string& path) {
+  const engine::SimulationParams defaults = sim;
+  for (const Parameter& p : parameter_table()) {
+    if (slurry && !p.slurry) continue;
+    if (!p.per_d.empty()) reject_both(j, p.name, p.per_d, file, path);
+    if (!p.exclusive_with.empty()) reject_both(j, p.name, p.exclusive_with, file, path);
+    if (!p.per_d.empty() && j.contains(p.per_d)) {
+      p.set(sim, json(number_at(j, p.per_d, 0, file, path) * sim.model.d));
+      continue;
+    }
+    if (!j.contains(p.name)) {
+      if (p.default_scales_with_d)
+        p.set(sim, json(p.get(defaults).get<double>() / defaults.model.d * sim.model.d));
+      continue;
+    }
+    const json& value = j.at(p.name);
+    const std::string key_path = join_path(path, p.name);
+    switch (p.type) {
+      case ParameterType::real: {
+        const double x = number_at(j, p.name, 0, file, path);
+        if (p.positive_when_given && x <= 0)
+          fail(file, key_path, "= " + value.dump() + ": must be > 0 " + p.unit);
+        p.set(sim, json(x));
+        break;
+      }
+      case ParameterType::whole:
+        p.set(sim, json(whole_at(p, value, file, key_path)));
+        break;
+      case ParameterType::boolean:
+        p.set(sim, json(bool_at(j, p.name, false, file, path)));
+        break;
+      case ParameterType::vector2:
+        if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
+            !value[1].is_number())
+          fail(file, key_path, "expected [gx, gy] in " + p.unit + ", got " + value.dump());
+        p.set(sim, value);
+        break;
+    }
   }
-
-  engine::ArenaParams& arena = sim.arena;
-  reject_both(j, "R", "R_over_d", file, path);
-  arena.R = j.contains("R_over_d") ? number_at(j, "R_over_d", 0, file, path) * model.d
-                                   : number_at(j, "R", arena.R, file, path);
-  reject_both(j, "N", "density", file, path);
-  arena.N = static_cast<int>(integer_at(j, "N", 0, 1, file, path));
-  arena.density = number_at(j, "density", arena.density, file, path);
-  arena.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
-  arena.v0 = number_at(j, "v0", arena.v0, file, path);
-  arena.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
-
-  reject_both(j, "dt", "dt_per_contact", file, path);
-  sim.dt = number_at(j, "dt", 0.0, file, path);
-  if (j.contains("dt") && sim.dt <= 0)
-    fail(file, join_path(path, "dt"), "= " + j.at("dt").dump() + ": must be > 0 s");
-  sim.dt_per_contact = number_at(j, "dt_per_contact", sim.dt_per_contact, file, path);
-  sim.skin = number_at(j, "skin", sim.skin, file, path);
-  return model;
 }
 
 engine::RunControl parse_run(const json& j, const std::string& file, const std::string& path) {
@@ -139,33 +165,18 @@ engine::RunControl parse_run(const json& j, const std::string& file, const std::
 
 // Kept apart from the crowd's ModelParams parsing: another default set (slurry_model()) and
 // no arena; "g" is the drum's gravity, while the incline's comes from its angle.
+// Another default set (slurry_model()) and no arena; "g" is the drum's gravity, while the
+// incline's comes from its angle.
 engine::ModelParams parse_slurry_model(const json& j, const std::string& file,
                                        const std::string& path, bool gravity_allowed) {
-  engine::ModelParams model = engine::slurry_model();
-  const double h_over_d = model.h / model.d;
-  model.d = number_at(j, "d", model.d, file, path);
-  model.m = number_at(j, "m", model.m, file, path);
-  model.kn = number_at(j, "kn", model.kn, file, path);
-  model.alpha = number_at(j, "alpha", model.alpha, file, path);
-  model.beta = number_at(j, "beta", model.beta, file, path);
-  model.Cv = number_at(j, "Cv", model.Cv, file, path);
-  model.eta = number_at(j, "eta", model.eta, file, path);
-  reject_both(j, "h", "h_over_d", file, path);
-  model.h = j.contains("h_over_d") ? number_at(j, "h_over_d", h_over_d, file, path) * model.d
-                                   : number_at(j, "h", h_over_d * model.d, file, path);
-  model.walls_in_average = bool_at(j, "walls_in_average", model.walls_in_average, file, path);
-  if (j.contains("g")) {
-    const json& g = j.at("g");
-    if (!gravity_allowed)
-      fail(file, join_path(path, "g"),
-           "an incline_dam run's gravity is |g| = 9.81 m/s^2 tilted by /scenario/angle_deg; "
-           "leave 'g' out");
-    if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number())
-      fail(file, join_path(path, "g"), "expected [gx, gy] in m/s^2, got " + g.dump());
-    model.gx = g[0].get<double>();
-    model.gy = g[1].get<double>();
-  }
-  return model;
+  if (j.contains("g") && !gravity_allowed)
+    fail(file, join_path(path, "g"),
+         "an incline_dam run's gravity is |g| = 9.81 m/s^2 tilted by /scenario/angle_deg; "
+         "leave 'g' out");
+  engine::SimulationParams sim;
+  sim.model = engine::slurry_model();
+  parse_parameters(j, true, sim, file, path);
+  return sim.model;
 }
 
 std::string scenario_kind(const json& scenario, const std::string& file, const std::string& path) {
@@ -299,9 +310,9 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
 json canonical_slurry_json(const RunConfig& config) {
   const engine::ModelParams& m = config.sim.model;
   const engine::SlurryControl& c = config.slurry->control;
-  json model = {{"d", m.d},         {"m", m.m},       {"kn", m.kn},
-                {"alpha", m.alpha}, {"beta", m.beta}, {"Cv", m.Cv},
-                {"eta", m.eta},     {"h", m.h},       {"walls_in_average", m.walls_in_average}};
+  json model = json::object();
+  for (const Parameter& p : parameter_table())
+    if (p.slurry && p.type != ParameterType::vector2) model[p.name] = p.canonical(config.sim);
   json run = {{"dt", config.sim.time_step()},
               {"equilibration_time", c.equilibration_time},
               {"measurement_time", c.measurement_time},
@@ -364,17 +375,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }  // namespace
 
 const std::vector<std::string>& model_keys() {
-  static const std::vector<std::string> keys = {"d",        "m",
-                                                "kn",       "alpha",
-                                                "beta",     "Cv",
-                                                "eta",      "h",
-                                                "h_over_d", "walls_in_average",
-                                                "g",        "R",
-                                                "R_over_d", "N",
-                                                "density",  "wall_spacing",
-                                                "v0",       "seed",
-                                                "dt",       "dt_per_contact",
-                                                "skin"};
+  static const std::vector<std::string> keys =
+      parameter_keys([](const Parameter&) { return true; });
   return keys;
 }
 
@@ -386,8 +388,8 @@ const std::vector<std::string>& run_keys() {
 }
 
 const std::vector<std::string>& slurry_model_keys() {
-  static const std::vector<std::string> keys = {
-      "d", "m", "kn", "alpha", "beta", "Cv", "eta", "h", "h_over_d", "walls_in_average", "g"};
+  static const std::vector<std::string> keys =
+      parameter_keys([](const Parameter& p) { return p.slurry; });
   return keys;
 }
 
@@ -468,7 +470,7 @@ RunConfig parse_run_config(const json& config, const std::string& file,
     return parse_slurry_config(model, run, config.at("scenario"), file, json_path);
   reject_unknown_keys(model, model_keys(), file, model_path);
   reject_unknown_keys(run, run_keys(), file, run_path);
-  result.sim.model = parse_model(model, file, model_path, result.sim);
+  parse_parameters(model, false, result.sim, file, model_path);
   result.control = parse_run(run, file, run_path);
   try {
     engine::validate(result.sim);
@@ -497,26 +499,11 @@ RunConfig load_run_config(const std::string& file) {
 json canonical_json(const RunConfig& config) {
   if (config.slurry) return canonical_slurry_json(config);
   const engine::SimulationParams& s = config.sim;
-  const engine::ModelParams& m = s.model;
   const engine::RunControl& c = config.control;
   // nlohmann::json objects keep keys sorted, so dump() is canonical.
-  json model = {{"d", m.d},
-                {"m", m.m},
-                {"kn", m.kn},
-                {"alpha", m.alpha},
-                {"beta", m.beta},
-                {"Cv", m.Cv},
-                {"eta", m.eta},
-                {"h", m.h},
-                {"walls_in_average", m.walls_in_average},
-                {"g", {m.gx, m.gy}},
-                {"R", s.arena.R},
-                {"N", s.arena.agent_count()},
-                {"wall_spacing", s.arena.wall_spacing > 0 ? s.arena.wall_spacing : m.d / 2},
-                {"v0", s.arena.v0},
-                {"seed", s.arena.seed},
-                {"dt", s.time_step()},
-                {"skin", s.skin}};
+  json model = json::object();
+  for (const Parameter& p : parameter_table())
+    if (json value = p.canonical(s); !value.is_null()) model[p.name] = std::move(value);
   json steady = c.wait_for_steady ? json{{"min_time", c.steady.min_time},
                                          {"window", c.steady.window},
                                          {"z", c.steady.z},

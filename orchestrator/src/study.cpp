@@ -3,23 +3,18 @@
 #include <algorithm>
 #include <set>
 
+#include "sweep/orchestrator/parameter_table.hpp"
+
 namespace sweep::orchestrator {
 namespace {
 
 using nlohmann::json;
 
 // Keys that give the same parameter two ways: setting one drops the other from the base.
-const char* alternative_key(const std::string& key) {
-  static const std::vector<std::pair<const char*, const char*>> pairs = {{"R", "R_over_d"},
-                                                                         {"h", "h_over_d"},
-                                                                         {"N", "density"},
-                                                                         {"dt", "dt_per_contact"},
-                                                                         {"rpm", "Fr"}};
-  for (const auto& [a, b] : pairs) {
-    if (key == a) return b;
-    if (key == b) return a;
-  }
-  return nullptr;
+std::string alternative_key(const std::string& key) {
+  if (key == "rpm") return "Fr";  // the drum's speed (a scenario key, not in the table)
+  if (key == "Fr") return "rpm";
+  return alternative_parameter_key(key);
 }
 
 void check_name(const json& value, const std::string& file) {
@@ -137,7 +132,7 @@ RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOve
   json config = study.base;
   for (const ModelOverride& o : overrides) {
     json& section = config[o.section];
-    if (const char* other = alternative_key(o.key)) section.erase(other);
+    if (const std::string other = alternative_key(o.key); !other.empty()) section.erase(other);
     section[o.key] = o.value;
   }
   try {
@@ -149,8 +144,8 @@ RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOve
     if (inner.rfind(prefix, 0) == 0) inner = inner.substr(prefix.size());
     for (const ModelOverride& o : overrides) {
       // The engine names the parameter a key sets (R for R_over_d, N for density).
-      const char* alternative = alternative_key(o.key);
-      for (const std::string& key : {o.key, std::string(alternative ? alternative : o.key)}) {
+      const std::string alternative = alternative_key(o.key);
+      for (const std::string& key : {o.key, alternative.empty() ? o.key : alternative}) {
         const std::string model_path = "/" + o.section + "/" + key + ":";
         if (inner.rfind(model_path, 0) == 0)
           throw ConfigError(prefix + o.json_path + ":" + inner.substr(model_path.size()));

@@ -1,0 +1,74 @@
+#pragma once
+// The run parameters a config's "model" block sets, each declared once: its JSON key (also
+// its grid axis and its `runs` column), unit, default (the engine struct's), allowed range,
+// other spelling (X_over_d), and how it enters the canonical JSON (the run id's hash input)
+// and the database. run_config.cpp parses with it, grid_study.cpp takes its axes from it,
+// the store names its columns and SQL parameters (:Cv etc.) after it.
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sweep/engine/parameters.hpp"
+
+namespace sweep::orchestrator {
+
+struct RunConfig;
+
+enum class ParameterType {
+  real,     ///< a finite number
+  whole,    ///< a whole number within [min_whole, max_whole]
+  boolean,  ///< true or false
+  vector2,  ///< [x, y]
+};
+
+/// A value for a `runs` column: NULL, INTEGER or REAL.
+using ColumnValue = std::variant<std::monostate, std::int64_t, double>;
+
+struct Parameter {
+  std::string name;  ///< JSON key in "model", grid axis key, `runs` column when stored
+  std::string unit;  ///< "" for numbers without one
+  ParameterType type = ParameterType::real;
+  /// What is allowed, as a user reads it ("> 0", "in [0, 700]", ">= d"); the engine's
+  /// validate() enforces the physics of it, the parser the whole-number bounds below.
+  std::string allowed;
+  std::int64_t min_whole = 0, max_whole = INT64_MAX;  ///< whole numbers only
+  bool positive_when_given = false;    ///< given explicitly it must be > 0 (0 means derived)
+  std::string per_d;                   ///< the same parameter in units of d ("R_over_d"), or ""
+  std::string per_d_column;            ///< `runs` column holding per_d, or ""
+  std::string exclusive_with;          ///< another key that sets the same thing ("density")
+  bool default_scales_with_d = false;  ///< default = struct default / struct d x given d
+  bool stored = false;                 ///< has a `runs` column named `name`
+  bool axis = false;                   ///< may be a grid axis
+  bool chainable = false;              ///< runs along it may start from each other's state
+  bool slurry = false;                 ///< also in a slurry run's "model" block
+
+  /// The parameter's value in the engine's parameters (as JSON of its type).
+  std::function<nlohmann::json(const engine::SimulationParams&)> get;
+  std::function<void(engine::SimulationParams&, const nlohmann::json&)> set;
+  /// Its entry in a crowd run's canonical JSON, resolved; null to leave it out.
+  std::function<nlohmann::json(const engine::SimulationParams&)> canonical;
+  /// Its `runs` column value (and per_d's: value / d).
+  std::function<ColumnValue(const RunConfig&)> column;
+};
+
+/// Every parameter of a crowd run's "model" block, in the order of the README's table.
+const std::vector<Parameter>& parameter_table();
+/// The entry named `key` (or whose per_d is `key`), nullptr if none.
+const Parameter* find_parameter(const std::string& key);
+
+/// Keys of the table, each followed by its per_d spelling; `keep` picks the entries.
+std::vector<std::string> parameter_keys(const std::function<bool(const Parameter&)>& keep);
+
+/// The other key giving the same parameter (h <-> h_over_d, N <-> density, ...), or "".
+std::string alternative_parameter_key(const std::string& key);
+
+/// `runs` columns from the table: name and value, in table order (per_d after its entry).
+std::vector<std::pair<std::string, ColumnValue>> parameter_columns(const RunConfig& config);
+/// The column names alone (for the schema and the INSERT).
+std::vector<std::string> parameter_column_names();
+
+}  // namespace sweep::orchestrator

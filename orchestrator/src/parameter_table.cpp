@@ -1,0 +1,252 @@
+#include "sweep/orchestrator/parameter_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sweep/orchestrator/run_config.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using engine::SimulationParams;
+using nlohmann::json;
+
+// Accessors for a field of the model, of the arena or of the simulation itself.
+template <typename T>
+Parameter model_field(T engine::ModelParams::*field) {
+  Parameter p;
+  p.get = [field](const SimulationParams& s) { return json(s.model.*field); };
+  p.set = [field](SimulationParams& s, const json& v) { s.model.*field = v.get<T>(); };
+  p.canonical = p.get;
+  return p;
+}
+template <typename T>
+Parameter arena_field(T engine::ArenaParams::*field) {
+  Parameter p;
+  p.get = [field](const SimulationParams& s) { return json(s.arena.*field); };
+  p.set = [field](SimulationParams& s, const json& v) { s.arena.*field = v.get<T>(); };
+  p.canonical = p.get;
+  return p;
+}
+template <typename T>
+Parameter sim_field(T SimulationParams::*field) {
+  Parameter p;
+  p.get = [field](const SimulationParams& s) { return json(s.*field); };
+  p.set = [field](SimulationParams& s, const json& v) { s.*field = v.get<T>(); };
+  p.canonical = p.get;
+  return p;
+}
+
+bool is_slurry(const RunConfig& c) {
+  return c.slurry.has_value();
+}
+// A slurry run has no arena: R is the drum's radius (none on the incline).
+ColumnValue radius(const RunConfig& c) {
+  if (is_slurry(c) && c.sim.arena.R <= 0) return std::monostate{};
+  return c.sim.arena.R;
+}
+
+std::vector<Parameter> build_table() {
+  std::vector<Parameter> t;
+  const auto add = [&t](Parameter p, std::string name, std::string unit, std::string allowed) {
+    p.name = std::move(name);
+    p.unit = std::move(unit);
+    p.allowed = std::move(allowed);
+    t.push_back(std::move(p));
+    return &t.back();
+  };
+  const auto model_column = [](double engine::ModelParams::*field) {
+    return [field](const RunConfig& c) -> ColumnValue { return c.sim.model.*field; };
+  };
+  // The force law (thesis eq. 2.1-2.4): grid axes, stored, shared with slurry runs.
+  struct Law {
+    const char* name;
+    double engine::ModelParams::*field;
+    const char* unit;
+    const char* allowed;
+    bool chainable;
+  };
+  for (const Law& law : {Law{"d", &engine::ModelParams::d, "m", "> 0", false},
+                         Law{"m", &engine::ModelParams::m, "kg", "> 0", true},
+                         Law{"kn", &engine::ModelParams::kn, "N/m", "> 0", true},
+                         Law{"alpha", &engine::ModelParams::alpha, "1/s", ">= 0", true},
+                         Law{"beta", &engine::ModelParams::beta, "m/s^2", ">= 0", true},
+                         Law{"Cv", &engine::ModelParams::Cv, "Pa s", ">= 0", true},
+                         Law{"eta", &engine::ModelParams::eta, "", "in [0, 700]", true}}) {
+    Parameter* p = add(model_field(law.field), law.name, law.unit, law.allowed);
+    p->stored = p->axis = p->slurry = true;
+    p->chainable = law.chainable;
+    p->column = model_column(law.field);
+  }
+  {
+    Parameter* h = add(model_field(&engine::ModelParams::h), "h", "m", ">= d");
+    h->per_d = "h_over_d";
+    h->default_scales_with_d = true;
+    h->stored = h->axis = h->chainable = h->slurry = true;
+    h->column = model_column(&engine::ModelParams::h);
+  }
+  {
+    Parameter* w = add(model_field(&engine::ModelParams::walls_in_average), "walls_in_average", "",
+                       "true or false");
+    w->type = ParameterType::boolean;
+    w->slurry = true;
+  }
+  {
+    Parameter g;
+    g.get = [](const SimulationParams& s) { return json{s.model.gx, s.model.gy}; };
+    g.set = [](SimulationParams& s, const json& v) {
+      s.model.gx = v[0].get<double>();
+      s.model.gy = v[1].get<double>();
+    };
+    g.canonical = g.get;
+    Parameter* p = add(std::move(g), "g", "m/s^2", "[gx, gy], finite");
+    p->type = ParameterType::vector2;
+    p->slurry = true;
+  }
+  {
+    Parameter* R = add(arena_field(&engine::ArenaParams::R), "R", "m", "> 0 and >= d");
+    R->per_d = "R_over_d";
+    R->per_d_column = "R_over_d";
+    R->stored = R->axis = true;
+    R->column = radius;
+  }
+  {
+    Parameter* N = add(arena_field(&engine::ArenaParams::N), "N", "agents", ">= 1");
+    N->type = ParameterType::whole;
+    N->min_whole = 1;
+    N->max_whole = INT32_MAX;
+    N->exclusive_with = "density";
+    N->stored = N->axis = true;
+    N->canonical = [](const SimulationParams& s) { return json(s.arena.agent_count()); };
+    N->column = [](const RunConfig& c) -> ColumnValue {
+      return std::int64_t{c.sim.arena.agent_count()};
+    };
+  }
+  {
+    Parameter* rho = add(arena_field(&engine::ArenaParams::density), "density", "agents/m^2",
+                         "> 0 (used when N is not given)");
+    rho->stored = rho->axis = true;
+    rho->canonical = [](const SimulationParams&) { return json(); };  // resolved into N
+    rho->column = [](const RunConfig& c) -> ColumnValue {
+      if (is_slurry(c)) return std::monostate{};
+      const engine::ArenaParams& a = c.sim.arena;
+      return a.N == 0 ? a.density : a.agent_count() / (M_PI * a.R * a.R);
+    };
+  }
+  {
+    Parameter* w = add(arena_field(&engine::ArenaParams::wall_spacing), "wall_spacing", "m",
+                       "in (0, d], or 0 for d/2");
+    w->axis = true;
+    w->set = [](SimulationParams& s, const json& v) { s.arena.wall_spacing = v.get<double>(); };
+    w->canonical = [](const SimulationParams& s) {
+      return json(s.arena.wall_spacing > 0 ? s.arena.wall_spacing : s.model.d / 2);
+    };
+  }
+  add(arena_field(&engine::ArenaParams::v0), "v0", "m/s", ">= 0")->axis = true;
+  {
+    Parameter* seed = add(arena_field(&engine::ArenaParams::seed), "seed", "", ">= 0");
+    seed->type = ParameterType::whole;
+    seed->min_whole = 0;
+    seed->stored = true;
+    seed->column = [](const RunConfig& c) -> ColumnValue {
+      return static_cast<std::int64_t>(c.sim.arena.seed);
+    };
+  }
+  // Run numerics: they change the trajectory, not the model.
+  {
+    Parameter* dt = add(sim_field(&SimulationParams::dt), "dt", "s",
+                        "> 0 and <= t_contact/10 (absent: t_contact / dt_per_contact)");
+    dt->positive_when_given = true;
+    dt->exclusive_with = "dt_per_contact";
+    dt->stored = dt->axis = dt->chainable = true;
+    dt->canonical = [](const SimulationParams& s) { return json(s.time_step()); };
+    dt->column = [](const RunConfig& c) -> ColumnValue { return c.sim.time_step(); };
+  }
+  {
+    Parameter* per =
+        add(sim_field(&SimulationParams::dt_per_contact), "dt_per_contact", "", ">= 10");
+    per->axis = per->chainable = true;
+    per->canonical = [](const SimulationParams&) { return json(); };  // resolved into dt
+  }
+  {
+    Parameter* skin = add(sim_field(&SimulationParams::skin), "skin", "m", "in (0, h]");
+    skin->axis = skin->chainable = true;
+  }
+  {
+    Parameter* ci = add(sim_field(&SimulationParams::crowd_interval), "crowd_interval", "steps",
+                        "in [1, " + std::to_string(engine::kMaxCrowdInterval) + "]");
+    ci->type = ParameterType::whole;
+    ci->min_whole = 1;
+    ci->max_whole = engine::kMaxCrowdInterval;
+    ci->stored = ci->axis = ci->chainable = true;
+    // Only when not 1, so that the ids of runs with v_c refreshed every step stay as they are.
+    ci->canonical = [](const SimulationParams& s) {
+      return s.crowd_interval == 1 ? json() : json(s.crowd_interval);
+    };
+    ci->column = [](const RunConfig& c) -> ColumnValue {
+      if (is_slurry(c)) return std::monostate{};
+      return std::int64_t{c.sim.crowd_interval};
+    };
+  }
+  return t;
+}
+
+}  // namespace
+
+const std::vector<Parameter>& parameter_table() {
+  static const std::vector<Parameter> table = build_table();
+  return table;
+}
+
+const Parameter* find_parameter(const std::string& key) {
+  for (const Parameter& p : parameter_table())
+    if (p.name == key || (!p.per_d.empty() && p.per_d == key)) return &p;
+  return nullptr;
+}
+
+std::vector<std::string> parameter_keys(const std::function<bool(const Parameter&)>& keep) {
+  std::vector<std::string> keys;
+  for (const Parameter& p : parameter_table()) {
+    if (!keep(p)) continue;
+    keys.push_back(p.name);
+    if (!p.per_d.empty()) keys.push_back(p.per_d);
+  }
+  return keys;
+}
+
+std::string alternative_parameter_key(const std::string& key) {
+  for (const Parameter& p : parameter_table()) {
+    if (!p.per_d.empty() && key == p.name) return p.per_d;
+    if (!p.per_d.empty() && key == p.per_d) return p.name;
+    if (!p.exclusive_with.empty() && key == p.name) return p.exclusive_with;
+    if (!p.exclusive_with.empty() && key == p.exclusive_with) return p.name;
+  }
+  return "";
+}
+
+std::vector<std::pair<std::string, ColumnValue>> parameter_columns(const RunConfig& config) {
+  std::vector<std::pair<std::string, ColumnValue>> columns;
+  for (const Parameter& p : parameter_table()) {
+    if (!p.stored) continue;
+    const ColumnValue value = p.column(config);
+    columns.emplace_back(p.name, value);
+    if (!p.per_d_column.empty()) {
+      const double* x = std::get_if<double>(&value);
+      columns.emplace_back(
+          p.per_d_column, x ? ColumnValue(*x / config.sim.model.d) : ColumnValue(std::monostate{}));
+    }
+  }
+  return columns;
+}
+
+std::vector<std::string> parameter_column_names() {
+  std::vector<std::string> names;
+  for (const Parameter& p : parameter_table()) {
+    if (!p.stored) continue;
+    names.push_back(p.name);
+    if (!p.per_d_column.empty()) names.push_back(p.per_d_column);
+  }
+  return names;
+}
+
+}  // namespace sweep::orchestrator
