@@ -12,7 +12,7 @@
 namespace sweep::apps {
 namespace {
 
-const char* kDefaultDb = "results/sweep.db";
+const char* kDefaultDb = orchestrator::kDefaultDatabasePath;
 
 // main() turns a RuntimeError into the exit code; 0 needs no throw.
 void exit_with(int code) {

@@ -12,6 +12,11 @@ add_library(sweep_orchestrator
   src/study_file.cpp
   src/sqlite_connection.cpp
   src/store.cpp
+  src/store_schema.cpp
+  src/store_views.cpp
+  src/store_runs.cpp
+  src/store_crowd_records.cpp
+  src/store_slurry_records.cpp
   src/scheduler.cpp
   src/engine_run_executor.cpp
   src/cost_estimate.cpp

@@ -1,4 +1,4 @@
-#include "sqlite_connection.hpp"
+#include "sweep/orchestrator/sqlite_connection.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -17,7 +17,7 @@ namespace {
 }  // namespace
 
 SqliteStatement::SqliteStatement(sqlite3* db, std::string_view sql, const std::string& path)
-    : db_(db), path_(&path) {
+    : db_(db), path_(&path), sql_(sql) {
   const char* tail = nullptr;
   if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &statement_, &tail) !=
       SQLITE_OK)
@@ -29,8 +29,8 @@ SqliteStatement::SqliteStatement(sqlite3* db, std::string_view sql, const std::s
   if (tail && *tail) {
     sqlite3_finalize(statement_);
     statement_ = nullptr;
-    throw StoreError(path + ": one SQL statement at a time, found more after the first: " +
-                     std::string(tail).substr(0, 40));
+    throw StoreError(path + ": one SQL statement at a time; found more after the first: \"" +
+                     std::string(tail).substr(0, 40) + "\"");
   }
   if (!statement_) throw StoreError(path + ": empty SQL statement");
 }
@@ -40,7 +40,10 @@ SqliteStatement::~SqliteStatement() {
 }
 
 SqliteStatement::SqliteStatement(SqliteStatement&& other) noexcept
-    : db_(other.db_), statement_(other.statement_), path_(other.path_) {
+    : db_(other.db_),
+      statement_(other.statement_),
+      path_(other.path_),
+      sql_(std::move(other.sql_)) {
   other.statement_ = nullptr;
 }
 
@@ -79,6 +82,17 @@ SqliteStatement& SqliteStatement::bind_null(int index) {
 
 SqliteStatement& SqliteStatement::bind_or_null(int index, const std::string& value) {
   return value.empty() ? bind_null(index) : bind(index, value);
+}
+
+int SqliteStatement::parameter(const std::string& name) const {
+  const int index = sqlite3_bind_parameter_index(statement_, name.c_str());
+  if (index == 0)
+    throw StoreError(*path_ + ": no SQL parameter " + name + " in: " + sql_.substr(0, 200));
+  return index;
+}
+
+int SqliteStatement::column_type(int index) const {
+  return sqlite3_column_type(statement_, index);
 }
 
 bool SqliteStatement::step() {

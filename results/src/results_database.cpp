@@ -9,16 +9,12 @@
 #include <memory>
 #include <sstream>
 
+#include "sweep/orchestrator/sqlite_connection.hpp"
 #include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store_schema.hpp"
 
 namespace sweep::results {
 namespace {
-
-// Owns one prepared statement; finalized on every path out of query().
-struct StatementDeleter {
-  void operator()(sqlite3_stmt* statement) const { sqlite3_finalize(statement); }
-};
-using Statement = std::unique_ptr<sqlite3_stmt, StatementDeleter>;
 
 std::string format_number(double x) {
   std::ostringstream out;
@@ -106,98 +102,77 @@ ResultsDatabase::ResultsDatabase(const std::string& path) : path_(path) {
   // SQLITE_OPEN_READONLY fails on a missing file, but say so in words first.
   if (!std::filesystem::exists(path))
     throw ResultsError(path + ": no such database (run a study first: sweep run studies/...)");
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr);
-  if (rc != SQLITE_OK) {
-    const std::string reason = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw ResultsError(path + ": cannot open: " + reason);
-  }
-  sqlite3_busy_timeout(db_, 5000);  // a `sweep run` may be writing (WAL) at the same time
   try {
-    SqlRows meta({}, {});
-    try {
-      meta = query(
-          "SELECT COUNT(*) AS n FROM sqlite_master WHERE type = 'table' AND name IN ('meta', "
-          "'studies', 'runs')");
-    } catch (const ResultsError&) {
-      throw ResultsError(path + ": cannot read it as an SQLite database (" + sqlite3_errmsg(db_) +
-                         ")");
-    }
-    if (meta.number(0, "n").value_or(0) < 3)
+    // A `sweep run` may be writing (WAL) at the same time: the connection waits for it.
+    db_ = std::make_unique<orchestrator::SqliteConnection>(path, SQLITE_OPEN_READONLY);
+    db_->execute("PRAGMA query_only = ON");
+    const SqlRows tables = query(
+        "SELECT COUNT(*) AS n FROM sqlite_master WHERE type = 'table' AND name IN ('meta', "
+        "'studies', 'runs')");
+    if (tables.number(0, "n").value_or(0) < 3)
       throw ResultsError(path + ": not a sweep results database (no studies/runs tables)");
-    // The orchestrator owns the schema; a database of another version may not hold the
+    // The orchestrator owns the schema; a database of another layout may not hold the
     // tables and views the figures read.
-    const SqlRows version = query("SELECT value FROM meta WHERE key = 'schema_version'");
-    const std::string found = version.empty() ? "" : version.text(0, "value");
-    if (found != std::to_string(orchestrator::kSchemaVersion))
-      throw ResultsError(path + ": schema version '" + found + "', this sweep reads version " +
-                         std::to_string(orchestrator::kSchemaVersion));
-  } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
+    orchestrator::require_current_schema(*db_);
+  } catch (const orchestrator::StoreError& error) {
+    throw ResultsError(error.what());
   }
 }
 
-ResultsDatabase::~ResultsDatabase() {
-  sqlite3_close(db_);
-}
+ResultsDatabase::~ResultsDatabase() = default;
 
 SqlRows ResultsDatabase::query(const std::string& sql,
                                const std::vector<SqlValue>& parameters) const {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK)
-    throw ResultsError(path_ + ": " + sqlite3_errmsg(db_) + "\nin: " + sql);
-  Statement statement(raw);
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    const int index = static_cast<int>(i + 1);
-    const SqlValue& p = parameters[i];
-    if (const auto* n = std::get_if<std::int64_t>(&p)) {
-      sqlite3_bind_int64(raw, index, *n);
-    } else if (const auto* d = std::get_if<double>(&p)) {
-      sqlite3_bind_double(raw, index, *d);
-    } else if (const auto* s = std::get_if<std::string>(&p)) {
-      sqlite3_bind_text(raw, index, s->c_str(), static_cast<int>(s->size()), SQLITE_TRANSIENT);
-    } else {
-      sqlite3_bind_null(raw, index);
-    }
-  }
-  const int n_columns = sqlite3_column_count(raw);
-  std::vector<std::string> columns;
-  for (int c = 0; c < n_columns; ++c) columns.emplace_back(sqlite3_column_name(raw, c));
-  std::vector<std::vector<SqlValue>> rows;
-  for (;;) {
-    const int rc = sqlite3_step(raw);
-    if (rc == SQLITE_DONE) break;
-    if (rc != SQLITE_ROW) throw ResultsError(path_ + ": " + sqlite3_errmsg(db_) + "\nin: " + sql);
-    std::vector<SqlValue> row;
-    row.reserve(static_cast<std::size_t>(n_columns));
-    for (int c = 0; c < n_columns; ++c) {
-      switch (sqlite3_column_type(raw, c)) {
-        case SQLITE_INTEGER:
-          row.emplace_back(std::int64_t{sqlite3_column_int64(raw, c)});
-          break;
-        case SQLITE_FLOAT:
-          row.emplace_back(sqlite3_column_double(raw, c));
-          break;
-        case SQLITE_TEXT:
-          row.emplace_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(raw, c)),
-                                       static_cast<std::size_t>(sqlite3_column_bytes(raw, c))));
-          break;
-        case SQLITE_BLOB: {
-          const auto* bytes = static_cast<const std::uint8_t*>(sqlite3_column_blob(raw, c));
-          row.emplace_back(std::vector<std::uint8_t>(bytes, bytes + sqlite3_column_bytes(raw, c)));
-          break;
-        }
-        default:
-          row.emplace_back(std::monostate{});
-          break;
+  try {
+    // The writer's wrapper: one statement per string, a second one is refused.
+    orchestrator::SqliteStatement q = db_->prepare(sql);
+    for (std::size_t i = 0; i < parameters.size(); ++i) {
+      const int index = static_cast<int>(i + 1);
+      const SqlValue& p = parameters[i];
+      if (const auto* n = std::get_if<std::int64_t>(&p)) {
+        q.bind(index, *n);
+      } else if (const auto* d = std::get_if<double>(&p)) {
+        q.bind(index, *d);
+      } else if (const auto* s = std::get_if<std::string>(&p)) {
+        q.bind(index, *s);
+      } else if (const auto* b = std::get_if<std::vector<std::uint8_t>>(&p)) {
+        q.bind(index, *b);
+      } else {
+        q.bind_null(index);
       }
     }
-    rows.push_back(std::move(row));
+    const int n_columns = q.columns();
+    std::vector<std::string> columns;
+    for (int c = 0; c < n_columns; ++c) columns.push_back(q.column_name(c));
+    std::vector<std::vector<SqlValue>> rows;
+    while (q.step()) {
+      std::vector<SqlValue> row;
+      row.reserve(static_cast<std::size_t>(n_columns));
+      for (int c = 0; c < n_columns; ++c) {
+        switch (q.column_type(c)) {
+          case SQLITE_INTEGER:
+            row.emplace_back(q.column_int(c));
+            break;
+          case SQLITE_FLOAT:
+            row.emplace_back(q.column_double(c));
+            break;
+          case SQLITE_TEXT:
+            row.emplace_back(q.column_text(c));
+            break;
+          case SQLITE_BLOB:
+            row.emplace_back(q.column_blob(c));
+            break;
+          default:
+            row.emplace_back(std::monostate{});
+            break;
+        }
+      }
+      rows.push_back(std::move(row));
+    }
+    return SqlRows(std::move(columns), std::move(rows));
+  } catch (const orchestrator::StoreError& error) {
+    throw ResultsError(std::string(error.what()) + "\nin: " + sql);
   }
-  return SqlRows(std::move(columns), std::move(rows));
 }
 
 }  // namespace sweep::results

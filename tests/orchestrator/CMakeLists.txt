@@ -9,6 +9,7 @@ sweep_test_binary(orchestrator_tests
   study_errors_test.cpp
   fraction_bisection_test.cpp
   store_test.cpp
+  store_schema_test.cpp
   scheduler_test.cpp
   engine_runs_test.cpp
   study_cli_test.cpp

@@ -3,7 +3,8 @@
 // run's results, time series, profiles, histograms, MSD, final states, in-flight
 // checkpoints and bisection probes, slurry runs and their profiles; views for hysteresis
 // loops, critical points, phase maps, impulse thresholds, drum regimes and dam Froude numbers. The
-// schema is in store.cpp and the README.
+// schema and its migrations are in store_schema.cpp, the views in store_views.cpp, and the
+// README.
 //
 // One connection, one writer: every method takes the store's mutex, and each finished run
 // is written in one transaction (all of it, or none of it after a crash).
@@ -34,8 +35,10 @@ enum class RunStatus { pending, running, done, failed, blocked };
 std::string status_name(RunStatus status);
 RunStatus status_from_name(const std::string& name);
 
-/// Schema version in the `meta` table; a database of another version is refused.
-constexpr int kSchemaVersion = 1;
+/// Layout version (PRAGMA user_version, and meta.schema_version): older databases are
+/// migrated at a read-write open (store_schema.hpp), newer ones refused.
+///   1: the first layout; 2: runs.crowd_interval.
+constexpr int kSchemaVersion = 2;
 
 /// A query's answer, every value as text (nullopt for NULL, "<blob N bytes>" for blobs).
 struct QueryTable {

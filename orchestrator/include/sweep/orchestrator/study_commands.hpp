@@ -8,11 +8,13 @@
 #include <iosfwd>
 #include <string>
 
+#include "sweep/orchestrator/database_path.hpp"
+
 namespace sweep::orchestrator {
 
 struct RunStudyOptions {
   std::string study_file;
-  std::string db_path = "results/sweep.db";
+  std::string db_path = kDefaultDatabasePath;
   int jobs = 0;                        ///< 0: all cores
   bool dry_run = false;                ///< print the graph and the cost; touch nothing
   bool retry_failed = false;           ///< run failed runs (and their blocked dependants) again

@@ -1,8 +1,10 @@
 #pragma once
 // The results database opened read-only: `sweep plot` only ever reads what `sweep run`
-// wrote. Typed rows, so that figures get numbers and blobs, not text.
+// wrote, through the orchestrator's SQLite wrapper. Typed rows, so that figures get
+// numbers and blobs, not text.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -10,7 +12,9 @@
 #include <variant>
 #include <vector>
 
-struct sqlite3;
+namespace sweep::orchestrator {
+class SqliteConnection;
+}
 
 namespace sweep::results {
 
@@ -67,12 +71,13 @@ class ResultsDatabase {
   ResultsDatabase& operator=(const ResultsDatabase&) = delete;
 
   const std::string& path() const { return path_; }
-  /// One statement with parameters bound to ?1, ?2, ...
+  /// One statement with parameters bound to ?1, ?2, ...; a string holding a second
+  /// statement is refused (ResultsError), not half run.
   SqlRows query(const std::string& sql, const std::vector<SqlValue>& parameters = {}) const;
 
  private:
   std::string path_;
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<orchestrator::SqliteConnection> db_;
 };
 
 }  // namespace sweep::results

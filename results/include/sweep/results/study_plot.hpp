@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/database_path.hpp"
 #include "sweep/results/figure.hpp"
 
 namespace sweep::results {
@@ -18,7 +19,7 @@ namespace sweep::results {
 struct PlotOptions {
   std::string study;  ///< a study's name; empty with `all`
   bool all = false;   ///< every study in the database
-  std::string db_path = "results/sweep.db";
+  std::string db_path = orchestrator::kDefaultDatabasePath;
   std::string out_dir = "results/figures";
   ImageFormat format = ImageFormat::svg;
   std::vector<std::string> runs;  ///< runs for the per-run figures (ids or unique prefixes)

@@ -1,6 +1,8 @@
 #pragma once
-// Thin RAII over the sqlite3 C API: a connection, prepared statements, transactions.
-// Every failure throws StoreError naming the database file.
+// Thin RAII over the sqlite3 C API: a connection, prepared statements, transactions; the
+// one wrapper of the writer (Store) and the readers (results::ResultsDatabase). Every
+// failure throws StoreError naming the database file; an SQL string holding more than one
+// statement is refused (SQLite would run the first and ignore the rest).
 
 #include <sqlite3.h>
 
@@ -34,6 +36,13 @@ class SqliteStatement {
   SqliteStatement& bind_null(int index);
   /// A text that is empty binds as NULL (e.g. no parent run).
   SqliteStatement& bind_or_null(int index, const std::string& value);
+  /// Index of the named parameter (":Cv"); throws StoreError if the SQL has none of that name.
+  int parameter(const std::string& name) const;
+  /// Binds a named parameter (":Cv"), e.g. bind(q.parameter(":Cv"), x) in one step.
+  template <typename T>
+  SqliteStatement& bind(const std::string& name, const T& value) {
+    return bind(parameter(name), value);
+  }
 
   /// Steps once; true while a row is available.
   bool step();
@@ -45,6 +54,8 @@ class SqliteStatement {
   std::string column_name(int index) const;
   bool is_null(int index) const;
   bool is_blob(int index) const;
+  /// SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+  int column_type(int index) const;
   double column_double(int index) const;
   std::int64_t column_int(int index) const;
   std::string column_text(int index) const;
@@ -54,6 +65,7 @@ class SqliteStatement {
   sqlite3* db_;
   sqlite3_stmt* statement_ = nullptr;
   const std::string* path_;
+  std::string sql_;  ///< for messages
 };
 
 class SqliteConnection {

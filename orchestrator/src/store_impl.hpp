@@ -1,0 +1,46 @@
+#pragma once
+// Shared by the store's files (store.cpp: opening, statuses, checkpoints, reading;
+// store_schema.cpp: tables and migrations; store_views.cpp: the views; store_runs.cpp:
+// registration; store_crowd_records.cpp and store_slurry_records.cpp: finished runs).
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "sweep/engine/particle_state.hpp"
+#include "sweep/orchestrator/sqlite_connection.hpp"
+#include "sweep/orchestrator/store.hpp"
+
+namespace sweep::orchestrator {
+
+struct Store::Impl {
+  std::mutex mutex;
+  std::unique_ptr<SqliteConnection> db;
+  std::string path;
+};
+
+namespace store_detail {
+
+/// SQL for the current time, as the store writes it.
+inline constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+inline std::optional<double> finite(double x) {
+  return std::isfinite(x) ? std::optional(x) : std::nullopt;
+}
+
+/// Drops and creates the views (they hold no data: always today's definitions).
+void create_views(SqliteConnection& db);
+
+/// The state a run ended in, in the checkpoint encoding (later runs start from it).
+void insert_final_state(SqliteConnection& db, const std::string& run_id,
+                        const engine::ParticleState& state);
+/// Drops a finished run's in-flight checkpoint.
+void delete_checkpoint(SqliteConnection& db, const std::string& run_id);
+
+/// A slurry run's row of slurry_runs (at registration).
+void insert_slurry_run(SqliteConnection& db, const RunNode& node);
+
+}  // namespace store_detail
+}  // namespace sweep::orchestrator
