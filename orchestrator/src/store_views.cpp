@@ -1,11 +1,75 @@
 // The views over the tables: drum regimes, dam Froude numbers, hysteresis loops, their
-// critical points, phase maps and impulse thresholds. They hold no data, so every
-// read-write open drops and creates them: a database always has today's definitions.
+// critical points (the one definition of them: figures read this view), phase maps and impulse
+// thresholds. They hold no data, so every read-write open drops and creates them: a database always
+// has today's definitions.
+
+#include <sstream>
 
 #include "store_impl.hpp"
+#include "sweep/orchestrator/critical_point_rule.hpp"
 
 namespace sweep::orchestrator::store_detail {
 namespace {
+
+// The critical points of each branch of the `hysteresis` view (critical_point_rule.hpp):
+// runs paired with their predecessor in the order the branch visits Cv (up forward, down
+// backward), the pair with the largest |dVavg| kept if it passes the rule. Per R/d and seed:
+// the forward and backward points, their mean, each bracket (Cv below and above, width)
+// and the pair's Vavg and standard errors in visit order.
+std::string critical_points_view() {
+  std::ostringstream rule;
+  rule.precision(17);
+  rule << "ABS(V_after - V_before) >= " << kCriticalMinJump
+       << " AND (V_after - V_before) * (V_after - V_before) >= "
+       << kCriticalMinSignificance * kCriticalMinSignificance
+       << " * (err_before * err_before + err_after * err_after)";
+  std::string columns;
+  for (const char* direction : {"forward", "backward"}) {
+    const std::string d = direction, p = d.substr(0, 1) + ".";
+    columns += ",\n       " + p + "Cv_below AS " + d + "_Cv_below, " + p + "Cv_above AS " + d +
+               "_Cv_above, " + p + "Cv_above - " + p + "Cv_below AS " + d + "_width,\n       " + p +
+               "V_before AS " + d + "_V_before, " + p + "V_after AS " + d + "_V_after, " + p +
+               "err_before AS " + d + "_err_before, " + p + "err_after AS " + d + "_err_after";
+  }
+  return R"sql(
+CREATE VIEW critical_points AS
+WITH h AS (
+  SELECT study, R_over_d, seed, direction, Cv, Vavg, COALESCE(Vavg_err, 0) AS err
+  FROM hysteresis
+  WHERE Cv IS NOT NULL AND Vavg IS NOT NULL),
+pairs AS (
+  SELECT study, R_over_d, seed, direction,
+         LAG(Cv) OVER visit AS Cv_before, Cv AS Cv_after,
+         LAG(Vavg) OVER visit AS V_before, Vavg AS V_after,
+         LAG(err) OVER visit AS err_before, err AS err_after,
+         ROW_NUMBER() OVER visit AS step
+  FROM h
+  WINDOW visit AS (PARTITION BY study, R_over_d, seed, direction
+                   ORDER BY CASE direction WHEN 'backward' THEN -Cv ELSE Cv END)),
+ranked AS (
+  SELECT *, ROW_NUMBER() OVER (PARTITION BY study, R_over_d, seed, direction
+                               ORDER BY ABS(V_after - V_before) DESC, step) AS rank
+  FROM pairs
+  WHERE Cv_before IS NOT NULL),
+point AS (
+  SELECT study, R_over_d, seed, direction, (Cv_before + Cv_after) / 2 AS Cv_crit,
+         MIN(Cv_before, Cv_after) AS Cv_below, MAX(Cv_before, Cv_after) AS Cv_above,
+         V_before, V_after, err_before, err_after
+  FROM ranked
+  WHERE rank = 1 AND )sql" +
+         rule.str() + R"sql(),
+sizes AS (SELECT DISTINCT study, R_over_d, seed FROM h)
+SELECT z.study, z.R_over_d, z.seed, f.Cv_crit AS Cv_crit_forward, b.Cv_crit AS Cv_crit_backward,
+       (f.Cv_crit + b.Cv_crit) / 2 AS Cv_crit_mean)sql" +
+         columns + R"sql(
+FROM sizes z
+LEFT JOIN point f ON f.study = z.study AND f.R_over_d = z.R_over_d AND f.seed = z.seed
+                 AND f.direction = 'forward'
+LEFT JOIN point b ON b.study = z.study AND b.R_over_d = z.R_over_d AND b.seed = z.seed
+                 AND b.direction = 'backward'
+ORDER BY z.study, z.R_over_d, z.seed;
+)sql";
+}
 
 constexpr const char* kViews = R"sql(
 CREATE VIEW drum_regimes AS
@@ -38,45 +102,6 @@ JOIN runs r ON r.run_id = sr.run_id
 JOIN results res ON res.run_id = r.run_id
 ORDER BY sr.study, r.R_over_d, r.seed,
          CASE sr.direction WHEN 'forward' THEN 0 ELSE 1 END, sr.position;
-
-CREATE VIEW critical_points AS
-WITH h AS (
-  SELECT study, R_over_d, seed, direction, Cv, phase IN ('rotary', 'rotary-core') AS ordered
-  FROM hysteresis),
-sizes AS (SELECT DISTINCT study, R_over_d, seed FROM h),
-fwd AS (
-  SELECT z.study, z.R_over_d, z.seed,
-         (SELECT MIN(Cv) FROM h WHERE h.study = z.study AND h.R_over_d = z.R_over_d
-            AND h.seed = z.seed AND h.direction = 'forward' AND h.ordered) AS above
-  FROM sizes z),
-fwd2 AS (
-  SELECT f.*,
-         (SELECT MAX(Cv) FROM h WHERE h.study = f.study AND h.R_over_d = f.R_over_d
-            AND h.seed = f.seed AND h.direction = 'forward' AND h.Cv < f.above) AS below
-  FROM fwd f),
-bwd AS (
-  SELECT z.study, z.R_over_d, z.seed,
-         (SELECT MAX(Cv) FROM h WHERE h.study = z.study AND h.R_over_d = z.R_over_d
-            AND h.seed = z.seed AND h.direction = 'backward' AND NOT h.ordered) AS below
-  FROM sizes z),
-bwd2 AS (
-  SELECT b.*,
-         (SELECT MIN(Cv) FROM h WHERE h.study = b.study AND h.R_over_d = b.R_over_d
-            AND h.seed = b.seed AND h.direction = 'backward' AND h.Cv > b.below) AS above
-  FROM bwd b),
-both AS (
-  SELECT f.study, f.R_over_d, f.seed,
-         (f.below + f.above) / 2 AS Cv_crit_forward,
-         (b.below + b.above) / 2 AS Cv_crit_backward,
-         f.below AS forward_last_disordered, f.above AS forward_first_ordered,
-         b.above AS backward_last_ordered, b.below AS backward_first_disordered
-  FROM fwd2 f JOIN bwd2 b USING (study, R_over_d, seed))
-SELECT study, R_over_d, seed, Cv_crit_forward, Cv_crit_backward,
-       (Cv_crit_forward + Cv_crit_backward) / 2 AS Cv_crit_mean,
-       forward_last_disordered, forward_first_ordered,
-       backward_last_ordered, backward_first_disordered
-FROM both
-ORDER BY study, R_over_d, seed;
 
 CREATE VIEW phase_map AS
 SELECT sr.study, r.Cv, r.beta, r.kn, r.m, r.R_over_d, r.seed,
@@ -119,6 +144,7 @@ void create_views(SqliteConnection& db) {
                            "phase_map", "impulse_thresholds"})
     db.execute(std::string("DROP VIEW IF EXISTS ") + view);
   db.execute(kViews);
+  db.execute(critical_points_view());
 }
 
 }  // namespace sweep::orchestrator::store_detail

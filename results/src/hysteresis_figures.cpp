@@ -36,29 +36,9 @@ std::vector<LoopBranch> read_loop_branches(const ResultsDatabase& db, const std:
   return branches;
 }
 
-std::optional<double> SizeCriticalPoints::mean() const {
-  if (!forward || !backward) return std::nullopt;
-  return 0.5 * (forward->Cv + backward->Cv);
-}
-
-CriticalPointAnalysis analyse_critical_points(const std::vector<LoopBranch>& branches,
-                                              const TransitionRule& rule) {
+CriticalPointAnalysis analyse_critical_points(std::vector<SizeCriticalPoints> sizes) {
   CriticalPointAnalysis analysis;
-  analysis.rule = rule;
-  for (const LoopBranch& branch : branches) {
-    auto size = std::find_if(analysis.sizes.begin(), analysis.sizes.end(),
-                             [&](const SizeCriticalPoints& s) {
-                               return s.R_over_d == branch.R_over_d && s.seed == branch.seed;
-                             });
-    if (size == analysis.sizes.end()) {
-      analysis.sizes.push_back({branch.R_over_d, branch.seed, {}, {}});
-      size = analysis.sizes.end() - 1;
-    }
-    std::vector<LoopPoint> points;
-    for (const LoopRun& run : branch.runs) points.push_back({run.Cv, run.Vavg, run.Vavg_err});
-    const bool forward = branch.direction != "backward";
-    (forward ? size->forward : size->backward) = locate_critical_point(points, forward, rule);
-  }
+  analysis.sizes = std::move(sizes);
   std::vector<double> x_f, y_f, x_b, y_b, x_m, y_m;
   for (const SizeCriticalPoints& s : analysis.sizes) {
     if (s.forward) x_f.push_back(s.R_over_d), y_f.push_back(s.forward->Cv);
@@ -69,6 +49,10 @@ CriticalPointAnalysis analyse_critical_points(const std::vector<LoopBranch>& bra
   analysis.backward_fit = fit_power_law(x_b, y_b);
   analysis.mean_fit = fit_power_law(x_m, y_m);
   return analysis;
+}
+
+CriticalPointAnalysis analyse_critical_points(const ResultsDatabase& db, const std::string& study) {
+  return analyse_critical_points(read_critical_points(db, study));
 }
 
 namespace {
@@ -208,7 +192,7 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
       "mean vs R/d on log-log axes; error bars: half the Cv spacing at the jump. Lines: "
       "least-squares power laws in log-log (thesis fig. 5.5). How each point was located: "
       "see 'Critical points' above.";
-  figure.sql = kHysteresisLoopSql;
+  figure.sql = kCriticalPointSql;
   figure.sql_parameters = {study};
   DataSeries forward{"forward", {"R_over_d", "Cv_crit_forward", "half_spacing"}, {}};
   DataSeries backward{"backward", {"R_over_d", "Cv_crit_backward", "half_spacing"}, {}};

@@ -99,8 +99,7 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
     keep(hysteresis_loop_figure(branches, study.name));
     keep(binder_cumulant_figure(branches, study.name));
     if (!branches.empty()) {
-      readme.critical_points = analyse_critical_points(branches);
-      readme.critical_points_view = db.query(kCriticalPointViewSql, {study.name});
+      readme.critical_points = analyse_critical_points(db, study.name);
       keep(critical_point_figure(*readme.critical_points, study.name));
     }
   } else if (study.kind == "grid") {

@@ -5,11 +5,6 @@
 
 namespace sweep::results {
 
-const char* const kCriticalPointViewSql = R"sql(SELECT R_over_d, seed, Cv_crit_forward,
-       Cv_crit_backward, Cv_crit_mean
-FROM critical_points
-WHERE study = ?1)sql";
-
 namespace {
 
 std::string pair_text(const std::optional<CriticalPoint>& point) {
@@ -27,7 +22,7 @@ std::string pair_text(const std::optional<CriticalPoint>& point) {
 void critical_point_section(std::ostringstream& md, const StudyReadme& readme) {
   const CriticalPointAnalysis& a = *readme.critical_points;
   md << "## Critical points\n\n"
-     << critical_point_method(a.rule) << " The mean is the average of the forward and "
+     << critical_point_method() << " The mean is the average of the forward and "
      << "backward points of one size.\n\n"
      << "| R/d | seed | Cv_crit forward | Cv_crit backward | Cv_crit mean |\n"
      << "|---|---|---|---|---|\n";
@@ -53,20 +48,8 @@ void critical_point_section(std::ostringstream& md, const StudyReadme& readme) {
   md << "Power laws:\n\n"
      << fit_text("forward", a.forward_fit) << fit_text("backward", a.backward_fit)
      << fit_text("mean", a.mean_fit) << "\n";
-  if (readme.critical_points_view) {
-    const SqlRows& view = *readme.critical_points_view;
-    md << "For comparison, the database's `critical_points` view locates them by the phase "
-          "label instead (the first Cv labelled ordered on the forward branch, the first not "
-          "ordered on the backward branch, midpoint with its neighbour):\n\n"
-       << "| R/d | seed | Cv_crit_forward | Cv_crit_backward | Cv_crit_mean |\n"
-       << "|---|---|---|---|---|\n";
-    for (std::size_t i = 0; i < view.size(); ++i)
-      md << "| " << view.text(i, "R_over_d") << " | " << view.text(i, "seed") << " | "
-         << display_number(view.number_or_nan(i, "Cv_crit_forward")) << " | "
-         << display_number(view.number_or_nan(i, "Cv_crit_backward")) << " | "
-         << display_number(view.number_or_nan(i, "Cv_crit_mean")) << " |\n";
-    md << "\n```sql\n" << sql_with_literals(kCriticalPointViewSql, {readme.study}) << ";\n```\n\n";
-  }
+  md << "From the view:\n\n```sql\n"
+     << sql_with_literals(kCriticalPointSql, {readme.study}) << ";\n```\n\n";
 }
 
 }  // namespace

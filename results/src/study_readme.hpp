@@ -22,15 +22,11 @@ struct StudyReadme {
   std::string scenario;  ///< "drum" or "incline_dam" for a slurry study, else ""
   std::vector<std::pair<std::string, long>> runs_by_status;
   std::optional<CriticalPointAnalysis> critical_points;
-  std::optional<SqlRows> critical_points_view;  ///< the `critical_points` view's rows
   std::vector<ChosenRun> chosen_runs;
   std::vector<std::string> skipped_runs;
   std::vector<ReadmeFigure> figures;
 
   std::string markdown() const;
 };
-
-/// The SQL the README shows for the `critical_points` view (?1: the study).
-extern const char* const kCriticalPointViewSql;
 
 }  // namespace sweep::results

@@ -62,7 +62,7 @@ TEST_F(QuickStudyFigures, HysteresisLoopsAndBinderCumulant) {
   EXPECT_EQ(count("SELECT COUNT(*) AS n FROM hysteresis WHERE study = 'tiny-hysteresis'"), 12u);
   EXPECT_TRUE(read_loop_branches(db(), "tiny-grid").empty());
 
-  const CriticalPointAnalysis analysis = analyse_critical_points(branches);
+  const CriticalPointAnalysis analysis = analyse_critical_points(db(), "tiny-hysteresis");
   EXPECT_EQ(analysis.sizes.size(), 2u);
   EXPECT_TRUE(critical_point_figure(analysis, "tiny-hysteresis"));
 }

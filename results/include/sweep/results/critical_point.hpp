@@ -1,26 +1,19 @@
 #pragma once
-// Where a hysteresis branch changes state: the largest jump of Vavg between consecutive
-// Cv along the branch, located at the midpoint of the two Cv. Phase labels flicker on a
-// small, noisy arena and depend on a threshold of V; the jump needs only to stand out of
-// the noise (its size in combined standard errors).
+// Where a hysteresis branch changes state, as the database's `critical_points` view
+// locates it (the one definition; its rule in sweep/orchestrator/critical_point_rule.hpp):
+// the largest jump of Vavg between consecutive Cv along the branch, if it is at least
+// 0.05 U and 3 combined standard errors, located at the midpoint of the two Cv. Phase
+// labels flicker on a small, noisy arena and depend on a threshold of V; the jump needs
+// only to stand out of the noise.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "sweep/results/results_database.hpp"
+
 namespace sweep::results {
-
-struct LoopPoint {
-  double Cv = 0;
-  double Vavg = 0;
-  double Vavg_err = 0;  ///< standard error of Vavg (0: unknown)
-};
-
-/// When the largest jump counts as a transition.
-struct TransitionRule {
-  double min_jump = 0.05;       ///< |dVavg| at least this (units of U)
-  double min_significance = 3;  ///< and at least this many combined standard errors
-};
 
 struct CriticalPoint {
   double Cv = 0;         ///< midpoint of the bracketing pair
@@ -29,15 +22,24 @@ struct CriticalPoint {
   double V_before = 0, V_after = 0;
   double significance = 0;  ///< |jump| / sqrt(err_before^2 + err_after^2); inf if no errors
   double jump() const { return V_after - V_before; }  ///< > 0: order appears, < 0: it is lost
+  double width() const;                               ///< |Cv_after - Cv_before|
 };
 
-/// The largest |dVavg| between neighbours in Cv (points are sorted by Cv; `ascending`
-/// tells the branch's direction, so that before/after follow it). nullopt with fewer than
-/// two points or when the largest jump fails `rule` (no transition on the branch).
-std::optional<CriticalPoint> locate_critical_point(std::vector<LoopPoint> branch, bool ascending,
-                                                   const TransitionRule& rule = {});
+/// Critical points of one R/d and seed, from its forward and backward branches.
+struct SizeCriticalPoints {
+  double R_over_d = 0;
+  std::int64_t seed = 0;
+  std::optional<CriticalPoint> forward, backward;
+  std::optional<double> mean() const;
+};
 
-/// How locate_critical_point works, for the README of the figures.
-std::string critical_point_method(const TransitionRule& rule = {});
+/// The query behind read_critical_points (?1: the study).
+extern const char* const kCriticalPointSql;
+/// The `critical_points` view's rows of `study`, one per R/d and seed.
+std::vector<SizeCriticalPoints> read_critical_points(const ResultsDatabase& db,
+                                                     const std::string& study);
+
+/// How the view locates critical points, for the README of the figures.
+std::string critical_point_method();
 
 }  // namespace sweep::results

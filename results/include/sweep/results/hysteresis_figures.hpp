@@ -32,21 +32,14 @@ struct LoopBranch {
 extern const char* const kHysteresisLoopSql;
 std::vector<LoopBranch> read_loop_branches(const ResultsDatabase& db, const std::string& study);
 
-/// Critical points of one R/d and seed, from its forward and backward branches.
-struct SizeCriticalPoints {
-  double R_over_d = 0;
-  std::int64_t seed = 0;
-  std::optional<CriticalPoint> forward, backward;
-  std::optional<double> mean() const;
-};
-
 struct CriticalPointAnalysis {
   std::vector<SizeCriticalPoints> sizes;
   std::optional<PowerLawFit> forward_fit, backward_fit, mean_fit;  ///< Cv_crit vs R/d
-  TransitionRule rule;
 };
-CriticalPointAnalysis analyse_critical_points(const std::vector<LoopBranch>& branches,
-                                              const TransitionRule& rule = {});
+/// Power laws of Cv_crit vs R/d through the critical points of each size.
+CriticalPointAnalysis analyse_critical_points(std::vector<SizeCriticalPoints> sizes);
+/// The same for the `critical_points` view's rows of `study`.
+CriticalPointAnalysis analyse_critical_points(const ResultsDatabase& db, const std::string& study);
 
 /// Vavg vs Cv with error bars, one forward and one backward curve per R/d (and seed).
 std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& branches,
