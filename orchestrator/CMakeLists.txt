@@ -18,6 +18,7 @@ add_library(sweep_orchestrator
   src/store_crowd_records.cpp
   src/store_slurry_records.cpp
   src/scheduler.cpp
+  src/run_result.cpp
   src/engine_run_executor.cpp
   src/cost_estimate.cpp
   src/progress_display.cpp

@@ -366,6 +366,11 @@ bool RunProtocol::advance(int samples) {
 bool RunProtocol::finished() const {
   return impl_->stage == Stage::done;
 }
+RunPosition RunProtocol::position() const {
+  const RunProgress p = progress();
+  return {p.fraction, p.time};
+}
+
 RunProgress RunProtocol::progress() const {
   return impl_->progress();
 }

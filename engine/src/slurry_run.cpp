@@ -289,6 +289,10 @@ bool SlurryRun::advance(int samples) {
 bool SlurryRun::finished() const {
   return impl_->stage == Stage::done;
 }
+RunPosition SlurryRun::position() const {
+  return {fraction_done(), time()};
+}
+
 double SlurryRun::time() const {
   return impl_->simulation.time();
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <memory>
 #include <optional>
 
 #include "sweep/engine/circular_arena.hpp"
@@ -19,33 +21,21 @@ double seconds_since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
 
-struct RunPosition {
-  double fraction, time;
-};
-RunPosition position(const engine::RunProtocol& run) {
-  const engine::RunProgress progress = run.progress();
-  return {progress.fraction, progress.time};
-}
-RunPosition position(const engine::SlurryRun& run) {
-  return {run.fraction_done(), run.time()};
-}
-
 // Advances a resumable run (crowd or slurry) to its end: reports progress, follows the
 // scheduler's thread count, checkpoints every `interval` s and on a stop request. Returns
 // false if it was stopped.
-template <typename Run>
-bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& activity,
-                int threads, double interval, double earlier_wall_s, clock::time_point started,
-                int& most_threads) {
+bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& store,
+                RunActivity& activity, int threads, double interval, double earlier_wall_s,
+                clock::time_point started, int& most_threads) {
   most_threads = std::max(most_threads, run.threads());
   auto last_checkpoint = clock::now();
   const auto save = [&] {
-    store.save_checkpoint(run_id, run.checkpoint(), position(run).time,
+    store.save_checkpoint(run_id, run.checkpoint(), run.position().time,
                           earlier_wall_s + seconds_since(started));
     last_checkpoint = clock::now();
   };
   while (!run.advance(1)) {
-    const RunPosition at = position(run);
+    const engine::RunPosition at = run.position();
     activity.fraction = at.fraction;
     activity.sim_time_s = at.time;
     if (const int wanted = activity.threads.load(); wanted != threads) {
@@ -62,29 +52,36 @@ bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& 
   return true;
 }
 
-// One run of either kind: resumed from its checkpoint if the store holds one this engine
-// can read, else started afresh; then run to its end (or to a stop request).
-template <typename Run, typename Resume, typename Start, typename Keep>
+// How to make, resume and conclude a run of one kind.
+struct RunKind {
+  std::function<std::unique_ptr<engine::ResumableRun>(const std::vector<std::uint8_t>&, int)>
+      resume;
+  std::function<std::unique_ptr<engine::ResumableRun>(int)> start;
+  std::function<AnyRunResult(const engine::ResumableRun&)> result;
+};
+
+// A run of either kind: resumed from its checkpoint if the store holds one this engine can
+// read, else started afresh; then run to its end (or to a stop request).
 RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, double interval,
-                 const Resume& resume, const Start& start, const Keep& keep) {
+                 const RunKind& kind) {
   const auto started = clock::now();
   RunOutcome outcome;
   double earlier_wall_s = 0;
   try {
     const int threads = activity.threads.load();
-    std::optional<Run> run;
+    std::unique_ptr<engine::ResumableRun> run;
     if (std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id)) {
       try {
-        run.emplace(resume(saved->blob, threads));
+        run = kind.resume(saved->blob, threads);
         earlier_wall_s = saved->wall_s;
       } catch (const std::exception&) {
         run.reset();  // a checkpoint this engine cannot read (an older format): start over
       }
     }
-    if (!run) run.emplace(start(threads));
+    if (!run) run = kind.start(threads);
     if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s, started,
                    outcome.threads)) {
-      keep(*run, outcome);
+      outcome.result = kind.result(*run);
       outcome.kind = RunOutcome::Kind::done;
     } else {
       outcome.kind = RunOutcome::Kind::interrupted;
@@ -96,28 +93,33 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, doubl
   outcome.wall_s = earlier_wall_s + seconds_since(started);
   return outcome;
 }
+
+RunKind slurry_kind(const engine::ModelParams& model, const SlurryConfig& slurry) {
+  return {[&model, &slurry](const std::vector<std::uint8_t>& blob, int threads) {
+            return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::SlurryRun>(
+                engine::SlurryRun::resume(model, slurry.scenario, slurry.control, blob, threads)));
+          },
+          [&model, &slurry](int threads) {
+            return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::SlurryRun>(
+                model, slurry.scenario, slurry.control, engine::ParticleState{}, threads));
+          },
+          [&slurry](const engine::ResumableRun& run) {
+            return slurry_result(slurry.scenario,
+                                 static_cast<const engine::SlurryRun&>(run).result());
+          }};
+}
+
 }  // namespace
 
 RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity) {
   const RunNode& node = task.node;
   const engine::SimulationParams& sim = node.config.sim;
-  if (const std::optional<SlurryConfig>& slurry = node.config.slurry) {
-    return drive<engine::SlurryRun>(
-        node, store_, activity, checkpoint_interval_s_,
-        [&](const std::vector<std::uint8_t>& blob, int threads) {
-          return engine::SlurryRun::resume(sim.model, slurry->scenario, slurry->control, blob,
-                                           threads);
-        },
-        [&](int threads) {
-          return engine::SlurryRun(sim.model, slurry->scenario, slurry->control,
-                                   engine::ParticleState{}, threads);
-        },
-        [](const engine::SlurryRun& run, RunOutcome& outcome) { outcome.slurry = run.result(); });
-  }
-  return drive<engine::RunProtocol>(
-      node, store_, activity, checkpoint_interval_s_,
+  if (const std::optional<SlurryConfig>& slurry = node.config.slurry)
+    return drive(node, store_, activity, checkpoint_interval_s_, slurry_kind(sim.model, *slurry));
+  const RunKind crowd{
       [&](const std::vector<std::uint8_t>& blob, int threads) {
-        return engine::RunProtocol::resume(sim, node.config.control, blob, threads);
+        return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
+            engine::RunProtocol::resume(sim, node.config.control, blob, threads)));
       },
       [&](int threads) {
         engine::ParticleState initial;
@@ -135,9 +137,13 @@ RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity
         } else {
           initial = engine::initial_state(sim);
         }
-        return engine::RunProtocol(sim, node.config.control, std::move(initial), threads);
+        return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
+            sim, node.config.control, std::move(initial), threads));
       },
-      [](const engine::RunProtocol& run, RunOutcome& outcome) { outcome.result = run.result(); });
+      [](const engine::ResumableRun& run) {
+        return AnyRunResult(static_cast<const engine::RunProtocol&>(run).result());
+      }};
+  return drive(node, store_, activity, checkpoint_interval_s_, crowd);
 }
 
 }  // namespace sweep::orchestrator

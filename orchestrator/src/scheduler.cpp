@@ -100,34 +100,6 @@ class WorkerPool {
   std::vector<std::thread> threads_;
 };
 
-std::string describe(const engine::RunResult& r, double wall_s) {
-  char text[192];
-  char steady[48] = "not converged";
-  if (r.converged) std::snprintf(steady, sizeof steady, "steady at t = %.1f s", r.steady_time);
-  std::snprintf(text, sizeof text, "Vavg = %.3f +- %.3f, G = %.3f, speed = %.3f, %s, %s, %s",
-                r.Vavg, r.Vavg_err, r.G, r.speed, engine::phase_name(r.phase).c_str(), steady,
-                format_duration(wall_s).c_str());
-  return text;
-}
-
-std::string describe(const engine::SlurryResult& r, double wall_s) {
-  char text[192];
-  if (r.scenario == "drum")
-    std::snprintf(text, sizeof text, "%s, Fr = %.3g, V_s = %.3g m/s, delta = %.3g m, %s",
-                  engine::regime_name(r.regime).c_str(), r.Fr, r.depth.surface_velocity,
-                  r.depth.fluidized_depth, format_duration(wall_s).c_str());
-  else
-    std::snprintf(text, sizeof text, "incoming Fr = %.3g, h_in = %.3g m, dead zone %s, %s",
-                  r.surface.froude, r.surface.incoming_height, r.surface.dead_zone ? "yes" : "no",
-                  format_duration(wall_s).c_str());
-  return text;
-}
-
-// What a study reacts to: a drum's regime stands where a crowd's phase does.
-RunSummary slurry_summary(const engine::SlurryResult& r) {
-  return RunSummary{0, 0, r.scenario == "drum" ? engine::regime_name(r.regime) : r.scenario};
-}
-
 }  // namespace
 
 std::string Scheduler::label(const RunNode& node) {
@@ -312,28 +284,16 @@ SchedulerReport Scheduler::run() {
     std::string text;
     switch (outcome.kind) {
       case RunOutcome::Kind::done: {
-        if (outcome.slurry) {
-          const bool keep = def.output.final_states || node.state_needed;
-          store_.record_slurry_done(node, *outcome.slurry, outcome.wall_s, threads, def.output,
-                                    keep);
-          state[i] = NodeState::done;
-          ++report.executed;
-          work_done += cost[i];
-          study_.on_run_done(graph_, i, slurry_summary(*outcome.slurry));
-          text = describe(*outcome.slurry, outcome.wall_s);
-          break;
-        }
-        const engine::RunResult& r = outcome.result;
-        const RunSummary summary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase)};
+        const RunSummary summary = summary_of(outcome.result);
         const std::optional<ProbeOutcome> probe = study_.probe_outcome(graph_, i, summary);
         const bool keep =
             def.output.final_states || node.state_needed || !graph_.children(i).empty();
-        store_.record_done(node, r, outcome.wall_s, threads, def.output, keep, probe);
+        store_.record(node, outcome.result, outcome.wall_s, threads, def.output, keep, probe);
         state[i] = NodeState::done;
         ++report.executed;
         work_done += cost[i];
         study_.on_run_done(graph_, i, summary);
-        text = describe(r, outcome.wall_s);
+        text = describe(outcome.result, outcome.wall_s);
         if (probe) text += probe->transitioned ? ", transitioned" : ", no transition";
         break;
       }

@@ -143,6 +143,24 @@ std::optional<InFlightCheckpoint> Store::checkpoint(const std::string& run_id) {
   return InFlightCheckpoint{q.column_blob(0), q.column_double(1)};
 }
 
+void Store::record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
+                   const OutputOptions& output, bool keep_final_state,
+                   const std::optional<ProbeOutcome>& probe) {
+  std::lock_guard lock(impl_->mutex);
+  SqliteConnection& db = *impl_->db;
+  SqliteTransaction transaction(db);
+  if (const auto* crowd = std::get_if<engine::RunResult>(&result)) {
+    store_detail::record_crowd(db, node, *crowd, wall_s, threads, output, keep_final_state, probe);
+  } else if (const auto* drum = std::get_if<DrumResult>(&result)) {
+    store_detail::record_slurry(db, node, drum->slurry, true, wall_s, threads, output,
+                                keep_final_state);
+  } else {
+    store_detail::record_slurry(db, node, std::get<InclineDamResult>(result).slurry, false, wall_s,
+                                threads, output, keep_final_state);
+  }
+  transaction.commit();
+}
+
 void Store::record_failed(const std::string& run_id, const std::string& reason, double wall_s) {
   std::lock_guard lock(impl_->mutex);
   SqliteStatement q = impl_->db->prepare(

@@ -8,12 +8,11 @@ namespace sweep::orchestrator {
 using store_detail::finite;
 using store_detail::kNow;
 
-void Store::record_done(const RunNode& node, const engine::RunResult& result, double wall_s,
-                        int threads, const OutputOptions& output, bool keep_final_state,
-                        const std::optional<ProbeOutcome>& probe) {
-  std::lock_guard lock(impl_->mutex);
-  SqliteConnection& db = *impl_->db;
-  SqliteTransaction transaction(db);
+namespace store_detail {
+
+void record_crowd(SqliteConnection& db, const RunNode& node, const engine::RunResult& result,
+                  double wall_s, int threads, const OutputOptions& output, bool keep_final_state,
+                  const std::optional<ProbeOutcome>& probe) {
   const std::string& id = node.run_id;
   {
     SqliteStatement q = db.prepare(std::string(R"sql(
@@ -119,7 +118,7 @@ void Store::record_done(const RunNode& node, const engine::RunResult& result, do
     }
   }
   if (keep_final_state) {
-    store_detail::insert_final_state(db, id, result.final_state);
+    insert_final_state(db, id, result.final_state);
   }
   if (probe) {
     SqliteStatement q = db.prepare(
@@ -130,8 +129,9 @@ void Store::record_done(const RunNode& node, const engine::RunResult& result, do
         .bind(4, result.Vavg);
     q.run();
   }
-  store_detail::delete_checkpoint(db, id);
-  transaction.commit();
+  delete_checkpoint(db, id);
 }
+
+}  // namespace store_detail
 
 }  // namespace sweep::orchestrator

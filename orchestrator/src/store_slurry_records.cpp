@@ -61,16 +61,10 @@ void insert_slurry_run(SqliteConnection& db, const RunNode& node) {
   q.run();
 }
 
-}  // namespace store_detail
-
-void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& result,
-                               double wall_s, int threads, const OutputOptions& output,
-                               bool keep_final_state) {
-  std::lock_guard lock(impl_->mutex);
-  SqliteConnection& db = *impl_->db;
-  SqliteTransaction transaction(db);
+void record_slurry(SqliteConnection& db, const RunNode& node, const engine::SlurryResult& result,
+                   bool drum, double wall_s, int threads, const OutputOptions& output,
+                   bool keep_final_state) {
   const std::string& id = node.run_id;
-  const bool drum = result.scenario == "drum";
   {
     // N: the grains the scenario really built (the incline's is estimated at registration).
     SqliteStatement q = db.prepare(std::string(R"sql(
@@ -176,10 +170,11 @@ void Store::record_slurry_done(const RunNode& node, const engine::SlurryResult& 
     }
   }
   if (keep_final_state) {
-    store_detail::insert_final_state(db, id, result.final_state);
+    insert_final_state(db, id, result.final_state);
   }
-  store_detail::delete_checkpoint(db, id);
-  transaction.commit();
+  delete_checkpoint(db, id);
 }
+
+}  // namespace store_detail
 
 }  // namespace sweep::orchestrator

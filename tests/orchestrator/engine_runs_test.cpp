@@ -16,6 +16,10 @@
 namespace sweep::orchestrator {
 namespace {
 
+const engine::RunResult& crowd(const RunOutcome& outcome) {
+  return std::get<engine::RunResult>(outcome.result);
+}
+
 using nlohmann::json;
 using testing::ScratchDir;
 
@@ -37,17 +41,17 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   const RunOutcome uninterrupted = executor.execute({graph.node(0), ""}, uninterrupted_activity);
   ASSERT_EQ(uninterrupted.kind, RunOutcome::Kind::done) << uninterrupted.error;
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
-  store.record_done(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true, std::nullopt);
+  store.record(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true);
 
   // The same run again under another id: stop it half way, then resume it.
   RunNode copy = graph.node(0);
   copy.run_id = "0000000000000001";
   const RunOutcome resumed = testing::stop_midway_and_resume(executor, store, copy);
   ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
-  EXPECT_EQ(resumed.result.Vavg, uninterrupted.result.Vavg);
-  EXPECT_EQ(resumed.result.G, uninterrupted.result.G);
-  EXPECT_EQ(resumed.result.steps, uninterrupted.result.steps);
-  EXPECT_EQ(resumed.result.final_state, uninterrupted.result.final_state);
+  EXPECT_EQ(crowd(resumed).Vavg, crowd(uninterrupted).Vavg);
+  EXPECT_EQ(crowd(resumed).G, crowd(uninterrupted).G);
+  EXPECT_EQ(crowd(resumed).steps, crowd(uninterrupted).steps);
+  EXPECT_EQ(crowd(resumed).final_state, crowd(uninterrupted).final_state);
 
   // A checkpoint the engine cannot read (say, of an older format): the run starts over.
   RunNode unreadable = graph.node(0);
@@ -56,14 +60,14 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   RunActivity unreadable_activity;
   const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity);
   ASSERT_EQ(restarted.kind, RunOutcome::Kind::done) << restarted.error;
-  EXPECT_EQ(restarted.result.Vavg, uninterrupted.result.Vavg);
+  EXPECT_EQ(crowd(restarted).Vavg, crowd(uninterrupted).Vavg);
 
   // A chained run starts from the parent's final state (clock reset, same particles).
   RunActivity child_activity;
   const RunOutcome child = executor.execute({graph.node(1), graph.node(0).run_id}, child_activity);
   ASSERT_EQ(child.kind, RunOutcome::Kind::done) << child.error;
-  EXPECT_NEAR(child.result.final_state.time, uninterrupted.result.final_state.time, 0.01);
-  EXPECT_EQ(child.result.final_state.n_agents, uninterrupted.result.final_state.n_agents);
+  EXPECT_NEAR(crowd(child).final_state.time, crowd(uninterrupted).final_state.time, 0.01);
+  EXPECT_EQ(crowd(child).final_state.n_agents, crowd(uninterrupted).final_state.n_agents);
 
   // A missing parent state is a failed run with a reason, not a crash.
   RunNode orphan = graph.node(1);

@@ -52,7 +52,7 @@ TEST(ParameterTable, EveryEntryParsesAValueOfItsType) {
   for (const Parameter& p : parameter_table()) {
     const engine::SimulationParams defaults;
     json value = p.get(defaults);
-    if (p.name == "N") value = 100;  // the default 0 means "from density"
+    if (p.name == "N") value = 100;    // the default 0 means "from density"
     if (p.name == "dt") value = 1e-4;  // the default 0 means "from dt_per_contact"
     if (p.name == "density") continue;
     json model = {{p.name, value}};

@@ -25,7 +25,7 @@ std::string scalar(Store& store, const std::string& sql) {
   return t.rows.empty() || !t.rows[0][0] ? "NULL" : *t.rows[0][0];
 }
 
-engine::SlurryResult fake_drum(engine::DrumRegime regime, double Fr) {
+DrumResult fake_drum(engine::DrumRegime regime, double Fr) {
   engine::SlurryResult r;
   r.scenario = "drum";
   r.omega = 0.24;
@@ -51,10 +51,10 @@ engine::SlurryResult fake_drum(engine::DrumRegime regime, double Fr) {
   r.final_state.a.assign(4, engine::Vec2::Zero());
   r.final_state.n_agents = 3;
   r.final_state.time = 2;
-  return r;
+  return {r};
 }
 
-engine::SlurryResult fake_dam(double froude, bool dead_zone) {
+InclineDamResult fake_dam(double froude, bool dead_zone) {
   engine::SlurryResult r;
   r.scenario = "incline_dam";
   r.Fr = froude;
@@ -74,7 +74,7 @@ engine::SlurryResult fake_dam(double froude, bool dead_zone) {
   r.final_state.v.assign(3, engine::Vec2::Zero());
   r.final_state.a.assign(3, engine::Vec2::Zero());
   r.final_state.n_agents = 2;
-  return r;
+  return {r};
 }
 
 TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
@@ -104,8 +104,8 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
 
   store.mark_running(id, 2);
   store.save_checkpoint(id, {1, 2}, 0.5, 0.1);
-  store.record_slurry_done(graph.node(1), fake_drum(engine::DrumRegime::centrifuging, 1), 3.5, 2,
-                           OutputOptions{}, true);
+  store.record(graph.node(1), fake_drum(engine::DrumRegime::centrifuging, 1), 3.5, 2,
+               OutputOptions{}, true);
   EXPECT_EQ(store.status(id), RunStatus::done);
   EXPECT_FALSE(store.checkpoint(id));
   EXPECT_EQ(store.summary(id)->phase, "centrifuging") << "a resumed study sees it done";
@@ -119,20 +119,20 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
   EXPECT_EQ(scalar(store, "SELECT N || ' ' || steps || ' ' || wall_s FROM runs WHERE run_id = '" +
                               id + "'"),
             "3 500 3.5");
-  EXPECT_EQ(store.final_state(id)->r, fake_drum(engine::DrumRegime::rolling, 0).final_state.r);
+  EXPECT_EQ(store.final_state(id)->r,
+            fake_drum(engine::DrumRegime::rolling, 0).slurry.final_state.r);
   const QueryTable view = store.query("SELECT Cv, round(Fr, 6), regime, run_id FROM drum_regimes");
   ASSERT_EQ(view.rows.size(), 1u);
   EXPECT_EQ(*view.rows[0][2], "centrifuging");
   EXPECT_EQ(*view.rows[0][3], id);
 
   // Twice is refused, not duplicated; without profiles and samples only the results.
-  EXPECT_THROW(store.record_slurry_done(graph.node(1), fake_drum(engine::DrumRegime::rolling, 1), 1,
-                                        1, OutputOptions{}, true),
+  EXPECT_THROW(store.record(graph.node(1), fake_drum(engine::DrumRegime::rolling, 1), 1, 1,
+                            OutputOptions{}, true),
                StoreError);
   OutputOptions lean;
   lean.profiles = lean.samples = false;
-  store.record_slurry_done(graph.node(0), fake_drum(engine::DrumRegime::rolling, 0.01), 1, 1, lean,
-                           false);
+  store.record(graph.node(0), fake_drum(engine::DrumRegime::rolling, 0.01), 1, 1, lean, false);
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM depth_profiles"), "3");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "1");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM drum_regimes"), "2");
@@ -161,8 +161,8 @@ TEST(SlurryStore, DamRunsFillTheFroudeViewAndFreeSurfaces) {
                    "slurry_runs WHERE run_id = '" +
                        id + "'"),
             "0.75 0.015 0.6");
-  store.record_slurry_done(graph.node(0), fake_dam(2.5, false), 1, 1, OutputOptions{}, true);
-  store.record_slurry_done(graph.node(1), fake_dam(0.8, true), 1, 1, OutputOptions{}, true);
+  store.record(graph.node(0), fake_dam(2.5, false), 1, 1, OutputOptions{}, true);
+  store.record(graph.node(1), fake_dam(0.8, true), 1, 1, OutputOptions{}, true);
   EXPECT_EQ(store.summary(id)->phase, "incline_dam");
   const QueryTable view =
       store.query("SELECT Cv, H_over_h, Fr, dead_zone FROM dam_froude ORDER BY H_over_h");
@@ -198,7 +198,8 @@ TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) 
   RunActivity whole_activity;
   const RunOutcome whole = executor.execute({graph.node(0), ""}, whole_activity);
   ASSERT_EQ(whole.kind, RunOutcome::Kind::done) << whole.error;
-  ASSERT_TRUE(whole.slurry);
+  ASSERT_TRUE(std::holds_alternative<DrumResult>(whole.result));
+  const auto slurry = [](const RunOutcome& o) { return std::get<DrumResult>(o.result).slurry; };
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
 
   RunNode copy = graph.node(0);
@@ -206,10 +207,10 @@ TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) 
   const RunOutcome resumed =
       testing::stop_midway_and_resume(executor, store, copy, /*change_threads=*/true);
   ASSERT_EQ(resumed.kind, RunOutcome::Kind::done) << resumed.error;
-  EXPECT_EQ(resumed.slurry->steps, whole.slurry->steps);
-  EXPECT_EQ(resumed.slurry->final_state, whole.slurry->final_state);
-  EXPECT_EQ(resumed.slurry->depth.velocity, whole.slurry->depth.velocity);
-  EXPECT_EQ(resumed.slurry->drum_metrics.wall_follow, whole.slurry->drum_metrics.wall_follow);
+  EXPECT_EQ(slurry(resumed).steps, slurry(whole).steps);
+  EXPECT_EQ(slurry(resumed).final_state, slurry(whole).final_state);
+  EXPECT_EQ(slurry(resumed).depth.velocity, slurry(whole).depth.velocity);
+  EXPECT_EQ(slurry(resumed).drum_metrics.wall_follow, slurry(whole).drum_metrics.wall_follow);
 
   // The scheduler records both runs; a second session executes nothing.
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});

@@ -59,8 +59,7 @@ TEST(Store, RegistersRunsAndRecordsEachInOneTransaction) {
     store.mark_running(graph.node(i).run_id, 2);
     store.save_checkpoint(graph.node(i).run_id, {1, 2, 3}, 1.5, 0.1);
     EXPECT_EQ(store.checkpoint(graph.node(i).run_id)->blob, (std::vector<std::uint8_t>{1, 2, 3}));
-    store.record_done(graph.node(i), fake_result(V[i]), 0.2, 2, OutputOptions{}, true,
-                      std::nullopt);
+    store.record(graph.node(i), fake_result(V[i]), 0.2, 2, OutputOptions{}, true, std::nullopt);
   }
   EXPECT_EQ(store.status(graph.node(0).run_id), RunStatus::done);
   EXPECT_FALSE(store.checkpoint(graph.node(0).run_id)) << "a done run keeps no checkpoint";
@@ -72,9 +71,9 @@ TEST(Store, RegistersRunsAndRecordsEachInOneTransaction) {
   EXPECT_EQ(store.summary(graph.node(1).run_id)->phase, "rotary");
 
   // Recording a run twice is refused, not duplicated.
-  EXPECT_THROW(store.record_done(graph.node(0), fake_result(0.1), 0.2, 1, OutputOptions{}, true,
-                                 std::nullopt),
-               StoreError);
+  EXPECT_THROW(
+      store.record(graph.node(0), fake_result(0.1), 0.2, 1, OutputOptions{}, true, std::nullopt),
+      StoreError);
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM samples"), "30");
 
   const QueryTable loop = store.query("SELECT direction, Cv, phase FROM hysteresis");
@@ -98,7 +97,7 @@ TEST(Store, OutputOptionsLeaveSeriesOut) {
   const RunGraph graph = study->expand({});
   store.register_study(study->definition(), graph);
   OutputOptions none{false, false, false, false, false};
-  store.record_done(graph.node(5), fake_result(0.1), 0.2, 1, none, false, std::nullopt);
+  store.record(graph.node(5), fake_result(0.1), 0.2, 1, none, false, std::nullopt);
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM samples"), "0");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "0");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "1");
@@ -185,8 +184,7 @@ TEST(Store, ConcurrentReaderSeesWholeRunsOnly) {
   });
   while (reads == 0) std::this_thread::yield();
   for (std::size_t i = 0; i < graph.size(); ++i)
-    writer.record_done(graph.node(i), fake_result(0.1), 0.1, 1, OutputOptions{}, true,
-                       std::nullopt);
+    writer.record(graph.node(i), fake_result(0.1), 0.1, 1, OutputOptions{}, true, std::nullopt);
   const int reads_while_writing = reads;
   writing = false;
   reader.join();

@@ -9,6 +9,7 @@
 #include "sweep/engine/observables.hpp"
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
+#include "sweep/engine/resumable_run.hpp"
 
 namespace sweep::engine {
 
@@ -60,30 +61,31 @@ struct RunProgress {
   std::int64_t steps = 0;
 };
 
-class RunProtocol {
+class RunProtocol final : public ResumableRun {
  public:
   /// Validates control; `params` must have passed validate() or come from a state file.
   RunProtocol(const SimulationParams& params, const RunControl& control, ParticleState initial,
               int threads = 1);
-  ~RunProtocol();
+  ~RunProtocol() override;
   RunProtocol(RunProtocol&&) noexcept;
   RunProtocol& operator=(RunProtocol&&) noexcept;
 
   /// Advances by up to `samples` sample intervals; returns true once the run is finished.
-  bool advance(int samples = 1);
-  bool finished() const;
+  bool advance(int samples = 1) override;
+  bool finished() const override;
   RunProgress progress() const;
+  RunPosition position() const override;
   /// Results of a finished run.
   RunResult result() const;
   /// The whole progress (particles, samples, accumulators) as a versioned blob.
-  std::vector<std::uint8_t> checkpoint() const;
+  std::vector<std::uint8_t> checkpoint() const override;
   /// Continues a run from checkpoint(); bit-identical to never having stopped.
   static RunProtocol resume(const SimulationParams& params, const RunControl& control,
                             const std::vector<std::uint8_t>& checkpoint, int threads = 1);
   /// Set the number of threads of the underlying simulation.
-  void set_threads(int threads);
+  void set_threads(int threads) override;
   /// Threads the simulation uses: the ones asked for, at most one per 1000 particles.
-  int threads() const;
+  int threads() const override;
 
  private:
   struct Impl;

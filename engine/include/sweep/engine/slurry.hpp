@@ -14,6 +14,7 @@
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
+#include "sweep/engine/resumable_run.hpp"
 
 namespace sweep::engine {
 
@@ -247,29 +248,30 @@ struct SlurryResult {
   ParticleState final_state;
 };
 
-class SlurryRun {
+class SlurryRun final : public ResumableRun {
  public:
   /// Builds the scenario's initial state (drum_state / incline_dam_state) unless
   /// `initial` has particles, and sets wall_omega / gravity as the scenario needs.
   SlurryRun(const ModelParams& model, const SlurryScenario& scenario, const SlurryControl& control,
             ParticleState initial = {}, int threads = 1);
-  ~SlurryRun();
+  ~SlurryRun() override;
   SlurryRun(SlurryRun&&) noexcept;
   SlurryRun& operator=(SlurryRun&&) noexcept;
 
   /// Advances by up to `samples` sample intervals; true once the run is finished.
-  bool advance(int samples = 1);
-  bool finished() const;
+  bool advance(int samples = 1) override;
+  bool finished() const override;
   double time() const;
   double fraction_done() const;
+  RunPosition position() const override;
   SlurryResult result() const;
-  std::vector<std::uint8_t> checkpoint() const;
+  std::vector<std::uint8_t> checkpoint() const override;
   static SlurryRun resume(const ModelParams& model, const SlurryScenario& scenario,
                           const SlurryControl& control, const std::vector<std::uint8_t>& blob,
                           int threads = 1);
-  void set_threads(int threads);
+  void set_threads(int threads) override;
   /// Threads the simulation uses: the ones asked for, at most one per 1000 particles.
-  int threads() const;
+  int threads() const override;
 
  private:
   struct Impl;

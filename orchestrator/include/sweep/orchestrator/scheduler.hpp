@@ -14,6 +14,7 @@
 #include "sweep/engine/slurry.hpp"
 #include "sweep/orchestrator/progress_display.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/run_result.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study.hpp"
 
@@ -35,11 +36,10 @@ struct RunActivity {
 struct RunOutcome {
   enum class Kind { done, failed, interrupted };
   Kind kind = Kind::failed;
-  engine::RunResult result;                    ///< when done (crowd runs)
-  std::optional<engine::SlurryResult> slurry;  ///< when done (slurry runs), instead of result
-  std::string error;                           ///< when failed
-  double wall_s = 0;                           ///< wall time of the run, earlier sessions included
-  int threads = 0;  ///< most threads the engine used (it uses at most one per 1000 particles)
+  AnyRunResult result;  ///< when done: a crowd's, a drum's or an incline dam's results
+  std::string error;    ///< when failed
+  double wall_s = 0;    ///< wall time of the run, earlier sessions included
+  int threads = 0;      ///< most threads the engine used (it uses at most one per 1000 particles)
 };
 
 /// Executes one run. Never throws: failures are outcomes. Returns `interrupted` (after

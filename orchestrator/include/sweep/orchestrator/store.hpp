@@ -21,6 +21,7 @@
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/slurry.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/run_result.hpp"
 #include "sweep/orchestrator/study.hpp"
 
 namespace sweep::orchestrator {
@@ -90,16 +91,13 @@ class Store {
                        double sim_time_s, double wall_s);
   std::optional<InFlightCheckpoint> checkpoint(const std::string& run_id);
 
-  /// The whole of a finished run in one transaction: status, results, the series the
-  /// output options ask for, the final state when kept, the probe outcome; drops the
+  /// The whole of a finished run, crowd or slurry, in one transaction: status, results
+  /// (crowd: results; slurry: slurry_results), the series and profiles the output options
+  /// ask for, the final state when kept, the probe outcome (bisection probes); drops the
   /// checkpoint.
-  void record_done(const RunNode& node, const engine::RunResult& result, double wall_s, int threads,
-                   const OutputOptions& output, bool keep_final_state,
-                   const std::optional<ProbeOutcome>& probe);
-  /// The same for a slurry run: runs, slurry_results, depth or free-surface profile
-  /// (output.profiles), slurry_samples (output.samples), the final state when kept.
-  void record_slurry_done(const RunNode& node, const engine::SlurryResult& result, double wall_s,
-                          int threads, const OutputOptions& output, bool keep_final_state);
+  void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
+              const OutputOptions& output, bool keep_final_state,
+              const std::optional<ProbeOutcome>& probe = std::nullopt);
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
 
   std::optional<engine::ParticleState> final_state(const std::string& run_id);
