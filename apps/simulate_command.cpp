@@ -105,7 +105,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
     throw std::invalid_argument(
         "--initial is for crowd configs; a slurry run starts from its "
         "scenario's own initial state");
-  const orchestrator::SlurryConfig& slurry = *config.slurry;
+  const orchestrator::SlurryConfig& slurry = *config.slurry();
   engine::SlurryRun run(config.sim.model, slurry.scenario, slurry.control, {}, options.threads);
   const auto start = std::chrono::steady_clock::now();
   while (!run.advance(1)) {
@@ -156,12 +156,12 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
 
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
-  if (config.slurry) return simulate_slurry(options, config);
+  if (config.is_slurry()) return simulate_slurry(options, config);
   engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
                                                           : engine::read_state_csv(options.initial);
   engine::SimulationParams sim = config.sim;
   if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
-  engine::RunProtocol run(sim, config.control, std::move(initial), options.threads);
+  engine::RunProtocol run(sim, config.control(), std::move(initial), options.threads);
 
   const bool terminal = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();

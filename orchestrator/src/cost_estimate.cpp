@@ -9,15 +9,17 @@
 namespace sweep::orchestrator {
 
 RunCost run_cost(const RunConfig& config) {
-  const engine::RunControl& c = config.control;
   RunCost cost;
-  cost.agents = config.sim.arena.agent_count();
+  cost.agents = config.particle_count();
   cost.dt_s = config.sim.time_step();
-  if (config.slurry) {
+  if (const SlurryConfig* slurry = config.slurry()) {
     // A fixed window: equilibrate, then measure.
-    const engine::SlurryControl& s = config.slurry->control;
+    const engine::SlurryControl& s = slurry->control;
     cost.expected_sim_time_s = cost.max_sim_time_s = s.equilibration_time + s.measurement_time;
-  } else if (c.wait_for_steady) {
+    return cost;
+  }
+  const engine::RunControl& c = config.control();
+  if (c.wait_for_steady) {
     // The rule compares two windows after min_time: the earliest it can pass.
     cost.expected_sim_time_s =
         std::max(c.steady.min_time, 2 * c.steady.window) + c.measurement_time;
@@ -35,15 +37,15 @@ double measure_throughput(const RunConfig& config, double seconds) {
   engine::ModelParams model = config.sim.model;
   engine::ParticleState initial;
   double skin = config.sim.skin;
-  if (config.slurry) {
+  if (const SlurryConfig* slurry = config.slurry()) {
     // The scenario's own initial state and moving walls or tilted gravity, as SlurryRun
     // sets them; the skin scales with the grains.
     skin = model.d;
-    if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario)) {
+    if (const auto* drum = std::get_if<engine::DrumParams>(&slurry->scenario)) {
       model.wall_omega = drum->omega(model);
       initial = engine::drum_state(model, *drum);
     } else {
-      const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+      const auto& dam = std::get<engine::InclineDamParams>(slurry->scenario);
       engine::set_incline_gravity(model, dam.angle_deg);
       initial = engine::incline_dam_state(model, dam);
     }

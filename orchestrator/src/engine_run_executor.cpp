@@ -114,12 +114,12 @@ RunKind slurry_kind(const engine::ModelParams& model, const SlurryConfig& slurry
 RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity) {
   const RunNode& node = task.node;
   const engine::SimulationParams& sim = node.config.sim;
-  if (const std::optional<SlurryConfig>& slurry = node.config.slurry)
+  if (const SlurryConfig* slurry = node.config.slurry())
     return drive(node, store_, activity, checkpoint_interval_s_, slurry_kind(sim.model, *slurry));
   const RunKind crowd{
       [&](const std::vector<std::uint8_t>& blob, int threads) {
         return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
-            engine::RunProtocol::resume(sim, node.config.control, blob, threads)));
+            engine::RunProtocol::resume(sim, node.config.control(), blob, threads)));
       },
       [&](int threads) {
         engine::ParticleState initial;
@@ -138,7 +138,7 @@ RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity
           initial = engine::initial_state(sim);
         }
         return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
-            sim, node.config.control, std::move(initial), threads));
+            sim, node.config.control(), std::move(initial), threads));
       },
       [](const engine::ResumableRun& run) {
         return AnyRunResult(static_cast<const engine::RunProtocol&>(run).result());

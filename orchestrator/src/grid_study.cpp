@@ -61,7 +61,7 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
   if (!axes.is_object() || axes.empty())
     fail(file, "/axes", "expected a non-empty object {model key: values}, got " + axes.dump());
   // A slurry grid sweeps the force law and the scenario; a crowd grid the model alone.
-  const std::optional<SlurryConfig>& slurry = study->definition().base_config.slurry;
+  const SlurryConfig* slurry = study->definition().base_config.slurry();
   const std::string scenario = slurry ? engine::scenario_name(slurry->scenario) : std::string();
   const std::vector<std::string> model_axes = slurry ? slurry_model_axis_keys() : axis_keys();
   const std::vector<std::string> scenario_axes =

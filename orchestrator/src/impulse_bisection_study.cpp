@@ -230,7 +230,7 @@ std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& 
   }
 
   // Probes run a fixed time after the kick: no steady-state wait.
-  s.probe_control_ = s.definition().base_config.control;
+  s.probe_control_ = s.definition().base_config.control();
   s.probe_control_.wait_for_steady = false;
   s.probe_control_.equilibration_time = s.probe_duration_ - s.probe_measure_;
   s.probe_control_.measurement_time = s.probe_measure_;
@@ -344,7 +344,7 @@ RunNode ImpulseBisectionStudy::probe_node(const RunGraph& graph, const Search& s
   RunNode node;
   node.config = graph.node(base).config;
   node.config.sim.model.Cv = Cv(search.direction);
-  node.config.control = probe_control_;
+  node.config.control() = probe_control_;
   node.parent = base;
   engine::ImpulseSpec impulse = search.mode.spec;
   impulse.fraction = fraction;
@@ -465,7 +465,7 @@ Study::DynamicEstimate ImpulseBisectionStudy::dynamic_estimate(const RunGraph&) 
   estimate.runs = per_search * searches_.size();
   RunConfig probe = definition().base_config;
   probe.sim.model.Cv = forward_ ? Cv_forward_ : Cv_backward_;
-  probe.control = probe_control_;
+  probe.control() = probe_control_;
   estimate.configs.assign(estimate.runs, probe);
   estimate.explanation = std::to_string(searches_.size()) + " searches x about " +
                          std::to_string(per_search) +

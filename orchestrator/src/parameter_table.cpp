@@ -37,13 +37,10 @@ Parameter sim_field(T SimulationParams::*field) {
   return p;
 }
 
-bool is_slurry(const RunConfig& c) {
-  return c.slurry.has_value();
-}
 // A slurry run has no arena: R is the drum's radius (none on the incline).
 ColumnValue radius(const RunConfig& c) {
-  if (is_slurry(c) && c.sim.arena.R <= 0) return std::monostate{};
-  return c.sim.arena.R;
+  if (const std::optional<double> R = c.radius()) return *R;
+  return std::monostate{};
 }
 
 std::vector<Parameter> build_table() {
@@ -118,9 +115,7 @@ std::vector<Parameter> build_table() {
     N->exclusive_with = "density";
     N->stored = N->axis = true;
     N->canonical = [](const SimulationParams& s) { return json(s.arena.agent_count()); };
-    N->column = [](const RunConfig& c) -> ColumnValue {
-      return std::int64_t{c.sim.arena.agent_count()};
-    };
+    N->column = [](const RunConfig& c) -> ColumnValue { return std::int64_t{c.particle_count()}; };
   }
   {
     Parameter* rho = add(arena_field(&engine::ArenaParams::density), "density", "agents/m^2",
@@ -128,7 +123,7 @@ std::vector<Parameter> build_table() {
     rho->stored = rho->axis = true;
     rho->canonical = [](const SimulationParams&) { return json(); };  // resolved into N
     rho->column = [](const RunConfig& c) -> ColumnValue {
-      if (is_slurry(c)) return std::monostate{};
+      if (c.is_slurry()) return std::monostate{};
       const engine::ArenaParams& a = c.sim.arena;
       return a.N == 0 ? a.density : a.agent_count() / (M_PI * a.R * a.R);
     };
@@ -149,7 +144,7 @@ std::vector<Parameter> build_table() {
     seed->min_whole = 0;
     seed->stored = true;
     seed->column = [](const RunConfig& c) -> ColumnValue {
-      return static_cast<std::int64_t>(c.sim.arena.seed);
+      return static_cast<std::int64_t>(c.seed());
     };
   }
   // Run numerics: they change the trajectory, not the model.
@@ -184,7 +179,7 @@ std::vector<Parameter> build_table() {
       return s.crowd_interval == 1 ? json() : json(s.crowd_interval);
     };
     ci->column = [](const RunConfig& c) -> ColumnValue {
-      if (is_slurry(c)) return std::monostate{};
+      if (c.is_slurry()) return std::monostate{};
       return std::int64_t{c.sim.crowd_interval};
     };
   }

@@ -285,14 +285,10 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
       const engine::DrumParams drum = parse_drum(scenario_j, file, scenario_path);
       engine::validate(drum, model);
       slurry.scenario = drum;
-      result.sim.arena.R = drum.D / 2;
-      result.sim.arena.seed = drum.seed;
     } else {
       const engine::InclineDamParams dam = parse_dam(scenario_j, file, scenario_path);
       engine::validate(dam, model);
       slurry.scenario = dam;
-      result.sim.arena.R = 0;
-      result.sim.arena.seed = dam.seed;
     }
     engine::validate(slurry.control, model);
   } catch (const engine::ParameterError& error) {
@@ -302,14 +298,13 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
   result.sim.model = model;
   result.sim.dt = slurry.control.dt;
   result.sim.dt_per_contact = slurry.control.dt_per_contact;
-  result.slurry = slurry;
-  result.sim.arena.N = slurry_grain_count(result);
+  result.scenario = slurry;
   return result;
 }
 
 json canonical_slurry_json(const RunConfig& config) {
   const engine::ModelParams& m = config.sim.model;
-  const engine::SlurryControl& c = config.slurry->control;
+  const engine::SlurryControl& c = config.slurry()->control;
   json model = json::object();
   for (const Parameter& p : parameter_table())
     if (p.slurry && p.type != ParameterType::vector2) model[p.name] = p.canonical(config.sim);
@@ -318,7 +313,7 @@ json canonical_slurry_json(const RunConfig& config) {
               {"measurement_time", c.measurement_time},
               {"sample_interval", c.sample_interval}};
   json scenario;
-  if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario)) {
+  if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry()->scenario)) {
     model["g"] = {m.gx, m.gy};
     run["depth_bins"] = c.depth_bins;
     // The speed as given (rpm or Fr): either parses back to the same omega.
@@ -334,7 +329,7 @@ json canonical_slurry_json(const RunConfig& config) {
     else
       scenario["Fr"] = drum->Fr;
   } else {
-    const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+    const auto& dam = std::get<engine::InclineDamParams>(config.slurry()->scenario);
     run["surface_bins"] = c.surface_bins;
     scenario = {{"kind", "incline_dam"},
                 {"angle_deg", dam.angle_deg},
@@ -414,14 +409,31 @@ const std::vector<std::string>& scenario_keys(const std::string& kind) {
   return kind == "drum" ? drum : dam;
 }
 
-int slurry_grain_count(const RunConfig& config) {
-  const engine::ModelParams& model = config.sim.model;
-  if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry->scenario))
+int slurry_grain_count(const engine::ModelParams& model, const SlurryConfig& slurry) {
+  if (const auto* drum = std::get_if<engine::DrumParams>(&slurry.scenario))
     return drum->grain_count(model);
-  const auto& dam = std::get<engine::InclineDamParams>(config.slurry->scenario);
+  const auto& dam = std::get<engine::InclineDamParams>(slurry.scenario);
   const double grain_area = M_PI * model.d * model.d / 4;
   return std::max(
       1, static_cast<int>(std::lround(0.82 * dam.flow_height * dam.release_length / grain_area)));
+}
+
+int RunConfig::particle_count() const {
+  if (const SlurryConfig* s = slurry()) return slurry_grain_count(sim.model, *s);
+  return sim.arena.agent_count();
+}
+
+std::optional<double> RunConfig::radius() const {
+  const SlurryConfig* s = slurry();
+  if (!s) return sim.arena.R;
+  if (const auto* drum = std::get_if<engine::DrumParams>(&s->scenario)) return drum->D / 2;
+  return std::nullopt;
+}
+
+std::uint64_t RunConfig::seed() const {
+  const SlurryConfig* s = slurry();
+  if (!s) return sim.arena.seed;
+  return std::visit([](const auto& scenario) { return scenario.seed; }, s->scenario);
 }
 
 void fail(const std::string& file, const std::string& json_path, const std::string& message) {
@@ -471,10 +483,10 @@ RunConfig parse_run_config(const json& config, const std::string& file,
   reject_unknown_keys(model, model_keys(), file, model_path);
   reject_unknown_keys(run, run_keys(), file, run_path);
   parse_parameters(model, false, result.sim, file, model_path);
-  result.control = parse_run(run, file, run_path);
+  result.scenario = CrowdScenario{parse_run(run, file, run_path)};
   try {
     engine::validate(result.sim);
-    engine::validate(result.control);
+    engine::validate(result.control());
   } catch (const engine::ParameterError& error) {
     throw ConfigError(file + ": " + join_path(json_path, json_key_of_parameter(error.parameter())) +
                       ": " + error.what());
@@ -497,9 +509,9 @@ RunConfig load_run_config(const std::string& file) {
 }
 
 json canonical_json(const RunConfig& config) {
-  if (config.slurry) return canonical_slurry_json(config);
+  if (config.is_slurry()) return canonical_slurry_json(config);
   const engine::SimulationParams& s = config.sim;
-  const engine::RunControl& c = config.control;
+  const engine::RunControl& c = config.control();
   // nlohmann::json objects keep keys sorted, so dump() is canonical.
   json model = json::object();
   for (const Parameter& p : parameter_table())

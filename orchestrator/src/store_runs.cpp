@@ -68,7 +68,7 @@ void insert_runs(SqliteConnection& db, const StudyDefinition& study, const RunGr
         .bind_or_null(4, node.direction)
         .bind(5, node.position);
     member.run();
-    if (node.config.slurry) store_detail::insert_slurry_run(db, node);
+    if (node.config.is_slurry()) store_detail::insert_slurry_run(db, node);
     if (!node.search.empty() && node.impulse) {
       const engine::ImpulseSpec& spec = *node.impulse;
       probe.bind(1, node.run_id)

@@ -22,7 +22,7 @@ void insert_slurry_run(SqliteConnection& db, const RunNode& node) {
       :flow_height, :release_length, :run_length, :H_over_h, :dam_height, :dam_position,
       :runout_length, :wall_spacing, :seed, :equilibration_time_s, :measurement_time_s,
       :scenario_json))sql");
-  const SlurryConfig& slurry = *node.config.slurry;
+  const SlurryConfig& slurry = *node.config.slurry();
   const engine::ModelParams& model = node.config.sim.model;
   const nlohmann::json canonical = canonical_json(node.config);
   q.bind(":run_id", node.run_id).bind(":scenario", engine::scenario_name(slurry.scenario));

@@ -115,7 +115,7 @@ StudyDefinition parse_study_definition(const json& document, const std::string& 
     study.seeds = parse_seeds(document.at("seeds"), file);
     study.seeds_given = true;
   } else {
-    study.seeds = {study.base_config.sim.arena.seed};  // a slurry scenario's seed is there too
+    study.seeds = {study.base_config.seed()};
   }
   if (document.contains("output")) study.output = parse_output(document.at("output"), file);
   return study;
@@ -125,7 +125,7 @@ std::vector<ModelOverride> seed_override(const StudyDefinition& study, std::uint
                                          std::size_t seed_index) {
   if (!study.seeds_given) return {};
   return {ModelOverride{"seed", json(seed), "/seeds/" + std::to_string(seed_index),
-                        study.base_config.slurry ? "scenario" : "model"}};
+                        study.base_config.is_slurry() ? "scenario" : "model"}};
 }
 
 RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOverride>& overrides) {

@@ -100,7 +100,7 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
     ++b.runs;
     b.Cv_lo = std::min(b.Cv_lo, node.config.sim.model.Cv);
     b.Cv_hi = std::max(b.Cv_hi, node.config.sim.model.Cv);
-    b.agents = node.config.sim.arena.agent_count();
+    b.agents = node.config.particle_count();
     if (b.start.empty())
       b.start = node.parent ? "from run " + graph.node(*node.parent).run_id.substr(0, 8) +
                                   (graph.node(*node.parent).external ? " (external)" : "")
@@ -131,7 +131,7 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
     path_most[i] = cost.max_particle_steps() + (node.parent ? path_most[*node.parent] : 0);
     critical_path = std::max(critical_path, path[i]);
     critical_path_most = std::max(critical_path_most, path_most[i]);
-    if (!largest || node.config.sim.arena.agent_count() > largest->sim.arena.agent_count())
+    if (!largest || node.config.particle_count() > largest->particle_count())
       largest = &node.config;
   }
   const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
@@ -151,8 +151,7 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
     const double wall = std::max(expected / (rate * jobs), critical_path / rate);
     const double wall_most = std::max(most / (rate * jobs), critical_path_most / rate);
     out << "engine: " << scientific(rate)
-        << " agent-steps/s per thread (measured on N = " << largest->sim.arena.agent_count()
-        << ")\n";
+        << " agent-steps/s per thread (measured on N = " << largest->particle_count() << ")\n";
     out << "estimate with --jobs " << jobs << ": " << format_duration(wall) << " (at most "
         << format_duration(wall_most) << "; the longest chain alone takes "
         << format_duration(critical_path / rate) << " on one thread)\n";

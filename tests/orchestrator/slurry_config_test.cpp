@@ -51,31 +51,32 @@ std::string error_of(const char* base, const char* patch) {
 
 TEST(SlurryConfig, DrumTakesTheSlurryModelsDefaults) {
   const RunConfig config = parse_run_config(json::parse(kDrum), "drum.json");
-  ASSERT_TRUE(config.slurry);
+  ASSERT_TRUE(config.slurry());
   const engine::ModelParams defaults = engine::slurry_model();
   EXPECT_EQ(config.sim.model.d, defaults.d);
   EXPECT_EQ(config.sim.model.Cv, defaults.Cv);
   EXPECT_EQ(config.sim.model.gy, -9.81);
-  const auto& drum = std::get<engine::DrumParams>(config.slurry->scenario);
+  const auto& drum = std::get<engine::DrumParams>(config.slurry()->scenario);
   EXPECT_EQ(drum.D, 0.1);
   EXPECT_EQ(drum.rpm, 2.3);
-  EXPECT_EQ(config.slurry->control.measurement_time, 1);
-  EXPECT_EQ(config.sim.arena.N, drum.grain_count(config.sim.model));
-  EXPECT_EQ(config.sim.arena.R, 0.05);
+  EXPECT_EQ(config.slurry()->control.measurement_time, 1);
+  EXPECT_EQ(config.particle_count(), drum.grain_count(config.sim.model));
+  EXPECT_EQ(config.radius(), 0.05);
 
   const RunConfig dam = parse_run_config(json::parse(kDam), "dam.json");
-  ASSERT_TRUE(dam.slurry);
+  ASSERT_TRUE(dam.slurry());
   EXPECT_EQ(dam.sim.model.Cv, 0.1);
-  EXPECT_EQ(std::get<engine::InclineDamParams>(dam.slurry->scenario).H_over_h, 1.5);
-  EXPECT_EQ(dam.slurry->control.surface_bins, 40);
-  EXPECT_GT(dam.sim.arena.N, 0) << "an estimate of the released grains, for costs";
+  EXPECT_EQ(std::get<engine::InclineDamParams>(dam.slurry()->scenario).H_over_h, 1.5);
+  EXPECT_EQ(dam.slurry()->control.surface_bins, 40);
+  EXPECT_FALSE(dam.radius());
+  EXPECT_GT(dam.particle_count(), 0) << "an estimate of the released grains, for costs";
 }
 
 TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
   const RunConfig config = parse_run_config(json::parse(kDrum), "drum.json");
   const json canonical = canonical_json(config);
   EXPECT_EQ(canonical.at("scenario").at("kind"), "drum");
-  EXPECT_EQ(canonical.at("scenario").at("N"), config.sim.arena.N);
+  EXPECT_EQ(canonical.at("scenario").at("N"), config.particle_count());
   EXPECT_EQ(canonical_json(parse_run_config(canonical, "again")), canonical);
   const json dam = canonical_json(parse_run_config(json::parse(kDam), "dam.json"));
   EXPECT_EQ(canonical_json(parse_run_config(dam, "again")), dam);
@@ -83,7 +84,7 @@ TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
 
   // The grain count given or derived is one run; another speed is another run.
   json explicit_N = json::parse(kDrum);
-  explicit_N["scenario"]["N"] = config.sim.arena.N;
+  explicit_N["scenario"]["N"] = config.particle_count();
   const std::string id = run_identity(config, "", std::nullopt);
   EXPECT_EQ(run_identity(parse_run_config(explicit_N, "n"), "", std::nullopt), id);
   json faster = json::parse(kDrum);
@@ -101,7 +102,7 @@ TEST(SlurryConfig, CrowdConfigsKeepTheirCanonicalJsonAndRunIds) {
     "run": {"sample_interval": 0.5, "steady_state": {"min_time": 10, "window": 5, "max_time": 40},
             "measurement_time": 15}})"),
                                             "crowd.json");
-  EXPECT_FALSE(config.slurry);
+  EXPECT_FALSE(config.slurry());
   const json canonical = canonical_json(config);
   EXPECT_EQ(canonical.dump(),
             R"({"model":{"Cv":10.0,"N":113,"R":3.0,"alpha":0.0,"beta":0.02,"d":0.5,)"
@@ -199,19 +200,19 @@ TEST(SlurryConfig, CvByFroudeGridExpands) {
   std::set<std::string> ids;
   for (const RunNode& node : graph.nodes()) {
     ids.insert(node.run_id);
-    ASSERT_TRUE(node.config.slurry);
-    const auto& drum = std::get<engine::DrumParams>(node.config.slurry->scenario);
+    ASSERT_TRUE(node.config.slurry());
+    const auto& drum = std::get<engine::DrumParams>(node.config.slurry()->scenario);
     EXPECT_EQ(drum.rpm, 0) << "a swept Fr replaces the base's rpm";
     EXPECT_GT(drum.Fr, 0);
   }
   EXPECT_EQ(ids.size(), 12u);
   const RunNode& first = graph.node(0);
   EXPECT_EQ(first.config.sim.model.Cv, 0.02);
-  EXPECT_EQ(std::get<engine::DrumParams>(first.config.slurry->scenario).Fr, 0.01);
+  EXPECT_EQ(std::get<engine::DrumParams>(first.config.slurry()->scenario).Fr, 0.01);
   EXPECT_EQ(first.point, "Cv=0.02 Fr=0.01");
-  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(6).config.slurry->scenario).seed, 2u);
+  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(6).config.slurry()->scenario).seed, 2u);
   EXPECT_EQ(graph.node(5).config.sim.model.Cv, 0.2);
-  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(5).config.slurry->scenario).Fr, 1);
+  EXPECT_EQ(std::get<engine::DrumParams>(graph.node(5).config.slurry()->scenario).Fr, 1);
 }
 
 }  // namespace

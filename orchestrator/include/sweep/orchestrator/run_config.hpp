@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "sweep/engine/parameters.hpp"
@@ -30,13 +31,33 @@ struct SlurryConfig {
   engine::SlurryControl control;
 };
 
+/// A crowd in its circular arena (RunConfig::sim.arena) and its run control.
+struct CrowdScenario {
+  engine::RunControl control;
+};
+
+/// What a run simulates: a crowd, or a slurry (a drum or an incline dam).
+using RunScenario = std::variant<CrowdScenario, SlurryConfig>;
+
 struct RunConfig {
-  /// Crowd runs: everything. Slurry runs: the model (slurry_model() defaults), and for the
-  /// tables and cost estimates the grain count (arena.N), the drum radius (arena.R, 0 for
-  /// the incline), the seed and the time step.
+  /// Crowd runs: everything but the run control. Slurry runs: the model (slurry_model()
+  /// defaults) and the time step; their geometry, grains and seed are in the scenario.
   engine::SimulationParams sim;
-  engine::RunControl control;          ///< crowd runs only
-  std::optional<SlurryConfig> slurry;  ///< set when the config has a "scenario"
+  RunScenario scenario;
+
+  bool is_slurry() const { return std::holds_alternative<SlurryConfig>(scenario); }
+  /// The slurry's scenario and control; nullptr for a crowd run.
+  const SlurryConfig* slurry() const { return std::get_if<SlurryConfig>(&scenario); }
+  /// A crowd run's control (std::bad_variant_access for a slurry run).
+  const engine::RunControl& control() const { return std::get<CrowdScenario>(scenario).control; }
+  engine::RunControl& control() { return std::get<CrowdScenario>(scenario).control; }
+
+  /// Particles simulated: the arena's agents, or the slurry's grains (slurry_grain_count).
+  int particle_count() const;
+  /// The arena's or the drum's radius [m]; none on the incline.
+  std::optional<double> radius() const;
+  /// Seed of the initial state (the arena's or the scenario's).
+  std::uint64_t seed() const;
 };
 
 /// Keys accepted in "model" and "run" (for the README and for suggestions).
@@ -51,7 +72,7 @@ const std::vector<std::string>& scenario_keys(const std::string& kind);
 
 /// Grains of a slurry run: the drum's grain_count(), or the released layer's estimate
 /// packing 0.82 x h x length / (pi d^2 / 4) for the incline (its state is not built here).
-int slurry_grain_count(const RunConfig& config);
+int slurry_grain_count(const engine::ModelParams& model, const SlurryConfig& slurry);
 
 /// Parses a run config object found at `json_path` inside `file`. Missing keys take the
 /// defaults of the engine's structs; engine validation errors become ConfigErrors.
