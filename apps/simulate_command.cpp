@@ -124,7 +124,8 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
                             {"wall_seconds", wall},
                             {"Fr", r.Fr},
                             {"config", orchestrator::canonical_json(config)}};
-  if (r.scenario == "drum") {
+  const bool drum = config.kind() == orchestrator::ScenarioKind::drum;
+  if (drum) {
     profile << "depth_m,velocity_m_s,count\n";
     for (std::size_t k = 0; k < r.depth.depth.size(); ++k)
       profile << r.depth.depth[k] << ',' << r.depth.velocity[k] << ',' << r.depth.count[k] << '\n';
@@ -147,8 +148,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
   }
   write_text(out / "profile.csv", profile.str());
   write_text(out / "summary.json", summary.dump(2) + "\n");
-  std::cout << r.scenario << ": "
-            << (r.scenario == "drum" ? "regime " + engine::regime_name(r.regime) + ", " : "")
+  std::cout << r.scenario << ": " << (drum ? "regime " + engine::regime_name(r.regime) + ", " : "")
             << "Fr = " << r.Fr << "; wrote " << out.string()
             << "/{state,profile}.csv and summary.json\n";
   return 0;

@@ -276,15 +276,16 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
   reject_unknown_keys(run_j, slurry_run_keys(), file, run_path);
 
   RunConfig result;
-  engine::ModelParams model = parse_slurry_model(model_j, file, model_path, kind == "drum");
+  const bool drum = scenario_kind_named(kind) == ScenarioKind::drum;
+  engine::ModelParams model = parse_slurry_model(model_j, file, model_path, drum);
   SlurryConfig slurry;
   slurry.control = parse_slurry_run(run_j, file, run_path);
   try {
     engine::validate(model);
-    if (kind == "drum") {
-      const engine::DrumParams drum = parse_drum(scenario_j, file, scenario_path);
-      engine::validate(drum, model);
-      slurry.scenario = drum;
+    if (drum) {
+      const engine::DrumParams params = parse_drum(scenario_j, file, scenario_path);
+      engine::validate(params, model);
+      slurry.scenario = params;
     } else {
       const engine::InclineDamParams dam = parse_dam(scenario_j, file, scenario_path);
       engine::validate(dam, model);
@@ -317,7 +318,7 @@ json canonical_slurry_json(const RunConfig& config) {
     model["g"] = {m.gx, m.gy};
     run["depth_bins"] = c.depth_bins;
     // The speed as given (rpm or Fr): either parses back to the same omega.
-    scenario = {{"kind", "drum"},
+    scenario = {{"kind", scenario_kind_name(ScenarioKind::drum)},
                 {"D", drum->D},
                 {"fill", drum->fill},
                 {"packing", drum->packing},
@@ -331,7 +332,7 @@ json canonical_slurry_json(const RunConfig& config) {
   } else {
     const auto& dam = std::get<engine::InclineDamParams>(config.slurry()->scenario);
     run["surface_bins"] = c.surface_bins;
-    scenario = {{"kind", "incline_dam"},
+    scenario = {{"kind", scenario_kind_name(ScenarioKind::incline_dam)},
                 {"angle_deg", dam.angle_deg},
                 {"flow_height", dam.flow_height},
                 {"release_length", dam.release_length},
@@ -396,7 +397,8 @@ const std::vector<std::string>& slurry_run_keys() {
 }
 
 const std::vector<std::string>& scenario_kinds() {
-  static const std::vector<std::string> kinds = {"drum", "incline_dam"};
+  static const std::vector<std::string> kinds = {scenario_kind_name(ScenarioKind::drum),
+                                                 scenario_kind_name(ScenarioKind::incline_dam)};
   return kinds;
 }
 
@@ -406,7 +408,7 @@ const std::vector<std::string>& scenario_keys(const std::string& kind) {
   static const std::vector<std::string> dam = {"kind",           "angle_deg",    "flow_height",
                                                "release_length", "run_length",   "H_over_h",
                                                "runout_length",  "wall_spacing", "seed"};
-  return kind == "drum" ? drum : dam;
+  return scenario_kind_named(kind) == ScenarioKind::drum ? drum : dam;
 }
 
 int slurry_grain_count(const engine::ModelParams& model, const SlurryConfig& slurry) {
@@ -416,6 +418,31 @@ int slurry_grain_count(const engine::ModelParams& model, const SlurryConfig& slu
   const double grain_area = M_PI * model.d * model.d / 4;
   return std::max(
       1, static_cast<int>(std::lround(0.82 * dam.flow_height * dam.release_length / grain_area)));
+}
+
+std::optional<ScenarioKind> scenario_kind_named(const std::string& name) {
+  for (ScenarioKind kind : {ScenarioKind::crowd, ScenarioKind::drum, ScenarioKind::incline_dam})
+    if (scenario_kind_name(kind) == name) return kind;
+  return std::nullopt;
+}
+
+std::string scenario_kind_name(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::drum:
+      return "drum";
+    case ScenarioKind::incline_dam:
+      return "incline_dam";
+    case ScenarioKind::crowd:
+      break;
+  }
+  return "";
+}
+
+ScenarioKind RunConfig::kind() const {
+  const SlurryConfig* s = slurry();
+  if (!s) return ScenarioKind::crowd;
+  return std::holds_alternative<engine::DrumParams>(s->scenario) ? ScenarioKind::drum
+                                                                 : ScenarioKind::incline_dam;
 }
 
 int RunConfig::particle_count() const {

@@ -47,10 +47,17 @@ ORDER BY bin)sql";
 constexpr const char* kRegimes[] = {"slipping", "rolling", "cataracting", "centrifuging"};
 constexpr const char* kRegimeColours[] = {"#7f7f7f", "#1f77b4", "#ff7f0e", "#d62728"};
 
+// The kind of the slurry run in row i (its `scenario` column).
+orchestrator::ScenarioKind kind_of(const SqlRows& rows, std::size_t i) {
+  const std::string name = rows.text(i, "scenario");
+  if (const auto kind = orchestrator::scenario_kind_named(name)) return *kind;
+  throw ResultsError("unknown slurry scenario '" + name + "' in the database");
+}
+
 std::string slurry_label(const SqlRows& rows, std::size_t i) {
   std::ostringstream label;
   label << "Cv " << display_number(rows.number_or_nan(i, "Cv")) << " Pa s";
-  if (rows.text(i, "scenario") == "drum")
+  if (kind_of(rows, i) == orchestrator::ScenarioKind::drum)
     label << ", Fr " << display_number(rows.number_or_nan(i, "Fr")) << " ("
           << display_number(rows.number_or_nan(i, "rpm")) << " rpm), " << rows.text(i, "regime");
   else
@@ -62,15 +69,15 @@ std::string slurry_label(const SqlRows& rows, std::size_t i) {
 
 }  // namespace
 
-std::string study_scenario(const ResultsDatabase& db, const std::string& study) {
+orchestrator::ScenarioKind study_scenario(const ResultsDatabase& db, const std::string& study) {
   const SqlRows table = db.query(
       "SELECT COUNT(*) AS n FROM sqlite_master WHERE type = 'table' AND name = 'slurry_runs'");
-  if (table.number(0, "n").value_or(0) == 0) return "";
+  if (table.number(0, "n").value_or(0) == 0) return orchestrator::ScenarioKind::crowd;
   const SqlRows rows = db.query(
       "SELECT s.scenario FROM study_runs sr JOIN slurry_runs s ON s.run_id = sr.run_id "
       "WHERE sr.study = ?1 LIMIT 1",
       {study});
-  return rows.empty() ? "" : rows.text(0, "scenario");
+  return rows.empty() ? orchestrator::ScenarioKind::crowd : kind_of(rows, 0);
 }
 
 std::vector<ChosenRun> choose_slurry_runs(const ResultsDatabase& db, const std::string& study,
@@ -92,7 +99,7 @@ std::vector<ChosenRun> choose_slurry_runs(const ResultsDatabase& db, const std::
         skipped.push_back(id + (matches.empty() ? " (not a done run of " + study + ")"
                                                 : " (prefix of several runs)"));
     }
-  } else if (!rows.empty() && rows.text(0, "scenario") == "drum") {
+  } else if (!rows.empty() && kind_of(rows, 0) == orchestrator::ScenarioKind::drum) {
     for (const char* regime : kRegimes)
       for (std::size_t i = 0; i < rows.size(); ++i)
         if (rows.text(i, "regime") == regime) {

@@ -73,14 +73,14 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   const auto keep = [&figures](std::optional<Figure> f) {
     if (f) figures.push_back(std::make_unique<Figure>(std::move(*f)));
   };
-  const std::string scenario = study_scenario(db, study.name);
-  if (!scenario.empty()) {
+  const orchestrator::ScenarioKind scenario = study_scenario(db, study.name);
+  if (scenario != orchestrator::ScenarioKind::crowd) {
     // A slurry grid: its own figures, then snapshots of the chosen runs.
     readme.scenario = scenario;
     readme.chosen_runs = choose_slurry_runs(db, study.name, options.runs, readme.skipped_runs);
     for (const std::string& skipped : readme.skipped_runs)
       err << "warning: " << study.name << ": --runs " << skipped << "\n";
-    if (scenario == "drum") {
+    if (scenario == orchestrator::ScenarioKind::drum) {
       keep(drum_regime_map_figure(db, study.name));
       keep(depth_profile_figure(db, study.name, readme.chosen_runs));
     } else {
@@ -108,7 +108,7 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
     for (Figure& f : impulse_figures(db, study.name)) keep(std::move(f));
   }
 
-  if (scenario.empty()) {
+  if (scenario == orchestrator::ScenarioKind::crowd) {
     readme.chosen_runs = choose_runs(db, study.name, options.runs, readme.skipped_runs);
     for (const std::string& skipped : readme.skipped_runs)
       err << "warning: " << study.name << ": --runs " << skipped << "\n";

@@ -80,10 +80,10 @@ std::string StudyReadme::markdown() const {
 
   if (!chosen_runs.empty()) {
     md << "## Runs of the per-run figures\n\n";
-    if (scenario == "drum")
+    if (scenario == orchestrator::ScenarioKind::drum)
       md << "The velocity-depth profiles and snapshots show these runs (chosen with `--runs`, or "
             "by default the first run of each regime by Cv, then Fr):\n\n";
-    else if (!scenario.empty())
+    else if (scenario != orchestrator::ScenarioKind::crowd)
       md << "Snapshots show these runs (chosen with `--runs`, or by default the first, middle "
             "and last done run by Cv, then H/h):\n\n";
     else

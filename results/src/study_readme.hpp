@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/run_config.hpp"
 #include "sweep/results/figure.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep/results/run_figures.hpp"
@@ -19,7 +20,7 @@ struct ReadmeFigure {
 
 struct StudyReadme {
   std::string study, kind, description, db_path;
-  std::string scenario;  ///< "drum" or "incline_dam" for a slurry study, else ""
+  orchestrator::ScenarioKind scenario = orchestrator::ScenarioKind::crowd;
   std::vector<std::pair<std::string, long>> runs_by_status;
   std::optional<CriticalPointAnalysis> critical_points;
   std::vector<ChosenRun> chosen_runs;

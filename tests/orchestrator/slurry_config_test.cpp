@@ -95,6 +95,25 @@ TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
   EXPECT_NE(run_identity(parse_run_config(viscous, "v"), "", std::nullopt), id);
 }
 
+TEST(SlurryConfig, TheScenarioTypeSaysTheKind) {
+  const RunConfig drum = parse_run_config(json::parse(kDrum), "d.json");
+  const RunConfig dam = parse_run_config(json::parse(kDam), "i.json");
+  const RunConfig crowd = parse_run_config(json::object(), "c.json");
+  EXPECT_EQ(drum.kind(), ScenarioKind::drum);
+  EXPECT_EQ(dam.kind(), ScenarioKind::incline_dam);
+  EXPECT_EQ(crowd.kind(), ScenarioKind::crowd);
+  for (ScenarioKind kind : {ScenarioKind::crowd, ScenarioKind::drum, ScenarioKind::incline_dam})
+    EXPECT_EQ(scenario_kind_named(scenario_kind_name(kind)), kind);
+  EXPECT_EQ(scenario_kind_name(drum.kind()), engine::scenario_name(drum.slurry()->scenario));
+  EXPECT_FALSE(scenario_kind_named("Drum"));
+  // Size, place and seed from the scenario, not from an arena.
+  EXPECT_EQ(drum.radius(), 0.05);
+  EXPECT_EQ(crowd.radius(), crowd.sim.arena.R);
+  EXPECT_EQ(crowd.particle_count(), crowd.sim.arena.agent_count());
+  EXPECT_EQ(drum.seed(), std::get<engine::DrumParams>(drum.slurry()->scenario).seed);
+  EXPECT_THROW(drum.control(), std::bad_variant_access);
+}
+
 TEST(SlurryConfig, CrowdConfigsKeepTheirCanonicalJsonAndRunIds) {
   // Pinned from the code before slurries existed: crowd run ids must not change.
   const RunConfig config = parse_run_config(json::parse(R"({

@@ -32,9 +32,9 @@ bool contains(const std::string& text, const std::string& part) {
 }
 
 TEST_F(SlurryFigures, StudiesKnowTheirScenario) {
-  EXPECT_EQ(study_scenario(db(), "tiny-drum"), "drum");
-  EXPECT_EQ(study_scenario(db(), "tiny-dam"), "incline_dam");
-  EXPECT_EQ(study_scenario(db(), "tiny-grid"), "");
+  EXPECT_EQ(study_scenario(db(), "tiny-drum"), orchestrator::ScenarioKind::drum);
+  EXPECT_EQ(study_scenario(db(), "tiny-dam"), orchestrator::ScenarioKind::incline_dam);
+  EXPECT_EQ(study_scenario(db(), "tiny-grid"), orchestrator::ScenarioKind::crowd);
 }
 
 TEST_F(SlurryFigures, RegimeMapHoldsEveryDrumRunOnce) {

@@ -31,6 +31,14 @@ struct SlurryConfig {
   engine::SlurryControl control;
 };
 
+/// A run's kind; a slurry's is named in configs ("kind") and in the database
+/// (slurry_runs.scenario) as "drum" or "incline_dam".
+enum class ScenarioKind { crowd, drum, incline_dam };
+/// The kind of that name ("" for a crowd); nullopt for an unknown name.
+std::optional<ScenarioKind> scenario_kind_named(const std::string& name);
+/// "drum", "incline_dam", or "" for a crowd.
+std::string scenario_kind_name(ScenarioKind kind);
+
 /// A crowd in its circular arena (RunConfig::sim.arena) and its run control.
 struct CrowdScenario {
   engine::RunControl control;
@@ -46,6 +54,7 @@ struct RunConfig {
   RunScenario scenario;
 
   bool is_slurry() const { return std::holds_alternative<SlurryConfig>(scenario); }
+  ScenarioKind kind() const;
   /// The slurry's scenario and control; nullptr for a crowd run.
   const SlurryConfig* slurry() const { return std::get_if<SlurryConfig>(&scenario); }
   /// A crowd run's control (std::bad_variant_access for a slurry run).

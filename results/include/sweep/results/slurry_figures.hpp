@@ -8,15 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/run_config.hpp"
 #include "sweep/results/figure.hpp"
 #include "sweep/results/results_database.hpp"
 #include "sweep/results/run_figures.hpp"
 
 namespace sweep::results {
 
-/// "drum" or "incline_dam" when the study's runs are slurry runs, "" for a crowd study
+/// drum or incline_dam when the study's runs are slurry runs, crowd for a crowd study
 /// (and for a database written before slurries existed).
-std::string study_scenario(const ResultsDatabase& db, const std::string& study);
+orchestrator::ScenarioKind study_scenario(const ResultsDatabase& db, const std::string& study);
 
 /// Done slurry runs for the per-run figures: those in `requested` (ids or unique prefixes),
 /// else for a drum the first run of each regime (by Cv, then Fr), for an incline the first,
