@@ -137,6 +137,10 @@ TEST_F(Cli, BadInputGetsOneClearMessageAndExitCodeTwo) {
       {R"({"model": {"h": 0.1}})", "/model/h: h = 0.1: must be >= d = 0.5 m"},
       {R"({"model": {"R": 3, "R_over_d": 6}})", "give either 'R' or 'R_over_d'"},
       {R"({"run": {"steady_state": {"windw": 3}}})", "did you mean 'window'?"},
+      {R"({"model": {"crowd_interval": 2.5}})",
+       "/model/crowd_interval: expected a whole number in [1, 100000] steps, got number 2.5"},
+      {R"({"model": {"crowd_interval": 0}})",
+       "/model/crowd_interval: = 0: must be a whole number in [1, 100000] steps"},
   };
   for (const Case& c : cases) {
     const std::string path = file("bad.json", c.config);
