@@ -105,7 +105,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
     throw std::invalid_argument(
         "--initial is for crowd configs; a slurry run starts from its "
         "scenario's own initial state");
-  const orchestrator::SlurryConfig& slurry = *config.slurry;
+  const orchestrator::SlurryConfig& slurry = *config.slurry();
   engine::SlurryRun run(config.sim.model, slurry.scenario, slurry.control, {}, options.threads);
   const auto start = std::chrono::steady_clock::now();
   while (!run.advance(1)) {
@@ -124,7 +124,8 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
                             {"wall_seconds", wall},
                             {"Fr", r.Fr},
                             {"config", orchestrator::canonical_json(config)}};
-  if (r.scenario == "drum") {
+  const bool drum = config.kind() == orchestrator::ScenarioKind::drum;
+  if (drum) {
     profile << "depth_m,velocity_m_s,count\n";
     for (std::size_t k = 0; k < r.depth.depth.size(); ++k)
       profile << r.depth.depth[k] << ',' << r.depth.velocity[k] << ',' << r.depth.count[k] << '\n';
@@ -147,8 +148,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
   }
   write_text(out / "profile.csv", profile.str());
   write_text(out / "summary.json", summary.dump(2) + "\n");
-  std::cout << r.scenario << ": "
-            << (r.scenario == "drum" ? "regime " + engine::regime_name(r.regime) + ", " : "")
+  std::cout << r.scenario << ": " << (drum ? "regime " + engine::regime_name(r.regime) + ", " : "")
             << "Fr = " << r.Fr << "; wrote " << out.string()
             << "/{state,profile}.csv and summary.json\n";
   return 0;
@@ -156,12 +156,12 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
 
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
-  if (config.slurry) return simulate_slurry(options, config);
+  if (config.is_slurry()) return simulate_slurry(options, config);
   engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
                                                           : engine::read_state_csv(options.initial);
   engine::SimulationParams sim = config.sim;
   if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
-  engine::RunProtocol run(sim, config.control, std::move(initial), options.threads);
+  engine::RunProtocol run(sim, config.control(), std::move(initial), options.threads);
 
   const bool terminal = ::isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();

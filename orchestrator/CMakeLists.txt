@@ -1,5 +1,6 @@
 add_library(sweep_orchestrator
   src/run_config.cpp
+  src/parameter_table.cpp
   src/content_hash.cpp
   src/value_list.cpp
   src/run_graph.cpp
@@ -11,7 +12,13 @@ add_library(sweep_orchestrator
   src/study_file.cpp
   src/sqlite_connection.cpp
   src/store.cpp
+  src/store_schema.cpp
+  src/store_views.cpp
+  src/store_runs.cpp
+  src/store_crowd_records.cpp
+  src/store_slurry_records.cpp
   src/scheduler.cpp
+  src/run_result.cpp
   src/engine_run_executor.cpp
   src/cost_estimate.cpp
   src/progress_display.cpp

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/run_config.hpp"
 #include "sweep/results/figure.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep/results/run_figures.hpp"
@@ -19,18 +20,14 @@ struct ReadmeFigure {
 
 struct StudyReadme {
   std::string study, kind, description, db_path;
-  std::string scenario;  ///< "drum" or "incline_dam" for a slurry study, else ""
+  orchestrator::ScenarioKind scenario = orchestrator::ScenarioKind::crowd;
   std::vector<std::pair<std::string, long>> runs_by_status;
   std::optional<CriticalPointAnalysis> critical_points;
-  std::optional<SqlRows> critical_points_view;  ///< the `critical_points` view's rows
   std::vector<ChosenRun> chosen_runs;
   std::vector<std::string> skipped_runs;
   std::vector<ReadmeFigure> figures;
 
   std::string markdown() const;
 };
-
-/// The SQL the README shows for the `critical_points` view (?1: the study).
-extern const char* const kCriticalPointViewSql;
 
 }  // namespace sweep::results

@@ -3,11 +3,13 @@
 sweep_test_binary(orchestrator_tests
   value_list_test.cpp
   slurry_config_test.cpp
+  parameter_table_test.cpp
   slurry_store_test.cpp
   study_expansion_test.cpp
   study_errors_test.cpp
   fraction_bisection_test.cpp
   store_test.cpp
+  store_schema_test.cpp
   scheduler_test.cpp
   engine_runs_test.cpp
   study_cli_test.cpp

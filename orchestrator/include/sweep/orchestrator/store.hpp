@@ -3,7 +3,8 @@
 // run's results, time series, profiles, histograms, MSD, final states, in-flight
 // checkpoints and bisection probes, slurry runs and their profiles; views for hysteresis
 // loops, critical points, phase maps, impulse thresholds, drum regimes and dam Froude numbers. The
-// schema is in store.cpp and the README.
+// schema and its migrations are in store_schema.cpp, the views in store_views.cpp, and the
+// README.
 //
 // One connection, one writer: every method takes the store's mutex, and each finished run
 // is written in one transaction (all of it, or none of it after a crash).
@@ -20,6 +21,7 @@
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/slurry.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/run_result.hpp"
 #include "sweep/orchestrator/study.hpp"
 
 namespace sweep::orchestrator {
@@ -34,8 +36,10 @@ enum class RunStatus { pending, running, done, failed, blocked };
 std::string status_name(RunStatus status);
 RunStatus status_from_name(const std::string& name);
 
-/// Schema version in the `meta` table; a database of another version is refused.
-constexpr int kSchemaVersion = 1;
+/// Layout version (PRAGMA user_version, and meta.schema_version): older databases are
+/// migrated at a read-write open (store_schema.hpp), newer ones refused.
+///   1: the first layout; 2: runs.crowd_interval.
+constexpr int kSchemaVersion = 2;
 
 /// A query's answer, every value as text (nullopt for NULL, "<blob N bytes>" for blobs).
 struct QueryTable {
@@ -87,16 +91,13 @@ class Store {
                        double sim_time_s, double wall_s);
   std::optional<InFlightCheckpoint> checkpoint(const std::string& run_id);
 
-  /// The whole of a finished run in one transaction: status, results, the series the
-  /// output options ask for, the final state when kept, the probe outcome; drops the
+  /// The whole of a finished run, crowd or slurry, in one transaction: status, results
+  /// (crowd: results; slurry: slurry_results), the series and profiles the output options
+  /// ask for, the final state when kept, the probe outcome (bisection probes); drops the
   /// checkpoint.
-  void record_done(const RunNode& node, const engine::RunResult& result, double wall_s, int threads,
-                   const OutputOptions& output, bool keep_final_state,
-                   const std::optional<ProbeOutcome>& probe);
-  /// The same for a slurry run: runs, slurry_results, depth or free-surface profile
-  /// (output.profiles), slurry_samples (output.samples), the final state when kept.
-  void record_slurry_done(const RunNode& node, const engine::SlurryResult& result, double wall_s,
-                          int threads, const OutputOptions& output, bool keep_final_state);
+  void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
+              const OutputOptions& output, bool keep_final_state,
+              const std::optional<ProbeOutcome>& probe = std::nullopt);
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
 
   std::optional<engine::ParticleState> final_state(const std::string& run_id);
