@@ -1,6 +1,7 @@
-// `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator.
+// `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator
+// (orchestrator/src/study_runner.cpp does the work).
 
-#include "sweep/orchestrator/study_commands.hpp"
+#include "sweep/orchestrator/study_runner.hpp"
 
 #include <unistd.h>
 

@@ -16,7 +16,7 @@ add_library(sweep_orchestrator
   src/cost_estimate.cpp
   src/progress_display.cpp
   src/stop_signal.cpp
-  src/study_commands.cpp
+  src/study_runner.cpp
 )
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator

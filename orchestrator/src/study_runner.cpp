@@ -1,4 +1,4 @@
-#include "sweep/orchestrator/study_commands.hpp"
+#include "sweep/orchestrator/study_runner.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
