@@ -1,14 +1,13 @@
 // `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator
 // (orchestrator/src/study_runner.cpp does the work).
 
-#include "sweep/orchestrator/study_runner.hpp"
-
 #include <unistd.h>
 
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "sweep/orchestrator/study_runner.hpp"
 
 namespace sweep::apps {
 namespace {

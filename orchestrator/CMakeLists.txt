@@ -12,6 +12,7 @@ add_library(sweep_orchestrator
   src/sqlite_connection.cpp
   src/store.cpp
   src/scheduler.cpp
+  src/thread_pool_dispatcher.cpp
   src/engine_run_executor.cpp
   src/cost_estimate.cpp
   src/progress_display.cpp

@@ -6,7 +6,6 @@
 
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/impulse.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 
 namespace sweep::orchestrator {
 
@@ -35,8 +34,8 @@ RunPosition position(const engine::SlurryRun& run) {
 // false if it was stopped.
 template <typename Run>
 bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& activity,
-                int threads, double interval, double earlier_wall_s, clock::time_point started,
-                int& most_threads) {
+                const std::stop_token& stop, int threads, double interval, double earlier_wall_s,
+                clock::time_point started, int& most_threads) {
   most_threads = std::max(most_threads, run.threads());
   auto last_checkpoint = clock::now();
   const auto save = [&] {
@@ -53,7 +52,7 @@ bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& 
       run.set_threads(threads);
       most_threads = std::max(most_threads, run.threads());
     }
-    if (stop_requested()) {
+    if (stop.stop_requested()) {
       save();
       return false;
     }
@@ -65,8 +64,9 @@ bool run_to_end(Run& run, const std::string& run_id, Store& store, RunActivity& 
 // One run of either kind: resumed from its checkpoint if the store holds one this engine
 // can read, else started afresh; then run to its end (or to a stop request).
 template <typename Run, typename Resume, typename Start, typename Keep>
-RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, double interval,
-                 const Resume& resume, const Start& start, const Keep& keep) {
+RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
+                 const std::stop_token& stop, double interval, const Resume& resume,
+                 const Start& start, const Keep& keep) {
   const auto started = clock::now();
   RunOutcome outcome;
   double earlier_wall_s = 0;
@@ -82,8 +82,8 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, doubl
       }
     }
     if (!run) run.emplace(start(threads));
-    if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s, started,
-                   outcome.threads)) {
+    if (run_to_end(*run, node.run_id, store, activity, stop, threads, interval, earlier_wall_s,
+                   started, outcome.threads)) {
       keep(*run, outcome);
       outcome.kind = RunOutcome::Kind::done;
     } else {
@@ -98,12 +98,13 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, doubl
 }
 }  // namespace
 
-RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity) {
+RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity,
+                                      std::stop_token stop) {
   const RunNode& node = task.node;
   const engine::SimulationParams& sim = node.config.sim;
   if (const std::optional<SlurryConfig>& slurry = node.config.slurry) {
     return drive<engine::SlurryRun>(
-        node, store_, activity, checkpoint_interval_s_,
+        node, store_, activity, stop, checkpoint_interval_s_,
         [&](const std::vector<std::uint8_t>& blob, int threads) {
           return engine::SlurryRun::resume(sim.model, slurry->scenario, slurry->control, blob,
                                            threads);
@@ -115,7 +116,7 @@ RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity
         [](const engine::SlurryRun& run, RunOutcome& outcome) { outcome.slurry = run.result(); });
   }
   return drive<engine::RunProtocol>(
-      node, store_, activity, checkpoint_interval_s_,
+      node, store_, activity, stop, checkpoint_interval_s_,
       [&](const std::vector<std::uint8_t>& blob, int threads) {
         return engine::RunProtocol::resume(sim, node.config.control, blob, threads);
       },

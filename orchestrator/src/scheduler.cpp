@@ -1,104 +1,17 @@
 #include "sweep/orchestrator/scheduler.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <exception>
-#include <map>
-#include <memory>
-#include <mutex>
-#include <thread>
+#include <stop_token>
 
 #include "sweep/orchestrator/cost_estimate.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 
 namespace sweep::orchestrator {
 namespace {
 
 using clock = std::chrono::steady_clock;
-
-enum class NodeState { pending, in_flight, done, failed, blocked };
-
-struct Completion {
-  std::size_t index;
-  RunOutcome outcome;
-};
-
-// Fixed threads that take runs from a queue; a run with t threads holds one of them and
-// lets the engine start t - 1 more, so `jobs` pool threads always suffice.
-class WorkerPool {
- public:
-  WorkerPool(int workers, RunExecutor& executor) : executor_(executor) {
-    for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
-  }
-  ~WorkerPool() {
-    {
-      std::lock_guard lock(mutex_);
-      closing_ = true;
-    }
-    work_ready_.notify_all();
-    for (std::thread& t : threads_) t.join();
-  }
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-
-  void submit(std::size_t index, RunTask task, std::shared_ptr<RunActivity> activity) {
-    {
-      std::lock_guard lock(mutex_);
-      queue_.push_back(Job{index, std::move(task), std::move(activity)});
-    }
-    work_ready_.notify_one();
-  }
-
-  std::vector<Completion> wait(std::chrono::milliseconds timeout) {
-    std::unique_lock lock(mutex_);
-    finished_ready_.wait_for(lock, timeout, [&] { return !finished_.empty(); });
-    std::vector<Completion> out;
-    out.swap(finished_);
-    return out;
-  }
-
- private:
-  struct Job {
-    std::size_t index;
-    RunTask task;
-    std::shared_ptr<RunActivity> activity;
-  };
-
-  void work() {
-    for (;;) {
-      Job job;
-      {
-        std::unique_lock lock(mutex_);
-        work_ready_.wait(lock, [&] { return closing_ || !queue_.empty(); });
-        if (queue_.empty()) return;
-        job = std::move(queue_.front());
-        queue_.pop_front();
-      }
-      RunOutcome outcome;
-      try {
-        outcome = executor_.execute(job.task, *job.activity);
-      } catch (const std::exception& error) {  // executors should not throw; be safe anyway
-        outcome.kind = RunOutcome::Kind::failed;
-        outcome.error = error.what();
-      }
-      {
-        std::lock_guard lock(mutex_);
-        finished_.push_back(Completion{job.index, std::move(outcome)});
-      }
-      finished_ready_.notify_one();
-    }
-  }
-
-  RunExecutor& executor_;
-  std::mutex mutex_;
-  std::condition_variable work_ready_, finished_ready_;
-  std::deque<Job> queue_;
-  std::vector<Completion> finished_;
-  bool closing_ = false;
-  std::vector<std::thread> threads_;
-};
 
 std::string describe(const engine::RunResult& r, double wall_s) {
   char text[192];
@@ -140,249 +53,300 @@ Scheduler::Scheduler(Study& study, RunGraph& graph, Store& store, RunExecutor& e
                      SchedulerOptions options, ProgressDisplay* display)
     : study_(study),
       graph_(graph),
-      store_(store),
-      executor_(executor),
+      own_ledger_(std::make_unique<StoreLedger>(store)),
+      own_dispatcher_(std::make_unique<ThreadPoolDispatcher>(std::max(1, options.jobs), executor)),
+      ledger_(*own_ledger_),
+      dispatcher_(*own_dispatcher_),
       options_(options),
       display_(display) {
   if (options_.jobs < 1) options_.jobs = 1;
 }
 
-SchedulerReport Scheduler::run() {
-  SchedulerReport report;
-  const StudyDefinition& def = study_.definition();
-  const auto started = clock::now();
-  std::vector<NodeState> state;
-  std::vector<double> cost;  // estimated agent-steps per node, for the ETA
-  std::map<std::size_t, std::shared_ptr<RunActivity>> in_flight;
-  std::map<std::size_t, int> slots;
-  int used_slots = 0;
-  double work_done = 0;  // estimated agent-steps of runs finished this session
-  std::exception_ptr fatal;
-  bool stopping = false;
+Scheduler::Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatcher& dispatcher,
+                     SchedulerOptions options, ProgressDisplay* display)
+    : study_(study),
+      graph_(graph),
+      ledger_(ledger),
+      dispatcher_(dispatcher),
+      options_(options),
+      display_(display) {
+  if (options_.jobs < 1) options_.jobs = 1;
+}
 
-  const auto parent_state = [&](std::size_t i) {
-    const auto& parent = graph_.node(i).parent;
-    return parent ? state[*parent] : NodeState::done;
-  };
+Scheduler::~Scheduler() = default;
 
-  // Blocks `i` and, transitively, its dependants that are still waiting.
-  const auto block = [&](std::size_t i, const std::string& reason) {
-    std::vector<std::size_t> stack = {i};
-    while (!stack.empty()) {
-      const std::size_t n = stack.back();
-      stack.pop_back();
-      if (state[n] != NodeState::pending) continue;
-      state[n] = NodeState::blocked;
-      store_.set_status(graph_.node(n).run_id, RunStatus::blocked, reason);
-      study_.on_run_failed(graph_, n);
-      for (std::size_t child : graph_.children(n)) stack.push_back(child);
+void Scheduler::reset() {
+  report_ = SchedulerReport{};
+  state_.clear();
+  cost_.clear();
+  in_flight_.clear();
+  slots_.clear();
+  used_slots_ = 0;
+  work_done_ = 0;
+  halt_ = std::stop_source{};
+  started_ = clock::now();
+}
+
+Scheduler::NodeState Scheduler::parent_state(std::size_t i) const {
+  const auto& parent = graph_.node(i).parent;
+  return parent ? state_[*parent] : NodeState::done;
+}
+
+// Blocks `i` and, transitively, its dependants that are still waiting.
+void Scheduler::block_dependants(std::size_t i, const std::string& reason) {
+  std::vector<std::size_t> stack = {i};
+  while (!stack.empty()) {
+    const std::size_t n = stack.back();
+    stack.pop_back();
+    if (state_[n] != NodeState::pending) continue;
+    state_[n] = NodeState::blocked;
+    ledger_.set_status(graph_.node(n).run_id, RunStatus::blocked, reason);
+    study_.on_run_failed(graph_, n);
+    for (std::size_t child : graph_.children(n)) stack.push_back(child);
+  }
+}
+
+// Brings nodes [state_.size(), graph.size()) in: their status from the ledger.
+void Scheduler::sync_new_nodes() {
+  for (std::size_t i = state_.size(); i < graph_.size(); ++i) {
+    const RunNode& node = graph_.node(i);
+    state_.push_back(NodeState::pending);
+    cost_.push_back(node.external ? 0 : run_cost(node.config).expected_particle_steps());
+    if (node.external) {
+      // Done in another study (checked at expansion): its outcome still matters here.
+      state_[i] = NodeState::done;
+      if (std::optional<RunSummary> summary = ledger_.summary(node.run_id))
+        study_.on_run_done(graph_, i, *summary);
+      continue;
     }
-  };
-
-  // Brings nodes [state.size(), graph.size()) in: their status from the store.
-  const auto sync = [&] {
-    for (std::size_t i = state.size(); i < graph_.size(); ++i) {
-      const RunNode& node = graph_.node(i);
-      state.push_back(NodeState::pending);
-      cost.push_back(node.external ? 0 : run_cost(node.config).expected_particle_steps());
-      if (node.external) {
-        // Done in another study (checked at expansion): its outcome still matters here.
-        state[i] = NodeState::done;
-        if (std::optional<RunSummary> summary = store_.summary(node.run_id))
-          study_.on_run_done(graph_, i, *summary);
+    const std::optional<RunStatus> stored = ledger_.status(node.run_id);
+    if (stored == RunStatus::done) {
+      if (std::optional<RunSummary> summary = ledger_.summary(node.run_id)) {
+        state_[i] = NodeState::done;
+        ++report_.already_done;
+        study_.on_run_done(graph_, i, *summary);
         continue;
       }
-      const std::optional<RunStatus> stored = store_.status(node.run_id);
-      if (stored == RunStatus::done) {
-        if (std::optional<RunSummary> summary = store_.summary(node.run_id)) {
-          state[i] = NodeState::done;
-          ++report.already_done;
-          study_.on_run_done(graph_, i, *summary);
-          continue;
-        }
-      }
-      const NodeState parent = parent_state(i);
-      if (parent == NodeState::failed || parent == NodeState::blocked) {
-        block(i, "starts from run " + graph_.node(*node.parent).run_id + ", which did not finish");
-      } else if (stored == RunStatus::failed && !options_.retry_failed) {
-        state[i] = NodeState::failed;
-        report.failures.push_back(label(node) +
-                                  ": failed in an earlier session (--retry-failed "
-                                  "runs it again)");
-        study_.on_run_failed(graph_, i);
-      } else if (stored && stored != RunStatus::pending) {
-        store_.set_status(node.run_id, RunStatus::pending);  // e.g. in flight at a crash
-      }
     }
-  };
-
-  const auto snapshot = [&] {
-    ProgressSnapshot s;
-    double remaining = 0, progressed = work_done;
-    for (std::size_t i = 0; i < state.size(); ++i) {
-      if (graph_.node(i).external) continue;
-      ++s.total;
-      switch (state[i]) {
-        case NodeState::done:
-          ++s.done;
-          break;
-        case NodeState::failed:
-          ++s.failed;
-          break;
-        case NodeState::blocked:
-          ++s.blocked;
-          break;
-        case NodeState::pending:
-          remaining += cost[i];
-          break;
-        case NodeState::in_flight: {
-          const RunActivity& a = *in_flight.at(i);
-          s.running.push_back(
-              {label(graph_.node(i)), a.threads.load(), a.fraction.load(), a.sim_time_s.load()});
-          remaining += cost[i] * (1 - a.fraction.load());
-          progressed += cost[i] * a.fraction.load();
-          break;
-        }
-      }
+    const NodeState parent = parent_state(i);
+    if (parent == NodeState::failed || parent == NodeState::blocked) {
+      block_dependants(
+          i, "starts from run " + graph_.node(*node.parent).run_id + ", which did not finish");
+    } else if (stored == RunStatus::failed && !options_.retry_failed) {
+      state_[i] = NodeState::failed;
+      report_.failures.push_back(label(node) +
+                                 ": failed in an earlier session (--retry-failed "
+                                 "runs it again)");
+      study_.on_run_failed(graph_, i);
+    } else if (stored && stored != RunStatus::pending) {
+      ledger_.set_status(node.run_id, RunStatus::pending);  // e.g. in flight at a crash
     }
-    s.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
-    if (progressed > 0 && s.elapsed_s > 2) s.eta_s = remaining / (progressed / s.elapsed_s);
-    return s;
-  };
+  }
+}
 
-  WorkerPool pool(options_.jobs, executor_);
-
-  const auto start = [&](std::size_t i, int threads) {
-    const RunNode& node = graph_.node(i);
-    RunTask task{node, node.parent ? graph_.node(*node.parent).run_id : ""};
-    auto activity = std::make_shared<RunActivity>();
-    activity->threads = threads;
-    store_.mark_running(node.run_id, threads);
-    state[i] = NodeState::in_flight;
-    in_flight[i] = activity;
-    slots[i] = threads;
-    used_slots += threads;
-    pool.submit(i, std::move(task), activity);
-    if (display_) display_->run_started(label(node), threads, snapshot());
-  };
-
-  const auto ready_nodes = [&] {
-    std::vector<std::size_t> ready;
-    for (std::size_t i = 0; i < state.size(); ++i)
-      if (state[i] == NodeState::pending && parent_state(i) == NodeState::done) ready.push_back(i);
-    return ready;
-  };
-
-  const auto dispatch = [&] {
-    std::vector<std::size_t> ready = ready_nodes();
-    int free = options_.jobs - used_slots;
-    if (ready.empty() && free > 0) {
-      const std::vector<std::size_t> added = study_.propose(graph_, free);
-      if (!added.empty()) {
-        store_.add_runs(def, graph_, added);
-        sync();
-        ready = ready_nodes();
-      }
-    }
-    // Runs waiting while others hold several threads: take threads back one by one.
-    while (static_cast<std::size_t>(free) < ready.size()) {
-      auto widest = slots.end();
-      for (auto it = slots.begin(); it != slots.end(); ++it)
-        if (it->second > 1 && (widest == slots.end() || it->second > widest->second)) widest = it;
-      if (widest == slots.end()) break;
-      --widest->second;
-      in_flight.at(widest->first)->threads = widest->second;
-      --used_slots;
-      ++free;
-    }
-    if (ready.empty() || free <= 0) return;
-    const int n = std::min<int>(static_cast<int>(ready.size()), free);
-    for (int k = 0; k < n; ++k) start(ready[k], free / n + (k < free % n ? 1 : 0));
-  };
-
-  const auto finish = [&](Completion& c) {
-    const std::size_t i = c.index;
-    const RunNode& node = graph_.node(i);
-    used_slots -= slots.at(i);
-    // The threads the engine used, if it said (it may use fewer than it was given).
-    const int threads = c.outcome.threads > 0 ? c.outcome.threads : slots.at(i);
-    slots.erase(i);
-    in_flight.erase(i);
-    RunOutcome& outcome = c.outcome;
-    std::string text;
-    switch (outcome.kind) {
-      case RunOutcome::Kind::done: {
-        if (outcome.slurry) {
-          const bool keep = def.output.final_states || node.state_needed;
-          store_.record_slurry_done(node, *outcome.slurry, outcome.wall_s, threads, def.output,
-                                    keep);
-          state[i] = NodeState::done;
-          ++report.executed;
-          work_done += cost[i];
-          study_.on_run_done(graph_, i, slurry_summary(*outcome.slurry));
-          text = describe(*outcome.slurry, outcome.wall_s);
-          break;
-        }
-        const engine::RunResult& r = outcome.result;
-        const RunSummary summary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase)};
-        const std::optional<ProbeOutcome> probe = study_.probe_outcome(graph_, i, summary);
-        const bool keep =
-            def.output.final_states || node.state_needed || !graph_.children(i).empty();
-        store_.record_done(node, r, outcome.wall_s, threads, def.output, keep, probe);
-        state[i] = NodeState::done;
-        ++report.executed;
-        work_done += cost[i];
-        study_.on_run_done(graph_, i, summary);
-        text = describe(r, outcome.wall_s);
-        if (probe) text += probe->transitioned ? ", transitioned" : ", no transition";
+ProgressSnapshot Scheduler::snapshot() const {
+  ProgressSnapshot s;
+  double remaining = 0, progressed = work_done_;
+  for (std::size_t i = 0; i < state_.size(); ++i) {
+    if (graph_.node(i).external) continue;
+    ++s.total;
+    switch (state_[i]) {
+      case NodeState::done:
+        ++s.done;
+        break;
+      case NodeState::failed:
+        ++s.failed;
+        break;
+      case NodeState::blocked:
+        ++s.blocked;
+        break;
+      case NodeState::pending:
+        remaining += cost_[i];
+        break;
+      case NodeState::in_flight: {
+        const RunActivity& a = *in_flight_.at(i);
+        s.running.push_back(
+            {label(graph_.node(i)), a.threads.load(), a.fraction.load(), a.sim_time_s.load()});
+        remaining += cost_[i] * (1 - a.fraction.load());
+        progressed += cost_[i] * a.fraction.load();
         break;
       }
-      case RunOutcome::Kind::failed:
-        store_.record_failed(node.run_id, outcome.error, outcome.wall_s);
-        state[i] = NodeState::failed;
-        report.failures.push_back(label(node) + ": " + outcome.error);
-        study_.on_run_failed(graph_, i);
-        for (std::size_t child : graph_.children(i))
-          block(child, "starts from run " + node.run_id + ", which failed");
-        text = "FAILED: " + outcome.error;
-        break;
-      case RunOutcome::Kind::interrupted:
-        state[i] = NodeState::pending;
-        store_.set_status(node.run_id, RunStatus::pending);
-        ++report.interrupted;
-        text = "stopped; checkpoint saved, `sweep run` resumes it";
-        break;
     }
-    if (display_) display_->run_finished(label(node), text, snapshot());
-  };
+  }
+  s.elapsed_s = std::chrono::duration<double>(clock::now() - started_).count();
+  if (progressed > 0 && s.elapsed_s > 2) s.eta_s = remaining / (progressed / s.elapsed_s);
+  return s;
+}
 
+void Scheduler::start(std::size_t i, int threads) {
+  const RunNode& node = graph_.node(i);
+  RunTask task{node, node.parent ? graph_.node(*node.parent).run_id : ""};
+  auto activity = std::make_shared<RunActivity>();
+  activity->threads = threads;
+  ledger_.mark_running(node.run_id, threads);
+  state_[i] = NodeState::in_flight;
+  in_flight_[i] = activity;
+  slots_[i] = threads;
+  used_slots_ += threads;
+  dispatcher_.submit(i, std::move(task), activity, halt_.get_token());
+  if (display_) display_->run_started(label(node), threads, snapshot());
+}
+
+std::vector<std::size_t> Scheduler::take_ready() const {
+  std::vector<std::size_t> ready;
+  for (std::size_t i = 0; i < state_.size(); ++i)
+    if (state_[i] == NodeState::pending && parent_state(i) == NodeState::done) ready.push_back(i);
+  return ready;
+}
+
+bool Scheduler::add_generated_runs(int free_slots) {
+  const std::vector<std::size_t> added = study_.propose(graph_, free_slots);
+  if (added.empty()) return false;
+  ledger_.add_runs(study_.definition(), graph_, added);
+  sync_new_nodes();
+  return true;
+}
+
+// Runs waiting while others hold several threads: take threads back one by one, from the
+// widest run first.
+void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
+  while (static_cast<std::size_t>(free_slots) < waiting) {
+    auto widest = slots_.end();
+    for (auto it = slots_.begin(); it != slots_.end(); ++it)
+      if (it->second > 1 && (widest == slots_.end() || it->second > widest->second)) widest = it;
+    if (widest == slots_.end()) break;
+    --widest->second;
+    in_flight_.at(widest->first)->threads = widest->second;
+    --used_slots_;
+    ++free_slots;
+  }
+}
+
+void Scheduler::dispatch() {
+  std::vector<std::size_t> ready = take_ready();
+  int free = options_.jobs - used_slots_;
+  if (ready.empty() && free > 0 && add_generated_runs(free)) ready = take_ready();
+  reclaim_threads(ready.size(), free);
+  if (ready.empty() || free <= 0) return;
+  // The free threads shared out among the ready runs, the first ones getting the remainder.
+  const int n = std::min<int>(static_cast<int>(ready.size()), free);
+  for (int k = 0; k < n; ++k) start(ready[k], free / n + (k < free % n ? 1 : 0));
+}
+
+std::string Scheduler::on_slurry_done(std::size_t i, const RunOutcome& outcome, int threads) {
+  const StudyDefinition& def = study_.definition();
+  const RunNode& node = graph_.node(i);
+  const bool keep = def.output.final_states || node.state_needed;
+  ledger_.record_slurry_done(node, *outcome.slurry, outcome.wall_s, threads, def.output, keep);
+  state_[i] = NodeState::done;
+  ++report_.executed;
+  work_done_ += cost_[i];
+  study_.on_run_done(graph_, i, slurry_summary(*outcome.slurry));
+  return describe(*outcome.slurry, outcome.wall_s);
+}
+
+std::string Scheduler::on_done(std::size_t i, const RunOutcome& outcome, int threads) {
+  if (outcome.slurry) return on_slurry_done(i, outcome, threads);
+  const StudyDefinition& def = study_.definition();
+  const RunNode& node = graph_.node(i);
+  const engine::RunResult& r = outcome.result;
+  const RunSummary summary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase)};
+  const std::optional<ProbeOutcome> probe = study_.probe_outcome(graph_, i, summary);
+  // A run others start from keeps its final state whatever the output options say.
+  const bool keep = def.output.final_states || node.state_needed || !graph_.children(i).empty();
+  ledger_.record_done(node, r, outcome.wall_s, threads, def.output, keep, probe);
+  state_[i] = NodeState::done;
+  ++report_.executed;
+  work_done_ += cost_[i];
+  study_.on_run_done(graph_, i, summary);
+  std::string text = describe(r, outcome.wall_s);
+  if (probe) text += probe->transitioned ? ", transitioned" : ", no transition";
+  return text;
+}
+
+std::string Scheduler::on_failed(std::size_t i, const RunOutcome& outcome) {
+  const RunNode& node = graph_.node(i);
+  ledger_.record_failed(node.run_id, outcome.error, outcome.wall_s);
+  state_[i] = NodeState::failed;
+  report_.failures.push_back(label(node) + ": " + outcome.error);
+  study_.on_run_failed(graph_, i);
+  for (std::size_t child : graph_.children(i))
+    block_dependants(child, "starts from run " + node.run_id + ", which failed");
+  return "FAILED: " + outcome.error;
+}
+
+std::string Scheduler::on_interrupted(std::size_t i) {
+  state_[i] = NodeState::pending;
+  ledger_.set_status(graph_.node(i).run_id, RunStatus::pending);
+  ++report_.interrupted;
+  return "stopped; checkpoint saved, `sweep run` resumes it";
+}
+
+void Scheduler::on_finished(RunCompletion& c) {
+  const std::size_t i = c.index;
+  used_slots_ -= slots_.at(i);
+  // The threads the engine used, if it said (it may use fewer than it was given).
+  const int threads = c.outcome.threads > 0 ? c.outcome.threads : slots_.at(i);
+  slots_.erase(i);
+  in_flight_.erase(i);
+  std::string text;
+  switch (c.outcome.kind) {
+    case RunOutcome::Kind::done:
+      text = on_done(i, c.outcome, threads);
+      break;
+    case RunOutcome::Kind::failed:
+      text = on_failed(i, c.outcome);
+      break;
+    case RunOutcome::Kind::interrupted:
+      text = on_interrupted(i);
+      break;
+  }
+  if (display_) display_->run_finished(label(graph_.node(i)), text, snapshot());
+}
+
+void Scheduler::drain_in_flight() {
+  halt_.request_stop();
+  while (!in_flight_.empty()) {
+    for (RunCompletion& c : dispatcher_.collect(std::chrono::milliseconds(250)))
+      in_flight_.erase(c.index);
+  }
+}
+
+SchedulerReport Scheduler::final_report() {
+  for (std::size_t i = 0; i < state_.size(); ++i) {
+    if (graph_.node(i).external) continue;
+    ++report_.total;
+    if (state_[i] == NodeState::failed) ++report_.failed;
+    if (state_[i] == NodeState::blocked) ++report_.blocked;
+  }
+  return report_;
+}
+
+SchedulerReport Scheduler::run(std::stop_token stop) {
+  reset();
+  // A stop request reaches the runs in flight through halt_, which a fault also requests.
+  std::stop_callback forward(stop, [this] { halt_.request_stop(); });
+  bool stopping = false;
   try {
-    sync();
+    sync_new_nodes();
     for (;;) {
-      if (stop_requested()) stopping = true;
+      if (stop.stop_requested()) stopping = true;
       if (!stopping) dispatch();
-      if (in_flight.empty()) break;  // nothing running and nothing could start
-      std::vector<Completion> done = pool.wait(std::chrono::milliseconds(250));
-      for (Completion& c : done) finish(c);
+      if (in_flight_.empty()) break;  // nothing running and nothing could start
+      for (RunCompletion& c : dispatcher_.collect(std::chrono::milliseconds(250))) on_finished(c);
       if (display_) display_->tick(snapshot());
     }
+  } catch (const StoreError& error) {
+    // The store failed: stop handing out runs, let the runs in flight checkpoint (as far as
+    // the store lets them), and report the fault; the command fails loudly.
+    drain_in_flight();
+    report_.store_fault = error.what();
   } catch (...) {
-    // The store failed: let the runs in flight stop, then report the error.
-    fatal = std::current_exception();
-    request_stop();
-    while (!in_flight.empty()) {
-      for (Completion& c : pool.wait(std::chrono::milliseconds(250))) in_flight.erase(c.index);
-    }
+    drain_in_flight();
+    throw;
   }
-  if (fatal) std::rethrow_exception(fatal);
-
-  report.stopped = stopping;
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    if (graph_.node(i).external) continue;
-    ++report.total;
-    if (state[i] == NodeState::failed) ++report.failed;
-    if (state[i] == NodeState::blocked) ++report.blocked;
-  }
+  report_.stopped = stopping;
+  SchedulerReport report = final_report();
   if (display_) display_->close(snapshot());
   return report;
 }

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
+#include <stop_token>
 #include <thread>
 
 #include "sweep/orchestrator/cost_estimate.hpp"
@@ -218,8 +219,8 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
       store.add_runs(def, graph, restored);
     }
 
-    clear_stop_request();
-    StopSignalHandlers handlers;
+    std::stop_source stop;  // Ctrl-C and SIGTERM request it; nothing else does
+    StopSignalHandlers handlers(stop);
     std::unique_ptr<ProgressDisplay> display = make_progress_display(out, terminal);
     const bool dynamic = study->dynamic_estimate(graph).runs > 0;
     display->message("study " + def.name + " (" + def.kind +
@@ -229,7 +230,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     EngineRunExecutor executor(store, options.checkpoint_interval_s);
     Scheduler scheduler(*study, graph, store, executor,
                         SchedulerOptions{jobs, options.retry_failed}, display.get());
-    const SchedulerReport report = scheduler.run();
+    const SchedulerReport report = scheduler.run(stop.get_token());
 
     for (const std::string& line : study->report()) display->message(line);
     display->message(std::to_string(report.executed) + " runs executed, " +
@@ -237,10 +238,18 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
                      std::to_string(report.failed) + " failed, " + std::to_string(report.blocked) +
                      " blocked");
     for (const std::string& failure : report.failures) err << "failed: " << failure << "\n";
+    if (!report.store_fault.empty()) {
+      err << "error: the database failed during the run, so no more runs were started: "
+          << report.store_fault << "\n(database " << options.db_path
+          << "; runs in flight were stopped and checkpointed where the database allowed; "
+             "fix the cause, then `sweep run "
+          << options.study_file << "` resumes)\n";
+      return kExitStoreFault;
+    }
     if (report.stopped) {
       err << "stopped: " << report.interrupted << " runs checkpointed; `sweep run "
           << options.study_file << "` resumes\n";
-      return 130;
+      return kExitStopped;
     }
     return report.failed + report.blocked > 0 ? 1 : 0;
   } catch (const StoreError& error) {

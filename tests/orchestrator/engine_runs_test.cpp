@@ -9,7 +9,6 @@
 #include "scratch_dir.hpp"
 #include "stop_and_resume.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -34,7 +33,8 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   EngineRunExecutor executor(store, 0.0);  // checkpoint after every sample
 
   RunActivity uninterrupted_activity;
-  const RunOutcome uninterrupted = executor.execute({graph.node(0), ""}, uninterrupted_activity);
+  const RunOutcome uninterrupted =
+      executor.execute({graph.node(0), ""}, uninterrupted_activity, {});
   ASSERT_EQ(uninterrupted.kind, RunOutcome::Kind::done) << uninterrupted.error;
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
   store.record_done(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true, std::nullopt);
@@ -54,13 +54,14 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   unreadable.run_id = "0000000000000003";
   store.save_checkpoint(unreadable.run_id, {1, 2, 3, 4}, 1.0, 1.0);
   RunActivity unreadable_activity;
-  const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity);
+  const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity, {});
   ASSERT_EQ(restarted.kind, RunOutcome::Kind::done) << restarted.error;
   EXPECT_EQ(restarted.result.Vavg, uninterrupted.result.Vavg);
 
   // A chained run starts from the parent's final state (clock reset, same particles).
   RunActivity child_activity;
-  const RunOutcome child = executor.execute({graph.node(1), graph.node(0).run_id}, child_activity);
+  const RunOutcome child =
+      executor.execute({graph.node(1), graph.node(0).run_id}, child_activity, {});
   ASSERT_EQ(child.kind, RunOutcome::Kind::done) << child.error;
   EXPECT_NEAR(child.result.final_state.time, uninterrupted.result.final_state.time, 0.01);
   EXPECT_EQ(child.result.final_state.n_agents, uninterrupted.result.final_state.n_agents);
@@ -69,7 +70,7 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   RunNode orphan = graph.node(1);
   orphan.run_id = "0000000000000002";
   RunActivity orphan_activity;
-  const RunOutcome failed = executor.execute({orphan, "ffffffffffffffff"}, orphan_activity);
+  const RunOutcome failed = executor.execute({orphan, "ffffffffffffffff"}, orphan_activity, {});
   EXPECT_EQ(failed.kind, RunOutcome::Kind::failed);
   EXPECT_NE(failed.error.find("ffffffffffffffff"), std::string::npos);
 }
@@ -85,11 +86,10 @@ TEST(EngineRuns, ATinyRunRecordsTheThreadsTheEngineUsed) {
   EngineRunExecutor executor(store);
   RunActivity activity;
   activity.threads = 4;
-  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity);
+  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity, {});
   ASSERT_EQ(outcome.kind, RunOutcome::Kind::done) << outcome.error;
   EXPECT_EQ(outcome.threads, 1);
 
-  clear_stop_request();
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{4, false});
   EXPECT_EQ(scheduler.run().failed, 0u);
   const QueryTable t = store.query("SELECT DISTINCT threads FROM runs WHERE status = 'done'");
@@ -111,7 +111,6 @@ TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
   RunGraph graph = study->expand({});
   store.register_study(study->definition(), graph);
   EngineRunExecutor executor(store);
-  clear_stop_request();
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
   const SchedulerReport report = scheduler.run();
   EXPECT_EQ(report.failed, 0u);

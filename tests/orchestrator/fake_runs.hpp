@@ -55,7 +55,7 @@ class FakeExecutor : public RunExecutor {
   explicit FakeExecutor(Outcome outcome, std::chrono::microseconds sleep = {})
       : outcome_(std::move(outcome)), sleep_(sleep) {}
 
-  RunOutcome execute(const RunTask& task, RunActivity& activity) override {
+  RunOutcome execute(const RunTask& task, RunActivity& activity, std::stop_token) override {
     {
       std::lock_guard lock(mutex_);
       if (!task.parent_run_id.empty() && !finished_.count(task.parent_run_id))

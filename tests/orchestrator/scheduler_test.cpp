@@ -8,10 +8,11 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <stop_token>
+#include <thread>
 
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -31,7 +32,8 @@ const char* kHysteresis = R"({
 
 // One `sweep run` session as the command line does it: parse, expand, register, restore.
 SchedulerReport session(const json& document, Store& store, RunExecutor& executor, int jobs,
-                        bool retry_failed = false, std::unique_ptr<Study>* keep = nullptr) {
+                        bool retry_failed = false, std::unique_ptr<Study>* keep = nullptr,
+                        std::stop_token stop = {}) {
   std::unique_ptr<Study> study = parse_study(document, "s.json");
   RunGraph graph = study->expand({});
   store.register_study(study->definition(), graph);
@@ -41,7 +43,7 @@ SchedulerReport session(const json& document, Store& store, RunExecutor& executo
   for (std::size_t i = n; i < graph.size(); ++i) restored.push_back(i);
   if (!restored.empty()) store.add_runs(study->definition(), graph, restored);
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{jobs, retry_failed});
-  SchedulerReport report = scheduler.run();
+  SchedulerReport report = scheduler.run(stop);
   if (keep) *keep = std::move(study);
   return report;
 }
@@ -151,18 +153,18 @@ TEST(Scheduler, StopRequestInterruptsAndANewSessionFinishes) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
   std::atomic<int> calls{0};
+  std::stop_source stop;  // what Ctrl-C requests
   FakeExecutor stopping([&](const RunNode&) {
-    if (++calls == 5) request_stop();
-    if (stop_requested()) {
+    if (++calls == 5) stop.request_stop();
+    if (stop.stop_requested()) {
       RunOutcome o;
       o.kind = RunOutcome::Kind::interrupted;
       return o;
     }
     return done_with(0.1);
   });
-  clear_stop_request();
-  SchedulerReport report = session(json::parse(kHysteresis), store, stopping, 2);
-  clear_stop_request();
+  SchedulerReport report =
+      session(json::parse(kHysteresis), store, stopping, 2, false, nullptr, stop.get_token());
   EXPECT_TRUE(report.stopped);
   EXPECT_GE(report.interrupted, 1u);
   EXPECT_LT(report.executed, 36u);
@@ -172,6 +174,66 @@ TEST(Scheduler, StopRequestInterruptsAndANewSessionFinishes) {
   report = session(json::parse(kHysteresis), store, rest, 2);
   EXPECT_EQ(report.already_done + report.executed, 36u);
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "36");
+}
+
+// A store that fails the way SQLite does when the disk goes away: the first finished run
+// cannot be recorded.
+class FailingLedger : public StoreLedger {
+ public:
+  using StoreLedger::StoreLedger;
+  void mark_running(const std::string& run_id, int threads) override {
+    ++started;
+    StoreLedger::mark_running(run_id, threads);
+  }
+  void record_done(const RunNode&, const engine::RunResult&, double, int, const OutputOptions&,
+                   bool, const std::optional<ProbeOutcome>&) override {
+    throw StoreError(name() + ": cannot record run results: disk I/O error");
+  }
+  int started = 0;
+};
+
+// Runs until asked to stop (then checkpoints, as the engine executor does), except the
+// first run, which is done at once.
+class UntilStoppedExecutor : public RunExecutor {
+ public:
+  RunOutcome execute(const RunTask&, RunActivity&, std::stop_token stop) override {
+    if (++calls_ == 1) return testing::done_with(0.1);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!stop.stop_requested() && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    RunOutcome o;
+    o.kind = RunOutcome::Kind::interrupted;
+    if (stop.stop_requested()) ++stopped;
+    return o;
+  }
+  std::atomic<int> stopped{0};
+
+ private:
+  std::atomic<int> calls_{0};
+};
+
+TEST(Scheduler, AStoreFaultIsReportedAsAFailureNotAsAStop) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  std::unique_ptr<Study> study = parse_study(json::parse(kHysteresis), "s.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  FailingLedger ledger(store);
+  UntilStoppedExecutor executor;
+  ThreadPoolDispatcher pool(3, executor);
+  Scheduler scheduler(*study, graph, ledger, pool, SchedulerOptions{3, false});
+  std::stop_source signal;  // never requested: nobody pressed Ctrl-C
+  const auto started = std::chrono::steady_clock::now();
+  const SchedulerReport report = scheduler.run(signal.get_token());
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(10))
+      << "the runs in flight were not told to stop";
+
+  EXPECT_FALSE(report.stopped) << "a store fault is not a stop request";
+  EXPECT_FALSE(signal.stop_requested());
+  EXPECT_NE(report.store_fault.find("disk I/O error"), std::string::npos) << report.store_fault;
+  EXPECT_NE(report.store_fault.find(dir.file("s.db")), std::string::npos) << report.store_fault;
+  EXPECT_EQ(ledger.started, 3) << "no run may start after the fault";
+  EXPECT_EQ(executor.stopped, 2) << "the two runs in flight checkpoint and return";
 }
 
 const char* kImpulse = R"({
@@ -271,18 +333,18 @@ TEST(Scheduler, BisectionResumesFromTheStoredProbes) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
   std::atomic<int> calls{0};
+  std::stop_source stop;  // what Ctrl-C requests
   FakeExecutor stopping([&](const RunNode& node) {
-    if (++calls == 20) request_stop();
-    if (stop_requested()) {
+    if (++calls == 20) stop.request_stop();
+    if (stop.stop_requested()) {
       RunOutcome o;
       o.kind = RunOutcome::Kind::interrupted;
       return o;
     }
     return impulse_double(node);
   });
-  clear_stop_request();
-  SchedulerReport first = session(json::parse(kImpulse), store, stopping, 2);
-  clear_stop_request();
+  SchedulerReport first =
+      session(json::parse(kImpulse), store, stopping, 2, false, nullptr, stop.get_token());
   EXPECT_TRUE(first.stopped);
   const std::string done_before = scalar(store, "SELECT COUNT(*) FROM results");
   std::set<std::string> done_ids;

@@ -10,7 +10,6 @@
 #include "scratch_dir.hpp"
 #include "stop_and_resume.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -196,7 +195,7 @@ TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) 
   EngineRunExecutor executor(store, 0.0);  // checkpoint after every sample
 
   RunActivity whole_activity;
-  const RunOutcome whole = executor.execute({graph.node(0), ""}, whole_activity);
+  const RunOutcome whole = executor.execute({graph.node(0), ""}, whole_activity, {});
   ASSERT_EQ(whole.kind, RunOutcome::Kind::done) << whole.error;
   ASSERT_TRUE(whole.slurry);
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";

@@ -5,30 +5,29 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <stop_token>
 #include <thread>
 
 #include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 
 namespace sweep::orchestrator::testing {
 
 inline RunOutcome stop_midway_and_resume(EngineRunExecutor& executor, Store& store,
                                          const RunNode& node, bool change_threads = false) {
-  clear_stop_request();
+  std::stop_source stop;
   RunActivity activity;
   std::thread stopper([&] {
     while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     if (change_threads) activity.threads = 2;  // a thread change on the way changes nothing
-    request_stop();
+    stop.request_stop();
   });
-  const RunOutcome stopped = executor.execute({node, ""}, activity);
+  const RunOutcome stopped = executor.execute({node, ""}, activity, stop.get_token());
   stopper.join();
-  clear_stop_request();
   EXPECT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
   EXPECT_TRUE(store.checkpoint(node.run_id));
   RunActivity resumed_activity;
-  return executor.execute({node, ""}, resumed_activity);
+  return executor.execute({node, ""}, resumed_activity, {});
 }
 
 }  // namespace sweep::orchestrator::testing

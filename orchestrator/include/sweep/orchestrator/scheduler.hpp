@@ -1,54 +1,33 @@
 #pragma once
-// Runs a study's graph on a pool of worker threads: a node is ready once the run it starts
-// from is done; runs already done (same run_id in the store) are never run again; a failed
-// run blocks its dependants and the rest go on. Dynamic studies (bisection) add nodes as
-// outcomes arrive. With fewer ready runs than workers, a run gets several threads.
+// Runs a study's graph: a node is ready once the run it starts from is done; runs already
+// done (same run_id in the store) are never run again; a failed run blocks its dependants
+// and the rest go on. Dynamic studies (bisection) add nodes as outcomes arrive. With fewer
+// ready runs than slots (--jobs), a run gets several threads.
+//
+// The scheduler decides; a Dispatcher (dispatcher.hpp) carries runs to executors, on this
+// process's threads today (ThreadPoolDispatcher), on MPI ranks later; a RunLedger
+// (run_ledger.hpp) records them. One session, Scheduler::run, repeats these steps:
+//   take_ready -> (add_generated_runs when nothing is ready) -> reclaim_threads -> start
+//   collect -> on_finished: on_done / on_failed (-> block_dependants) / on_interrupted
+// A stop request (the token handed to run()) ends dispatching; runs in flight checkpoint
+// and the report says `stopped`. A store fault (StoreError) does the same but the report
+// carries `store_fault` instead: the two are told apart by the command's exit code.
 
-#include <atomic>
 #include <cstddef>
-#include <optional>
+#include <map>
+#include <memory>
+#include <stop_token>
 #include <string>
 #include <vector>
 
-#include "sweep/engine/run_protocol.hpp"
-#include "sweep/engine/slurry.hpp"
+#include "sweep/orchestrator/dispatcher.hpp"
 #include "sweep/orchestrator/progress_display.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/run_ledger.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study.hpp"
 
 namespace sweep::orchestrator {
-
-/// A run handed to a worker: a copy (the graph may grow meanwhile).
-struct RunTask {
-  RunNode node;
-  std::string parent_run_id;  ///< "" when it starts fresh
-};
-
-/// Shared between a running run's worker and the scheduler.
-struct RunActivity {
-  std::atomic<int> threads{1};      ///< threads the run may use; the scheduler may lower it
-  std::atomic<double> fraction{0};  ///< rough fraction done
-  std::atomic<double> sim_time_s{0};
-};
-
-struct RunOutcome {
-  enum class Kind { done, failed, interrupted };
-  Kind kind = Kind::failed;
-  engine::RunResult result;                    ///< when done (crowd runs)
-  std::optional<engine::SlurryResult> slurry;  ///< when done (slurry runs), instead of result
-  std::string error;                           ///< when failed
-  double wall_s = 0;                           ///< wall time of the run, earlier sessions included
-  int threads = 0;  ///< most threads the engine used (it uses at most one per 1000 particles)
-};
-
-/// Executes one run. Never throws: failures are outcomes. Returns `interrupted` (after
-/// checkpointing) once stop_requested() is true.
-class RunExecutor {
- public:
-  virtual ~RunExecutor() = default;
-  virtual RunOutcome execute(const RunTask& task, RunActivity& activity) = 0;
-};
 
 struct SchedulerOptions {
   int jobs = 1;
@@ -62,24 +41,72 @@ struct SchedulerReport {
   std::size_t failed = 0, blocked = 0, interrupted = 0;
   bool stopped = false;               ///< a stop was requested
   std::vector<std::string> failures;  ///< "run_id label: reason"
+  /// Non-empty when the store failed (e.g. an SQLite I/O error recording a finished run):
+  /// the StoreError's text, which names the database. Runs in flight were asked to stop.
+  std::string store_fault;
 };
 
 class Scheduler {
  public:
+  /// Runs on `options.jobs` threads of this process, recording into `store`.
   Scheduler(Study& study, RunGraph& graph, Store& store, RunExecutor& executor,
             SchedulerOptions options, ProgressDisplay* display = nullptr);
-  SchedulerReport run();
+  /// Runs wherever `dispatcher` sends them (it must run `options.jobs` threads' worth at
+  /// once), recording into `ledger`.
+  Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatcher& dispatcher,
+            SchedulerOptions options, ProgressDisplay* display = nullptr);
+  ~Scheduler();
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  /// One session: runs until nothing more can start and nothing is in flight, or until
+  /// `stop` is requested (then in-flight runs checkpoint and return).
+  SchedulerReport run(std::stop_token stop = {});
 
   /// Human label of a run: its branch and Cv.
   static std::string label(const RunNode& node);
 
  private:
+  enum class NodeState { pending, in_flight, done, failed, blocked };
+
+  // ---- the steps of a session ----
+  void reset();
+  void sync_new_nodes();  ///< brings nodes the graph gained in, their status from the ledger
+  NodeState parent_state(std::size_t i) const;
+  void block_dependants(std::size_t i, const std::string& reason);
+  std::vector<std::size_t> take_ready() const;
+  bool add_generated_runs(int free_slots);  ///< asks the study for more (bisection rounds)
+  void reclaim_threads(std::size_t waiting, int& free_slots);
+  void dispatch();
+  void start(std::size_t i, int threads);
+  void on_finished(RunCompletion& completion);
+  std::string on_done(std::size_t i, const RunOutcome& outcome, int threads);
+  std::string on_slurry_done(std::size_t i, const RunOutcome& outcome, int threads);
+  std::string on_failed(std::size_t i, const RunOutcome& outcome);
+  std::string on_interrupted(std::size_t i);
+  void drain_in_flight();  ///< after a fault: waits for the runs in flight, records nothing
+  ProgressSnapshot snapshot() const;
+  SchedulerReport final_report();
+
   Study& study_;
   RunGraph& graph_;
-  Store& store_;
-  RunExecutor& executor_;
+  std::unique_ptr<RunLedger> own_ledger_;
+  std::unique_ptr<Dispatcher> own_dispatcher_;
+  RunLedger& ledger_;
+  Dispatcher& dispatcher_;
   SchedulerOptions options_;
   ProgressDisplay* display_;
+
+  // ---- one session's state ----
+  SchedulerReport report_;
+  std::vector<NodeState> state_;
+  std::vector<double> cost_;  ///< estimated agent-steps per node, for the ETA
+  std::map<std::size_t, std::shared_ptr<RunActivity>> in_flight_;
+  std::map<std::size_t, int> slots_;  ///< threads given to each run in flight
+  int used_slots_ = 0;
+  double work_done_ = 0;   ///< estimated agent-steps of runs finished this session
+  std::stop_source halt_;  ///< what runs in flight observe: a stop request or a fault
+  std::chrono::steady_clock::time_point started_;
 };
 
 }  // namespace sweep::orchestrator

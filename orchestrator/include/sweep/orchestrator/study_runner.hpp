@@ -3,12 +3,17 @@
 // only parses arguments and calls these).
 //
 // Exit codes: 0 everything done; 1 some runs failed or were blocked; 2 bad input or an
-// unusable database (nothing written); 130 stopped by SIGINT/SIGTERM (runs checkpointed).
+// unusable database (nothing written); 3 the database failed during the run (a store or
+// I/O fault, e.g. SQLite's "disk I/O error" while recording a run: the message names the
+// database and SQLite's error); 130 stopped by SIGINT/SIGTERM (runs checkpointed).
 
 #include <iosfwd>
 #include <string>
 
 namespace sweep::orchestrator {
+
+constexpr int kExitStoreFault = 3;
+constexpr int kExitStopped = 130;
 
 struct RunStudyOptions {
   std::string study_file;

@@ -1,0 +1,118 @@
+#pragma once
+// Where runs execute. The scheduler decides which run starts and with how many threads; a
+// Dispatcher only carries a run to something that executes it and brings the outcome back.
+//
+// The seam: ThreadPoolDispatcher (below) executes runs on this process's threads. A second
+// implementation, one that sends each run to an MPI rank, is planned; it implements the same
+// three calls:
+//   - submit(): send the task (RunTask holds everything a run needs; the parent's final state
+//     is read from the store by the executor, so a rank needs the database or a copy of it);
+//   - collect(): receive finished runs' outcomes, waiting at most `timeout`;
+//   - the shared RunActivity and the stop token, which a thread pool shares by memory, become
+//     messages: thread-count changes and stop requests go to the rank, progress (fraction,
+//     simulated time) comes back; collect() is where a rank dispatcher applies them.
+// The scheduler never touches a worker directly, so nothing else changes.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/slurry.hpp"
+#include "sweep/orchestrator/run_graph.hpp"
+
+namespace sweep::orchestrator {
+
+/// A run handed to a worker: a copy (the graph may grow meanwhile).
+struct RunTask {
+  RunNode node;
+  std::string parent_run_id;  ///< "" when it starts fresh
+};
+
+/// Shared between a running run's worker and the scheduler.
+struct RunActivity {
+  std::atomic<int> threads{1};      ///< threads the run may use; the scheduler may lower it
+  std::atomic<double> fraction{0};  ///< rough fraction done
+  std::atomic<double> sim_time_s{0};
+};
+
+struct RunOutcome {
+  enum class Kind { done, failed, interrupted };
+  Kind kind = Kind::failed;
+  engine::RunResult result;                    ///< when done (crowd runs)
+  std::optional<engine::SlurryResult> slurry;  ///< when done (slurry runs), instead of result
+  std::string error;                           ///< when failed
+  double wall_s = 0;                           ///< wall time of the run, earlier sessions included
+  int threads = 0;  ///< most threads the engine used (it uses at most one per 1000 particles)
+};
+
+/// Executes one run. Never throws: failures are outcomes. Returns `interrupted` (after
+/// checkpointing) once `stop` is requested.
+class RunExecutor {
+ public:
+  virtual ~RunExecutor() = default;
+  virtual RunOutcome execute(const RunTask& task, RunActivity& activity, std::stop_token stop) = 0;
+};
+
+/// A finished run, named by its index in the run graph.
+struct RunCompletion {
+  std::size_t index;
+  RunOutcome outcome;
+};
+
+/// Carries runs to their executors and their outcomes back (see the top of this file).
+/// Called from the scheduler's thread only. It runs whatever it is given at once: the
+/// scheduler never submits more threads' worth of runs than SchedulerOptions::jobs.
+class Dispatcher {
+ public:
+  virtual ~Dispatcher() = default;
+  /// Starts `task` (graph node `index`) and returns at once. `activity` is shared with the
+  /// scheduler until the run's completion is collected; `stop` asks the run to checkpoint
+  /// and return `interrupted`.
+  virtual void submit(std::size_t index, RunTask task, std::shared_ptr<RunActivity> activity,
+                      std::stop_token stop) = 0;
+  /// The runs finished since the last call; waits up to `timeout` for the first one.
+  virtual std::vector<RunCompletion> collect(std::chrono::milliseconds timeout) = 0;
+};
+
+/// Fixed threads that take runs from a queue; a run with t threads holds one of them and
+/// lets the engine start t - 1 more, so `workers` (= jobs) pool threads always suffice.
+class ThreadPoolDispatcher : public Dispatcher {
+ public:
+  ThreadPoolDispatcher(int workers, RunExecutor& executor);
+  ~ThreadPoolDispatcher() override;
+  ThreadPoolDispatcher(const ThreadPoolDispatcher&) = delete;
+  ThreadPoolDispatcher& operator=(const ThreadPoolDispatcher&) = delete;
+
+  void submit(std::size_t index, RunTask task, std::shared_ptr<RunActivity> activity,
+              std::stop_token stop) override;
+  std::vector<RunCompletion> collect(std::chrono::milliseconds timeout) override;
+
+ private:
+  struct Job {
+    std::size_t index;
+    RunTask task;
+    std::shared_ptr<RunActivity> activity;
+    std::stop_token stop;
+  };
+  void work();
+
+  RunExecutor& executor_;
+  std::mutex mutex_;
+  std::condition_variable work_ready_, finished_ready_;
+  std::deque<Job> queue_;
+  std::vector<RunCompletion> finished_;
+  bool closing_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace sweep::orchestrator
