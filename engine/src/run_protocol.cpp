@@ -74,6 +74,22 @@ void validate(const RunControl& c) {
   require(c.msd_frames >= 2, "run.msd_frames", c.msd_frames, "must be >= 2");
 }
 
+// Consecutive windows of V and mean speed agree within z combined standard errors.
+bool steady_state_met(const std::vector<Sample>& series, std::size_t per_window,
+                      const SteadyStateRule& rule) {
+  if (per_window < 4 || series.size() < 2 * per_window) return false;
+  const std::size_t first = series.size() - 2 * per_window;
+  for (double Sample::*field : {&Sample::V, &Sample::speed}) {
+    std::vector<double> all = column(series, first, field);
+    const std::vector<double> a(all.begin(), all.begin() + static_cast<long>(per_window));
+    const std::vector<double> b(all.begin() + static_cast<long>(per_window), all.end());
+    const MeanWithError ma = block_mean(a, 4), mb = block_mean(b, 4);
+    const double allowed = std::max(rule.abs_tol, rule.z * std::hypot(ma.error, mb.error));
+    if (std::abs(ma.mean - mb.mean) > allowed) return false;
+  }
+  return true;
+}
+
 struct RunProtocol::Impl {
   SimulationParams params;
   RunControl control;
@@ -104,22 +120,10 @@ struct RunProtocol::Impl {
 
   double sample_time() const { return static_cast<double>(steps_per_sample) * simulation.dt(); }
 
-  // Consecutive windows of V and mean speed agree within z combined standard errors.
   bool steady() const {
     const auto per_window =
         static_cast<std::size_t>(std::lround(control.steady.window / sample_time()));
-    if (per_window < 4 || series.size() < 2 * per_window) return false;
-    const std::size_t first = series.size() - 2 * per_window;
-    for (double Sample::*field : {&Sample::V, &Sample::speed}) {
-      std::vector<double> all = column(series, first, field);
-      const std::vector<double> a(all.begin(), all.begin() + static_cast<long>(per_window));
-      const std::vector<double> b(all.begin() + static_cast<long>(per_window), all.end());
-      const MeanWithError ma = block_mean(a, 4), mb = block_mean(b, 4);
-      const double allowed =
-          std::max(control.steady.abs_tol, control.steady.z * std::hypot(ma.error, mb.error));
-      if (std::abs(ma.mean - mb.mean) > allowed) return false;
-    }
-    return true;
+    return steady_state_met(series, per_window, control.steady);
   }
 
   void start_measuring(bool met) {

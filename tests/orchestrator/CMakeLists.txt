@@ -7,6 +7,7 @@ sweep_test_binary(orchestrator_tests
   study_expansion_test.cpp
   study_errors_test.cpp
   fraction_bisection_test.cpp
+  cost_estimate_test.cpp
   store_test.cpp
   scheduler_test.cpp
   engine_runs_test.cpp

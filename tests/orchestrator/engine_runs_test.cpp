@@ -97,6 +97,33 @@ TEST(EngineRuns, ATinyRunRecordsTheThreadsTheEngineUsed) {
   EXPECT_EQ(*t.rows[0][0], "1") << "one chain on 4 workers was given 4 threads, used 1";
 }
 
+TEST(EngineRuns, AChainedStudyWithoutFinalStatesKeepsTheStatesItsRunsStartFrom) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(R"({
+    "name": "chain", "kind": "hysteresis", "model": {"R_over_d": 4, "density": 3},
+    "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1,
+            "sample_interval": 0.25, "msd_frames": 8},
+    "R_over_d": [4], "Cv": [0.5, 2, 6], "output": {"final_states": false}
+  })"),
+                                 "chain.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  std::size_t parents = 0;
+  for (std::size_t i = 0; i < graph.size(); ++i)
+    if (!graph.children(i).empty() || graph.node(i).state_needed) ++parents;
+  ASSERT_GE(parents, 4u) << "a chained study: forward and backward branches";
+  EngineRunExecutor executor(store);
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
+  const SchedulerReport report = scheduler.run();
+  EXPECT_EQ(report.failed, 0u) << (report.failures.empty() ? "" : report.failures.front());
+  EXPECT_EQ(report.blocked, 0u);
+  EXPECT_EQ(report.executed, graph.run_count());
+  // Only the states other runs start from are kept: "final_states": false drops the rest.
+  const QueryTable kept = store.query("SELECT COUNT(*) FROM final_states");
+  EXPECT_EQ(*kept.rows[0][0], std::to_string(parents));
+}
+
 TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);

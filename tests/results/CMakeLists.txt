@@ -8,6 +8,7 @@ sweep_test_binary(results_tests
   figure_queries_test.cpp
   plot_command_test.cpp
   slurry_figures_test.cpp
+  hysteresis_figures_test.cpp
 )
 target_link_libraries(results_tests PRIVATE sweep_results sweep_orchestrator)
 target_compile_definitions(results_tests PRIVATE

@@ -22,6 +22,13 @@ struct SteadyStateRule {
   double max_time = 500.0;  ///< [s] cap: measure anyway after this, converged = false
 };
 
+/// The rule's test on a series of samples (min_time is the caller's): the last
+/// 2 x `per_window` samples, split in two windows, have means of V and of the speed that
+/// agree within max(abs_tol, z x the combined block-mean standard errors). False with
+/// fewer than 4 samples per window or fewer than 2 windows of samples.
+bool steady_state_met(const std::vector<Sample>& series, std::size_t per_window,
+                      const SteadyStateRule& rule);
+
 struct RunControl {
   double sample_interval = 0.5;  ///< [s] between samples of V, profiles, histograms, MSD
   bool wait_for_steady = true;   ///< apply the steady-state rule before measuring

@@ -1,0 +1,60 @@
+// What a run costs, against numbers worked out by hand from the definition: agent-steps =
+// agents x simulated time / dt, the simulated time being the steady-state rule's earliest
+// pass (or its cap) plus the measurement window.
+
+#include "sweep/orchestrator/cost_estimate.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sweep::orchestrator {
+namespace {
+
+RunConfig crowd(int agents, double dt) {
+  RunConfig config;
+  config.sim.arena.N = agents;
+  config.sim.dt = dt;
+  config.control.steady.min_time = 2;
+  config.control.steady.window = 3;
+  config.control.steady.max_time = 20;
+  config.control.measurement_time = 5;
+  return config;
+}
+
+TEST(CostEstimate, CrowdRunWaitingForASteadyState) {
+  const RunCost cost = run_cost(crowd(100, 1e-3));
+  EXPECT_EQ(cost.agents, 100);
+  EXPECT_DOUBLE_EQ(cost.dt_s, 1e-3);
+  // Two 3 s windows after 2 s: the rule passes at 6 s at the earliest; 5 s measured.
+  EXPECT_DOUBLE_EQ(cost.expected_sim_time_s, 11);
+  EXPECT_DOUBLE_EQ(cost.max_sim_time_s, 25);  // the 20 s cap, then 5 s measured
+  EXPECT_DOUBLE_EQ(cost.expected_particle_steps(), 100 * 11 / 1e-3);  // 1.1e6
+  EXPECT_DOUBLE_EQ(cost.max_particle_steps(), 100 * 25 / 1e-3);       // 2.5e6
+
+  RunConfig late = crowd(100, 1e-3);
+  late.control.steady.min_time = 10;  // later than two windows: min_time decides
+  EXPECT_DOUBLE_EQ(run_cost(late).expected_sim_time_s, 15);
+  late.control.steady.max_time = 4;  // a cap before the windows fill: they decide
+  EXPECT_DOUBLE_EQ(run_cost(late).max_sim_time_s, 15);
+}
+
+TEST(CostEstimate, FixedEquilibrationAndSlurryRuns) {
+  RunConfig fixed = crowd(50, 2e-3);
+  fixed.control.wait_for_steady = false;
+  fixed.control.equilibration_time = 1;
+  const RunCost cost = run_cost(fixed);
+  EXPECT_DOUBLE_EQ(cost.expected_sim_time_s, 6);
+  EXPECT_DOUBLE_EQ(cost.max_sim_time_s, 6);
+  EXPECT_DOUBLE_EQ(cost.expected_particle_steps(), 50 * 6 / 2e-3);  // 1.5e5
+
+  RunConfig slurry = crowd(200, 1e-4);
+  slurry.slurry = SlurryConfig{};
+  slurry.slurry->control.equilibration_time = 3;
+  slurry.slurry->control.measurement_time = 4;
+  const RunCost grains = run_cost(slurry);
+  EXPECT_DOUBLE_EQ(grains.expected_sim_time_s, 7);
+  EXPECT_DOUBLE_EQ(grains.max_sim_time_s, 7);
+  EXPECT_DOUBLE_EQ(grains.expected_particle_steps(), 200 * 7 / 1e-4);  // 1.4e7
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator

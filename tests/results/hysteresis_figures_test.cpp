@@ -1,0 +1,78 @@
+// What the loop and Binder figures plot: the data columns their gnuplot scripts name, on
+// branches with known values (G and Vavg kept apart so that one cannot pass for the other).
+
+#include "sweep/results/hysteresis_figures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+namespace sweep::results {
+namespace {
+
+std::vector<LoopBranch> known_branches() {
+  LoopBranch forward{4, 1, "forward", {}}, backward{4, 1, "backward", {}};
+  forward.runs = {{0.5, 0.9, 0.01, 0.66, true, "rotary", "a"},
+                  {2.0, 0.2, 0.02, 0.40, true, "thermal_like", "b"}};
+  backward.runs = {{2.0, 0.25, 0.02, 0.45, true, "thermal_like", "c"},
+                   {0.5, 0.85, 0.01, 0.65, true, "rotary", "d"}};
+  return {forward, backward};
+}
+
+// The 1-based columns `using A:B[:C]` of each "data index i" in a plot command.
+std::vector<std::vector<int>> plotted_columns(const std::string& gnuplot) {
+  std::vector<std::vector<int>> out;
+  const std::regex clause(R"(data index (\d+) using ([0-9:]+))");
+  for (auto it = std::sregex_iterator(gnuplot.begin(), gnuplot.end(), clause);
+       it != std::sregex_iterator(); ++it) {
+    std::vector<int> columns;
+    const std::string spec = (*it)[2];
+    std::size_t from = 0;
+    while (from <= spec.size()) {
+      const std::size_t colon = std::min(spec.find(':', from), spec.size());
+      columns.push_back(std::stoi(spec.substr(from, colon - from)));
+      from = colon + 1;
+    }
+    out.push_back(columns);
+  }
+  return out;
+}
+
+TEST(HysteresisFigures, BinderFigurePlotsGAgainstCv) {
+  const std::vector<LoopBranch> branches = known_branches();
+  const auto figure = binder_cumulant_figure(branches, "s");
+  ASSERT_TRUE(figure);
+  const auto plotted = plotted_columns(figure->gnuplot);
+  ASSERT_EQ(plotted.size(), branches.size()) << figure->gnuplot;
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    ASSERT_EQ(plotted[b].size(), 2u);
+    const DataSeries& series = figure->series[b];
+    const int x = plotted[b][0] - 1, y = plotted[b][1] - 1;
+    EXPECT_EQ(series.columns.at(x), "Cv_Pa_s");
+    EXPECT_EQ(series.columns.at(y), "G");
+    ASSERT_EQ(series.rows.size(), branches[b].runs.size());
+    for (std::size_t k = 0; k < series.rows.size(); ++k) {
+      EXPECT_EQ(series.rows[k].at(x), branches[b].runs[k].Cv);
+      EXPECT_EQ(series.rows[k].at(y), branches[b].runs[k].G) << "row " << k;
+    }
+  }
+}
+
+TEST(HysteresisFigures, LoopFigurePlotsVavgWithItsErrorBars) {
+  const std::vector<LoopBranch> branches = known_branches();
+  const auto figure = hysteresis_loop_figure(branches, "s");
+  ASSERT_TRUE(figure);
+  const auto plotted = plotted_columns(figure->gnuplot);
+  ASSERT_EQ(plotted.size(), branches.size());
+  for (std::size_t b = 0; b < branches.size(); ++b) {
+    ASSERT_EQ(plotted[b].size(), 3u);
+    const DataSeries& series = figure->series[b];
+    EXPECT_EQ(series.columns.at(plotted[b][1] - 1), "Vavg");
+    EXPECT_EQ(series.columns.at(plotted[b][2] - 1), "Vavg_err");
+    for (std::size_t k = 0; k < series.rows.size(); ++k)
+      EXPECT_EQ(series.rows[k].at(plotted[b][1] - 1), branches[b].runs[k].Vavg);
+  }
+}
+
+}  // namespace
+}  // namespace sweep::results
