@@ -310,6 +310,12 @@ void Scheduler::drain_in_flight() {
     for (RunCompletion& c : dispatcher_.collect(std::chrono::milliseconds(250)))
       in_flight_.erase(c.index);
   }
+  // Nothing was recorded for them (the run whose recording failed included): the next
+  // session finds them 'running' in the store and resumes them from their checkpoints.
+  slots_.clear();
+  used_slots_ = 0;
+  for (NodeState& s : state_)
+    if (s == NodeState::in_flight) s = NodeState::pending;
 }
 
 SchedulerReport Scheduler::final_report() {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,11 +33,19 @@ std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// Starts `sweep ARGS...` with stdout and stderr sent to files in `dir`.
-pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& args) {
+// Starts `sweep ARGS...` with stdout and stderr sent to files in `dir`. A non-zero
+// `file_size_limit` (bytes) makes writes past it fail as on a full disk (RLIMIT_FSIZE, with
+// SIGXFSZ ignored so that write() returns EFBIG).
+pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& args,
+            rlim_t file_size_limit = 0) {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
   const pid_t pid = fork();
   if (pid == 0) {
+    if (file_size_limit > 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{file_size_limit, file_size_limit};
+      if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(121);
+    }
     std::vector<char*> argv;
     std::string binary = SWEEP_BINARY;
     argv.push_back(binary.data());
@@ -72,6 +81,10 @@ bool still_running(pid_t pid) {
   return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
          info.si_pid == 0;
 }
+
+// Room the fault test leaves on the "disk" beyond the database: enough to register the
+// study and record a run or two, not the whole study.
+constexpr rlim_t kFaultMarginBytes = 64 * 1024;
 
 const char* kStudy = R"({
   "name": "cli", "kind": "hysteresis",
@@ -267,6 +280,30 @@ TEST(StudyCli, KillNineThenResumeLosesNothingAndRecordsNothingTwice) {
     const auto V = [](const std::string& s) { return s.substr(s.find(' ') + 1); };
     EXPECT_EQ(V(clean.at(id)), V(finished_and_V)) << id;
   }
+}
+
+TEST(StudyCli, AStoreFaultFailsLoudlyWithTheDatabaseAndSqlitesErrorNotAsAStop) {
+  ScratchDir dir;
+  const std::string db = dir.file("sweep.db");
+  // A first session creates the database; the second runs a larger study on a "disk" that
+  // is full a little past what the database holds now.
+  const std::string first = dir.write("first.json", R"({
+    "name": "first", "kind": "hysteresis", "model": {"R_over_d": 4},
+    "run": {"steady_state": false, "equilibration_time": 0.5, "measurement_time": 0.5},
+    "R_over_d": [4], "Cv": [0.5], "directions": ["forward"]
+  })");
+  ASSERT_EQ(sweep(dir, {"run", first, "--db", db}).code, 0);
+  const std::string study = dir.write("cli.json", kStudy);
+  const rlim_t limit = static_cast<rlim_t>(fs::file_size(db)) + kFaultMarginBytes;
+  const Finished faulted =
+      wait_for(dir, spawn(dir, {"run", study, "--db", db, "--jobs", "1"}, limit));
+  EXPECT_EQ(faulted.code, 3) << faulted.err;
+  EXPECT_NE(faulted.err.find(db), std::string::npos) << faulted.err;
+  EXPECT_NE(faulted.err.find("disk I/O error"), std::string::npos) << faulted.err;  // SQLite
+  EXPECT_EQ(faulted.err.find("stopped:"), std::string::npos) << faulted.err;
+  // The database is left consistent: a session with room finishes the study.
+  const Finished resumed = sweep(dir, {"run", study, "--db", db, "--jobs", "2"});
+  EXPECT_EQ(resumed.code, 0) << resumed.err;
 }
 
 TEST(StudyCli, SigtermCheckpointsInFlightRunsAndResumes) {
