@@ -63,6 +63,15 @@ TEST(BlockMean, ErrorOfIndependentSamplesIsSigmaOverRootN) {
   EXPECT_NEAR(m.error, 1.0 / std::sqrt(100000.0), 0.4 / std::sqrt(100000.0));
 }
 
+TEST(BlockMean, ErrorFromTheScatterOfBlockMeansWithNMinusOne) {
+  // 4 blocks of 2: block means 0, 1, 0, 1 (grand mean 1/2); their variance with n - 1 is
+  // 1/3, so the standard error of the mean is sqrt(1/3 / 4) = sqrt(1/12).
+  const MeanWithError m = block_mean({0, 0, 1, 1, 0, 0, 1, 1}, 4);
+  EXPECT_DOUBLE_EQ(m.mean, 0.5);
+  EXPECT_NEAR(m.error, std::sqrt(1.0 / 12), 1e-15);
+  EXPECT_EQ(m.n, 8u);
+}
+
 TEST(Phase, ThresholdsSeparateTheFiveLabels) {
   EXPECT_EQ(classify_phase(0.05, 0.02, 0.8, 1.0), Phase::thermal_like);
   EXPECT_EQ(classify_phase(0.3, 0.1, 4.0, 1.0), Phase::thermal_like);  // fast, disordered

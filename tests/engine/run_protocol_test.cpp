@@ -94,6 +94,20 @@ TEST(RunProtocol, MeetsTheSteadyStateRuleAtTheFirstTestThatCanPass) {
   EXPECT_NEAR(r.measure_start, 4.0, 1e-9);
 }
 
+TEST(RunProtocol, RefusesAWindowOfFewerThanFourSamples) {
+  const SimulationParams p = tiny();
+  RunControl c = quick();
+  c.steady.window = 0.35;  // 3.5 sample intervals of 0.1 s
+  try {
+    RunProtocol run(p, c, initial_state(p));
+    FAIL() << "a window of 3.5 samples was accepted";
+  } catch (const ParameterError& error) {
+    EXPECT_NE(std::string(error.what()).find("steady.window"), std::string::npos) << error.what();
+  }
+  c.steady.window = 0.4;  // exactly 4: allowed
+  EXPECT_NO_THROW(RunProtocol(p, c, initial_state(p)));
+}
+
 TEST(RunProtocol, FinishesWithEveryObservable) {
   const SimulationParams p = tiny();
   const RunControl c = quick();

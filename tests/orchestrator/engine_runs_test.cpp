@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stop_token>
 #include <thread>
 
 #include "scratch_dir.hpp"
@@ -95,6 +96,30 @@ TEST(EngineRuns, ATinyRunRecordsTheThreadsTheEngineUsed) {
   const QueryTable t = store.query("SELECT DISTINCT threads FROM runs WHERE status = 'done'");
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(*t.rows[0][0], "1") << "one chain on 4 workers was given 4 threads, used 1";
+}
+
+TEST(EngineRuns, AResumedRunCountsTheWallTimeOfEarlierSessions) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(kTinyHysteresis), "tiny.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store, 3600);
+  const RunNode& node = graph.node(0);
+  std::stop_source stop;
+  stop.request_stop();  // checkpoints after the first sample and returns
+  RunActivity first;
+  ASSERT_EQ(executor.execute({node, ""}, first, stop.get_token()).kind,
+            RunOutcome::Kind::interrupted);
+  std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id);
+  ASSERT_TRUE(saved);
+  // As if the earlier sessions had taken 1000 s of wall time.
+  store.save_checkpoint(node.run_id, saved->blob, 0.1, 1000);
+  RunActivity resumed;
+  const RunOutcome done = executor.execute({node, ""}, resumed, {});
+  ASSERT_EQ(done.kind, RunOutcome::Kind::done) << done.error;
+  EXPECT_GE(done.wall_s, 1000);
+  EXPECT_LT(done.wall_s, 1000 + 600);
 }
 
 TEST(EngineRuns, AChainedStudyWithoutFinalStatesKeepsTheStatesItsRunsStartFrom) {
