@@ -1,6 +1,5 @@
-// `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator.
-
-#include "sweep/orchestrator/study_commands.hpp"
+// `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator
+// (orchestrator/src/study_runner.cpp does the work).
 
 #include <unistd.h>
 
@@ -8,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "sweep/orchestrator/study_runner.hpp"
 
 namespace sweep::apps {
 namespace {

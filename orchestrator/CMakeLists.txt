@@ -19,11 +19,12 @@ add_library(sweep_orchestrator
   src/store_slurry_records.cpp
   src/scheduler.cpp
   src/run_result.cpp
+  src/thread_pool_dispatcher.cpp
   src/engine_run_executor.cpp
   src/cost_estimate.cpp
   src/progress_display.cpp
   src/stop_signal.cpp
-  src/study_commands.cpp
+  src/study_runner.cpp
 )
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator

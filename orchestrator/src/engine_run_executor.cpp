@@ -5,10 +5,10 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stop_token>
 
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/impulse.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 
 namespace sweep::orchestrator {
 
@@ -25,8 +25,8 @@ double seconds_since(clock::time_point t) {
 // scheduler's thread count, checkpoints every `interval` s and on a stop request. Returns
 // false if it was stopped.
 bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& store,
-                RunActivity& activity, int threads, double interval, double earlier_wall_s,
-                clock::time_point started, int& most_threads) {
+                RunActivity& activity, const std::stop_token& stop, int threads, double interval,
+                double earlier_wall_s, clock::time_point started, int& most_threads) {
   most_threads = std::max(most_threads, run.threads());
   auto last_checkpoint = clock::now();
   const auto save = [&] {
@@ -43,7 +43,7 @@ bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& sto
       run.set_threads(threads);
       most_threads = std::max(most_threads, run.threads());
     }
-    if (stop_requested()) {
+    if (stop.stop_requested()) {
       save();
       return false;
     }
@@ -62,8 +62,8 @@ struct RunKind {
 
 // A run of either kind: resumed from its checkpoint if the store holds one this engine can
 // read, else started afresh; then run to its end (or to a stop request).
-RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, double interval,
-                 const RunKind& kind) {
+RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
+                 const std::stop_token& stop, double interval, const RunKind& kind) {
   const auto started = clock::now();
   RunOutcome outcome;
   double earlier_wall_s = 0;
@@ -79,8 +79,8 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity, doubl
       }
     }
     if (!run) run = kind.start(threads);
-    if (run_to_end(*run, node.run_id, store, activity, threads, interval, earlier_wall_s, started,
-                   outcome.threads)) {
+    if (run_to_end(*run, node.run_id, store, activity, stop, threads, interval, earlier_wall_s,
+                   started, outcome.threads)) {
       outcome.result = kind.result(*run);
       outcome.kind = RunOutcome::Kind::done;
     } else {
@@ -111,11 +111,13 @@ RunKind slurry_kind(const engine::ModelParams& model, const SlurryConfig& slurry
 
 }  // namespace
 
-RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity) {
+RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity,
+                                      std::stop_token stop) {
   const RunNode& node = task.node;
   const engine::SimulationParams& sim = node.config.sim;
   if (const SlurryConfig* slurry = node.config.slurry())
-    return drive(node, store_, activity, checkpoint_interval_s_, slurry_kind(sim.model, *slurry));
+    return drive(node, store_, activity, stop, checkpoint_interval_s_,
+                 slurry_kind(sim.model, *slurry));
   const RunKind crowd{
       [&](const std::vector<std::uint8_t>& blob, int threads) {
         return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
@@ -143,7 +145,7 @@ RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity
       [](const engine::ResumableRun& run) {
         return AnyRunResult(static_cast<const engine::RunProtocol&>(run).result());
       }};
-  return drive(node, store_, activity, checkpoint_interval_s_, crowd);
+  return drive(node, store_, activity, stop, checkpoint_interval_s_, crowd);
 }
 
 }  // namespace sweep::orchestrator

@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <stop_token>
 #include <thread>
 
 #include "scratch_dir.hpp"
 #include "stop_and_resume.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -38,7 +38,8 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   EngineRunExecutor executor(store, 0.0);  // checkpoint after every sample
 
   RunActivity uninterrupted_activity;
-  const RunOutcome uninterrupted = executor.execute({graph.node(0), ""}, uninterrupted_activity);
+  const RunOutcome uninterrupted =
+      executor.execute({graph.node(0), ""}, uninterrupted_activity, {});
   ASSERT_EQ(uninterrupted.kind, RunOutcome::Kind::done) << uninterrupted.error;
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
   store.record(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true);
@@ -58,13 +59,14 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   unreadable.run_id = "0000000000000003";
   store.save_checkpoint(unreadable.run_id, {1, 2, 3, 4}, 1.0, 1.0);
   RunActivity unreadable_activity;
-  const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity);
+  const RunOutcome restarted = executor.execute({unreadable, ""}, unreadable_activity, {});
   ASSERT_EQ(restarted.kind, RunOutcome::Kind::done) << restarted.error;
   EXPECT_EQ(crowd(restarted).Vavg, crowd(uninterrupted).Vavg);
 
   // A chained run starts from the parent's final state (clock reset, same particles).
   RunActivity child_activity;
-  const RunOutcome child = executor.execute({graph.node(1), graph.node(0).run_id}, child_activity);
+  const RunOutcome child =
+      executor.execute({graph.node(1), graph.node(0).run_id}, child_activity, {});
   ASSERT_EQ(child.kind, RunOutcome::Kind::done) << child.error;
   EXPECT_NEAR(crowd(child).final_state.time, crowd(uninterrupted).final_state.time, 0.01);
   EXPECT_EQ(crowd(child).final_state.n_agents, crowd(uninterrupted).final_state.n_agents);
@@ -73,7 +75,7 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
   RunNode orphan = graph.node(1);
   orphan.run_id = "0000000000000002";
   RunActivity orphan_activity;
-  const RunOutcome failed = executor.execute({orphan, "ffffffffffffffff"}, orphan_activity);
+  const RunOutcome failed = executor.execute({orphan, "ffffffffffffffff"}, orphan_activity, {});
   EXPECT_EQ(failed.kind, RunOutcome::Kind::failed);
   EXPECT_NE(failed.error.find("ffffffffffffffff"), std::string::npos);
 }
@@ -89,16 +91,66 @@ TEST(EngineRuns, ATinyRunRecordsTheThreadsTheEngineUsed) {
   EngineRunExecutor executor(store);
   RunActivity activity;
   activity.threads = 4;
-  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity);
+  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity, {});
   ASSERT_EQ(outcome.kind, RunOutcome::Kind::done) << outcome.error;
   EXPECT_EQ(outcome.threads, 1);
 
-  clear_stop_request();
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{4, false});
   EXPECT_EQ(scheduler.run().failed, 0u);
   const QueryTable t = store.query("SELECT DISTINCT threads FROM runs WHERE status = 'done'");
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(*t.rows[0][0], "1") << "one chain on 4 workers was given 4 threads, used 1";
+}
+
+TEST(EngineRuns, AResumedRunCountsTheWallTimeOfEarlierSessions) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(kTinyHysteresis), "tiny.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  EngineRunExecutor executor(store, 3600);
+  const RunNode& node = graph.node(0);
+  std::stop_source stop;
+  stop.request_stop();  // checkpoints after the first sample and returns
+  RunActivity first;
+  ASSERT_EQ(executor.execute({node, ""}, first, stop.get_token()).kind,
+            RunOutcome::Kind::interrupted);
+  std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id);
+  ASSERT_TRUE(saved);
+  // As if the earlier sessions had taken 1000 s of wall time.
+  store.save_checkpoint(node.run_id, saved->blob, 0.1, 1000);
+  RunActivity resumed;
+  const RunOutcome done = executor.execute({node, ""}, resumed, {});
+  ASSERT_EQ(done.kind, RunOutcome::Kind::done) << done.error;
+  EXPECT_GE(done.wall_s, 1000);
+  EXPECT_LT(done.wall_s, 1000 + 600);
+}
+
+TEST(EngineRuns, AChainedStudyWithoutFinalStatesKeepsTheStatesItsRunsStartFrom) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(R"({
+    "name": "chain", "kind": "hysteresis", "model": {"R_over_d": 4, "density": 3},
+    "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1,
+            "sample_interval": 0.25, "msd_frames": 8},
+    "R_over_d": [4], "Cv": [0.5, 2, 6], "output": {"final_states": false}
+  })"),
+                                 "chain.json");
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  std::size_t parents = 0;
+  for (std::size_t i = 0; i < graph.size(); ++i)
+    if (!graph.children(i).empty() || graph.node(i).state_needed) ++parents;
+  ASSERT_GE(parents, 4u) << "a chained study: forward and backward branches";
+  EngineRunExecutor executor(store);
+  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
+  const SchedulerReport report = scheduler.run();
+  EXPECT_EQ(report.failed, 0u) << (report.failures.empty() ? "" : report.failures.front());
+  EXPECT_EQ(report.blocked, 0u);
+  EXPECT_EQ(report.executed, graph.run_count());
+  // Only the states other runs start from are kept: "final_states": false drops the rest.
+  const QueryTable kept = store.query("SELECT COUNT(*) FROM final_states");
+  EXPECT_EQ(*kept.rows[0][0], std::to_string(parents));
 }
 
 TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
@@ -115,7 +167,6 @@ TEST(EngineRuns, ImpulseBisectionConvergesOnATinySystem) {
   RunGraph graph = study->expand({});
   store.register_study(study->definition(), graph);
   EngineRunExecutor executor(store);
-  clear_stop_request();
   Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{2, false});
   const SchedulerReport report = scheduler.run();
   EXPECT_EQ(report.failed, 0u);
