@@ -13,7 +13,9 @@ void add_forces_command(CLI::App& app) {
   auto config_path = std::make_shared<std::string>();
   auto state_path = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "forces", "Print each agent's total force [N] and crowd velocity v_c [m/s] for a state");
+      "forces",
+      "Print each agent's total force [N] and crowd velocity v_c [m/s] for a state, as given "
+      "(v_c computed from this state: a refresh, whatever the run's crowd_interval)");
   cmd->add_option("config", *config_path, "Run config (only its \"model\" is used)")->required();
   cmd->add_option("--state", *state_path, "State file (CSV kind,x,y,vx,vy)")->required();
   cmd->callback([config_path, state_path] {

@@ -4,34 +4,40 @@
 
 namespace sweep::engine {
 
-void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double reach) {
+void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double reach,
+                        WorkerTeam& team) {
   const std::size_t n = p.size();
   const double reach2 = reach * reach;
   const double* bx = p.bx.data();
   const double* by = p.by.data();
   // The windows hold each pair once, the later slot in the earlier one's windows, and list
-  // them in ascending slot order; so does the fill below for each particle's list.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  pairs.reserve(3 * n);
+  // them in ascending slot order; so does the fill below for each particle's list, whose
+  // pairs come thread by thread over ascending runs of slots: the same for any split.
+  found_.resize(static_cast<std::size_t>(team.size()));
+  team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
+    auto& pairs = found_[static_cast<std::size_t>(thread)];
+    pairs.clear();
+    for (auto s = static_cast<std::uint32_t>(begin); s < end; ++s) {
+      const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
+      const std::uint32_t ranges[3][2] = {{s + 1, w[0]}, {w[1], w[2]}, {w[3], w[4]}};
+      for (const auto& range : ranges)
+        for (std::uint32_t j = range[0]; j < range[1]; ++j) {
+          const double dx = bx[s] - bx[j], dy = by[s] - by[j];
+          if (dx * dx + dy * dy < reach2) pairs.emplace_back(s, j);
+        }
+    }
+  });
   start_.assign(n + 1, 0);
-  for (std::uint32_t s = 0; s < n; ++s) {
-    const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
-    const std::uint32_t ranges[3][2] = {{s + 1, w[0]}, {w[1], w[2]}, {w[3], w[4]}};
-    for (const auto& range : ranges)
-      for (std::uint32_t j = range[0]; j < range[1]; ++j) {
-        const double dx = bx[s] - bx[j], dy = by[s] - by[j];
-        if (dx * dx + dy * dy >= reach2) continue;
-        pairs.emplace_back(s, j);
-        ++start_[s + 1], ++start_[j + 1];
-      }
-  }
+  for (const auto& pairs : found_)
+    for (const auto& [s, j] : pairs) ++start_[s + 1], ++start_[j + 1];
   for (std::size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
   partner_.resize(start_[n]);
   std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
-  for (const auto& [s, j] : pairs) {
-    partner_[next[s]++] = j;
-    partner_[next[j]++] = s;
-  }
+  for (const auto& pairs : found_)
+    for (const auto& [s, j] : pairs) {
+      partner_[next[s]++] = j;
+      partner_[next[j]++] = s;
+    }
 }
 
 namespace {

@@ -15,6 +15,7 @@
 
 #include "crowd_force_law.hpp"
 #include "crowd_kernel.hpp"
+#include "worker_team.hpp"
 
 namespace sweep::engine {
 
@@ -22,7 +23,9 @@ class ContactList {
  public:
   /// Partners of every slot from the grid's candidate windows (which hold every pair within
   /// h + skin >= d + skin in binned distance), by binned distance < reach.
-  void build(const CrowdParticles& particles, const CellGrid& grid, double reach);
+  /// The distance tests run on the team's threads, each over a contiguous run of slots; the
+  /// list is the same for any number of threads.
+  void build(const CrowdParticles& particles, const CellGrid& grid, double reach, WorkerTeam& team);
 
   /// Accelerations of slots [begin, end) from the current positions and velocities and the
   /// crowd velocity of the last refresh (vcx, vcy): the force law of the steps between
@@ -36,6 +39,8 @@ class ContactList {
  private:
   std::vector<std::uint32_t> start_;    ///< partners of slot s: partner_[start_[s], start_[s+1])
   std::vector<std::uint32_t> partner_;  ///< slots, ascending within each list
+  /// Pairs (s, j), s < j, found by each thread in the last build, in ascending s.
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
 };
 
 }  // namespace sweep::engine

@@ -52,7 +52,10 @@ double measure_throughput(const RunConfig& config, double seconds) {
   } else {
     initial = engine::initial_state(config.sim);
   }
-  engine::Simulation simulation(model, config.sim.time_step(), std::move(initial), 1, skin);
+  // Slurry runs refresh v_c every step (SlurryRun); crowd runs on their own interval.
+  const int crowd_interval = config.slurry() ? 1 : config.sim.crowd_interval;
+  engine::Simulation simulation(model, config.sim.time_step(), std::move(initial), 1, skin,
+                                crowd_interval);
   simulation.advance(5);  // first force evaluation and cell build out of the timing
   const auto start = clock::now();
   long steps = 0;

@@ -241,10 +241,11 @@ std::set<std::string> columns_of(SqliteConnection& db, const std::string& table)
 }
 
 // Layout 2: a `runs` column for every stored parameter of the table that layout 1 lacked
-// (crowd_interval); crowd runs of before had the engine's default, slurry runs none.
+// (crowd_interval); crowd runs of before ran what the engine had then, slurry runs none.
 void add_parameter_columns(SqliteConnection& db) {
   const std::set<std::string> present = columns_of(db, "runs");
   RunConfig defaults;
+  defaults.sim.crowd_interval = 1;  // layout 1 predates the second clock: the exact engine
   for (const Parameter& p : parameter_table()) {
     if (!p.stored || present.count(p.name)) continue;
     db.execute("ALTER TABLE runs ADD COLUMN " + p.name + " " +

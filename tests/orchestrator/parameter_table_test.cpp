@@ -136,9 +136,9 @@ TEST(ParameterTable, CrowdIntervalIsANumericsParameter) {
   const RunConfig one = parse_run_config(json{{"model", {{"crowd_interval", 1}}}}, "t.json");
   const RunConfig four = parse_run_config(json{{"model", {{"crowd_interval", 4}}}}, "t.json");
   EXPECT_EQ(four.sim.crowd_interval, 4);
-  // In the canonical JSON only when not 1: exact runs keep their ids.
-  EXPECT_FALSE(canonical_json(plain).at("model").contains("crowd_interval"));
-  EXPECT_EQ(canonical_json(one), canonical_json(plain));
+  // In the canonical JSON only when not 1: exact runs keep their ids; the default (20) is in.
+  EXPECT_FALSE(canonical_json(one).at("model").contains("crowd_interval"));
+  EXPECT_EQ(canonical_json(plain).at("model").at("crowd_interval"), 20);
   EXPECT_EQ(canonical_json(four).at("model").at("crowd_interval"), 4);
   EXPECT_NE(run_identity(four, "", std::nullopt), run_identity(plain, "", std::nullopt));
   EXPECT_EQ(parse_run_config(canonical_json(four), "c").sim.crowd_interval, 4);

@@ -115,9 +115,10 @@ TEST(SlurryConfig, TheScenarioTypeSaysTheKind) {
 }
 
 TEST(SlurryConfig, CrowdConfigsKeepTheirCanonicalJsonAndRunIds) {
-  // Pinned from the code before slurries existed: crowd run ids must not change.
+  // Pinned from the code before slurries existed: the ids of exact crowd runs must not
+  // change (the default crowd_interval 20 gives new ids on purpose).
   const RunConfig config = parse_run_config(json::parse(R"({
-    "model": {"R_over_d": 6, "Cv": 10, "beta": 0.02, "seed": 3},
+    "model": {"R_over_d": 6, "Cv": 10, "beta": 0.02, "seed": 3, "crowd_interval": 1},
     "run": {"sample_interval": 0.5, "steady_state": {"min_time": 10, "window": 5, "max_time": 40},
             "measurement_time": 15}})"),
                                             "crowd.json");

@@ -89,7 +89,7 @@ constexpr rlim_t kFaultMarginBytes = 64 * 1024;
 const char* kStudy = R"({
   "name": "cli", "kind": "hysteresis",
   "description": "tiny loop for the end-to-end tests",
-  "model": {"R_over_d": 4},
+  "model": {"R_over_d": 4, "crowd_interval": 1},
   "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1.5},
   "R_over_d": [4, 5],
   "Cv": {"from": 0.5, "to": 2, "step": 0.5}

@@ -70,8 +70,9 @@ struct SimulationParams {
   double skin = 0.1;  ///< cell-list skin [m]: bins are rebuilt when an agent moved skin/2
   /// Steps between refreshes of the crowd velocity v_c (docs/model.md "Two clocks"): contacts,
   /// thrust and drag act every step, the drag toward the v_c of the last refresh. 1: every
-  /// step, the exact model.
-  int crowd_interval = 1;
+  /// step, the exact model. The default 20 is the largest interval whose observables agreed
+  /// with the exact model's in the README's measurement (sweep bench --accuracy).
+  int crowd_interval = 20;
 
   /// The time step in force, after the default is applied.
   double time_step() const { return dt > 0 ? dt : model.contact_time() / dt_per_contact; }
