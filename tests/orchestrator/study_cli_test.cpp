@@ -354,7 +354,33 @@ TEST(BenchCli, JsonNamesTheSystemAndItsThroughput) {
   EXPECT_EQ(j.at("steps"), 20);
   EXPECT_GT(j.at("particle_steps_per_s").get<double>(), 0);
   EXPECT_GT(j.at("neighbours_per_agent").get<double>(), 10);  // a dense crowd, h = 5 d
+  EXPECT_EQ(j.at("crowd_interval"), engine::SimulationParams{}.crowd_interval);
+  EXPECT_GT(j.at("exact_particle_steps_per_s").get<double>(), 0);
   EXPECT_EQ(sweep(dir, {"bench", "--threads", "0"}).code, 2) << "threads must be positive";
+  EXPECT_EQ(sweep(dir, {"bench", "--crowd-interval", "0"}).code, 2);
+}
+
+// `sweep bench --accuracy` in miniature: every case and interval, the dt/2 reference row,
+// and k = 1 agreeing with itself at zero divergence.
+TEST(BenchCli, AccuracyTableHasEveryIntervalAndTheHalfStepReference) {
+  ScratchDir dir;
+  const Finished f =
+      sweep(dir, {"bench", "--accuracy", "--equilibration", "1", "--window", "10", "--json"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  const nlohmann::json rows = nlohmann::json::parse(f.out);
+  ASSERT_EQ(rows.size(), 27u);  // 3 cases x (8 intervals + k = 1 at dt/2)
+  int half_dt = 0;
+  for (const nlohmann::json& row : rows) {
+    half_dt += row.at("half_dt").get<bool>();
+    EXPECT_GE(row.at("Vavg_err").get<double>(), 0);
+    if (row.at("crowd_interval") == 1 && !row.at("half_dt").get<bool>()) {
+      EXPECT_EQ(row.at("divergence_1s_m"), 0.0) << row.dump();
+      EXPECT_TRUE(row.at("agrees_with_exact").get<bool>());
+    } else {
+      EXPECT_GT(row.at("divergence_1s_m").get<double>(), 0) << row.dump();
+    }
+  }
+  EXPECT_EQ(half_dt, 3);
 }
 
 }  // namespace
