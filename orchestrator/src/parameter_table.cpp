@@ -186,6 +186,63 @@ std::vector<Parameter> build_table() {
   return t;
 }
 
+template <typename T>
+RunControlParameter control_field(T engine::RunControl::*field) {
+  RunControlParameter p;
+  p.get = [field](const engine::RunControl& c) { return json(c.*field); };
+  p.set = [field](engine::RunControl& c, const json& v) { c.*field = v.get<T>(); };
+  p.canonical = p.get;
+  return p;
+}
+RunControlParameter steady_field(double engine::SteadyStateRule::*field) {
+  RunControlParameter p;
+  p.group = "steady_state";
+  p.get = [field](const engine::RunControl& c) { return json(c.steady.*field); };
+  p.set = [field](engine::RunControl& c, const json& v) { c.steady.*field = v.get<double>(); };
+  p.canonical = p.get;
+  return p;
+}
+
+std::vector<RunControlParameter> build_run_control_table() {
+  std::vector<RunControlParameter> t;
+  const auto add = [&t](RunControlParameter p, std::string key, std::string unit,
+                        std::string allowed) {
+    p.key = std::move(key);
+    p.path = p.group.empty() ? p.key : p.group + "/" + p.key;
+    p.engine_name = (p.group.empty() ? "run." : "steady.") + p.key;
+    p.unit = std::move(unit);
+    p.allowed = std::move(allowed);
+    t.push_back(std::move(p));
+    return &t.back();
+  };
+  const auto whole = [](RunControlParameter* p, std::int64_t min) {
+    p->type = ParameterType::whole;
+    p->min_whole = min;
+  };
+  using engine::RunControl;
+  using engine::SteadyStateRule;
+  add(control_field(&RunControl::sample_interval), "sample_interval", "s", "> 0 s");
+  add(steady_field(&SteadyStateRule::min_time), "min_time", "s", ">= 0 s");
+  add(steady_field(&SteadyStateRule::window), "window", "s", ">= 4 sample intervals");
+  add(steady_field(&SteadyStateRule::z), "z", "", "> 0");
+  add(steady_field(&SteadyStateRule::abs_tol), "abs_tol", "U", ">= 0");
+  add(steady_field(&SteadyStateRule::max_time), "max_time", "s", ">= min_time");
+  {
+    RunControlParameter* eq =
+        add(control_field(&RunControl::equilibration_time), "equilibration_time", "s", ">= 0 s");
+    // Only a run that does not wait for a steady state equilibrates for a fixed time.
+    eq->canonical = [](const RunControl& c) {
+      return json(c.wait_for_steady ? 0.0 : c.equilibration_time);
+    };
+  }
+  add(control_field(&RunControl::measurement_time), "measurement_time", "s", ">= sample_interval");
+  whole(add(control_field(&RunControl::profile_bins), "profile_bins", "bins", ">= 1"), 1);
+  whole(add(control_field(&RunControl::histogram_bins), "histogram_bins", "bins", ">= 1"), 1);
+  add(control_field(&RunControl::histogram_range), "histogram_range", "U", "> 0");
+  whole(add(control_field(&RunControl::msd_frames), "msd_frames", "frames", ">= 2"), 2);
+  return t;
+}
+
 }  // namespace
 
 const std::vector<Parameter>& parameter_table() {
@@ -232,6 +289,27 @@ std::vector<std::pair<std::string, ColumnValue>> parameter_columns(const RunConf
     }
   }
   return columns;
+}
+
+const std::vector<RunControlParameter>& run_control_table() {
+  static const std::vector<RunControlParameter> table = build_run_control_table();
+  return table;
+}
+
+std::vector<std::string> run_control_keys(const std::string& group) {
+  std::vector<std::string> keys;
+  for (const RunControlParameter& p : run_control_table()) {
+    const std::string key = group.empty() && !p.group.empty() ? p.group : p.key;
+    if (!group.empty() && p.group != group) continue;
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+  }
+  return keys;
+}
+
+const RunControlParameter* find_run_control_parameter(const std::string& engine_name) {
+  for (const RunControlParameter& p : run_control_table())
+    if (p.engine_name == engine_name) return &p;
+  return nullptr;
 }
 
 std::vector<std::string> parameter_column_names() {

@@ -55,26 +55,32 @@ long integer_at(const json& object, const std::string& key, long fallback, long 
   return static_cast<long>(x);
 }
 
-// A whole number within the parameter's bounds.
-std::int64_t whole_at(const Parameter& p, const json& value, const std::string& file,
-                      const std::string& key_path) {
-  const bool bounded = p.max_whole < INT32_MAX;
+// A whole number within [min_whole, max_whole] (the range is named when the upper bound is
+// below INT32_MAX).
+std::int64_t whole_at(std::int64_t min_whole, std::int64_t max_whole, const std::string& unit,
+                      const json& value, const std::string& file, const std::string& key_path) {
+  const bool bounded = max_whole < INT32_MAX;
   std::ostringstream range_text;
-  range_text << '[' << p.min_whole << ", " << p.max_whole << ']';
-  if (!p.unit.empty()) range_text << ' ' << p.unit;
+  range_text << '[' << min_whole << ", " << max_whole << ']';
+  if (!unit.empty()) range_text << ' ' << unit;
   const std::string range = range_text.str();
   if (!value.is_number() || std::floor(value.get<double>()) != value.get<double>())
     fail(file, key_path,
          std::string("expected a whole number") + (bounded ? " in " + range : "") + ", got " +
              type_name(value) + " " + value.dump());
   const double x = value.get<double>();
-  if (bounded && (x < static_cast<double>(p.min_whole) || x > static_cast<double>(p.max_whole)))
+  if (bounded && (x < static_cast<double>(min_whole) || x > static_cast<double>(max_whole)))
     fail(file, key_path, "= " + value.dump() + ": must be a whole number in " + range);
-  if (x < static_cast<double>(p.min_whole))
-    fail(file, key_path, "= " + value.dump() + ": must be >= " + std::to_string(p.min_whole));
-  if (x > static_cast<double>(p.max_whole))
-    fail(file, key_path, "= " + value.dump() + ": must be <= " + std::to_string(p.max_whole));
+  if (x < static_cast<double>(min_whole))
+    fail(file, key_path, "= " + value.dump() + ": must be >= " + std::to_string(min_whole));
+  if (x > static_cast<double>(max_whole))
+    fail(file, key_path, "= " + value.dump() + ": must be <= " + std::to_string(max_whole));
   return static_cast<std::int64_t>(x);
+}
+
+std::int64_t whole_at(const Parameter& p, const json& value, const std::string& file,
+                      const std::string& key_path) {
+  return whole_at(p.min_whole, p.max_whole, p.unit, value, file, key_path);
 }
 
 void require_object(const json& value, const std::string& file, const std::string& path) {
@@ -132,32 +138,38 @@ void parse_parameters(const json& j, bool slurry, engine::SimulationParams& sim,
   }
 }
 
+// Reads a crowd run's "run" block with the run-control table. The one special case:
+// "steady_state" is true / false (wait for a steady state or not) or an object of the
+// rule's keys (waiting); "equilibration_time" without "steady_state" means not waiting.
 engine::RunControl parse_run(const json& j, const std::string& file, const std::string& path) {
   engine::RunControl c;
-  c.sample_interval = number_at(j, "sample_interval", c.sample_interval, file, path);
-  if (j.contains("steady_state")) {
-    const json& s = j.at("steady_state");
-    const std::string sp = join_path(path, "steady_state");
-    if (s.is_boolean()) {
-      c.wait_for_steady = s.get<bool>();
-    } else {
-      require_object(s, file, sp);
-      reject_unknown_keys(s, {"min_time", "window", "z", "abs_tol", "max_time"}, file, sp);
-      c.steady.min_time = number_at(s, "min_time", c.steady.min_time, file, sp);
-      c.steady.window = number_at(s, "window", c.steady.window, file, sp);
-      c.steady.z = number_at(s, "z", c.steady.z, file, sp);
-      c.steady.abs_tol = number_at(s, "abs_tol", c.steady.abs_tol, file, sp);
-      c.steady.max_time = number_at(s, "max_time", c.steady.max_time, file, sp);
+  const std::string steady_path = join_path(path, "steady_state");
+  bool steady_read = false;
+  const json* steady = nullptr;  // the rule's object, when given as one
+  for (const RunControlParameter& p : run_control_table()) {
+    if (!p.group.empty() && !steady_read) {
+      steady_read = true;
+      if (j.contains(p.group)) {
+        const json& s = j.at(p.group);
+        if (s.is_boolean()) {
+          c.wait_for_steady = s.get<bool>();
+        } else {
+          require_object(s, file, steady_path);
+          reject_unknown_keys(s, run_control_keys(p.group), file, steady_path);
+          steady = &s;
+        }
+      }
     }
+    const json* object = p.group.empty() ? &j : steady;
+    if (object == nullptr || !object->contains(p.key)) continue;
+    const std::string object_path = p.group.empty() ? path : steady_path;
+    if (p.type == ParameterType::whole)
+      p.set(c, json(whole_at(p.min_whole, p.max_whole, "", object->at(p.key), file,
+                             join_path(object_path, p.key))));
+    else
+      p.set(c, json(number_at(*object, p.key, 0, file, object_path)));
   }
-  c.equilibration_time = number_at(j, "equilibration_time", c.equilibration_time, file, path);
   if (j.contains("equilibration_time") && !j.contains("steady_state")) c.wait_for_steady = false;
-  c.measurement_time = number_at(j, "measurement_time", c.measurement_time, file, path);
-  c.profile_bins = static_cast<int>(integer_at(j, "profile_bins", c.profile_bins, 1, file, path));
-  c.histogram_bins =
-      static_cast<int>(integer_at(j, "histogram_bins", c.histogram_bins, 1, file, path));
-  c.histogram_range = number_at(j, "histogram_range", c.histogram_range, file, path);
-  c.msd_frames = static_cast<int>(integer_at(j, "msd_frames", c.msd_frames, 2, file, path));
   return c;
 }
 
@@ -347,8 +359,7 @@ json canonical_slurry_json(const RunConfig& config) {
 
 // Engine messages read "name = value: allowed"; map the name back to the JSON key.
 std::string json_key_of_parameter(const std::string& parameter) {
-  if (parameter.rfind("run.", 0) == 0) return "run/" + parameter.substr(4);
-  if (parameter.rfind("steady.", 0) == 0) return "run/steady_state/" + parameter.substr(7);
+  if (const RunControlParameter* p = find_run_control_parameter(parameter)) return "run/" + p->path;
   return "model/" + parameter;
 }
 
@@ -377,9 +388,7 @@ const std::vector<std::string>& model_keys() {
 }
 
 const std::vector<std::string>& run_keys() {
-  static const std::vector<std::string> keys = {
-      "sample_interval", "steady_state",   "equilibration_time", "measurement_time",
-      "profile_bins",    "histogram_bins", "histogram_range",    "msd_frames"};
+  static const std::vector<std::string> keys = run_control_keys("");
   return keys;
 }
 
@@ -543,20 +552,15 @@ json canonical_json(const RunConfig& config) {
   json model = json::object();
   for (const Parameter& p : parameter_table())
     if (json value = p.canonical(s); !value.is_null()) model[p.name] = std::move(value);
-  json steady = c.wait_for_steady ? json{{"min_time", c.steady.min_time},
-                                         {"window", c.steady.window},
-                                         {"z", c.steady.z},
-                                         {"abs_tol", c.steady.abs_tol},
-                                         {"max_time", c.steady.max_time}}
-                                  : json(false);
-  json run = {{"sample_interval", c.sample_interval},
-              {"steady_state", steady},
-              {"equilibration_time", c.wait_for_steady ? 0.0 : c.equilibration_time},
-              {"measurement_time", c.measurement_time},
-              {"profile_bins", c.profile_bins},
-              {"histogram_bins", c.histogram_bins},
-              {"histogram_range", c.histogram_range},
-              {"msd_frames", c.msd_frames}};
+  json run = json::object();
+  for (const RunControlParameter& p : run_control_table()) {
+    if (p.group.empty())
+      run[p.key] = p.canonical(c);
+    else if (c.wait_for_steady)
+      run[p.group][p.key] = p.canonical(c);
+    else
+      run[p.group] = false;
+  }
   return {{"model", model}, {"run", run}};
 }
 

@@ -4,6 +4,7 @@ sweep_test_binary(orchestrator_tests
   value_list_test.cpp
   slurry_config_test.cpp
   parameter_table_test.cpp
+  run_control_table_test.cpp
   slurry_store_test.cpp
   study_expansion_test.cpp
   study_errors_test.cpp

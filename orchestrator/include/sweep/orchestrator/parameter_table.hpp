@@ -4,6 +4,12 @@
 // other spelling (X_over_d), and how it enters the canonical JSON (the run id's hash input)
 // and the database. run_config.cpp parses with it, grid_study.cpp takes its axes from it,
 // the store names its columns and SQL parameters (:Cv etc.) after it.
+//
+// A second table, run_control_table(), declares a crowd run's "run" block the same way
+// (engine::RunControl: JSON path, unit, type, allowed, default, canonical entry, and the name
+// engine::validate() reports, mapped back to the JSON path); run_config.cpp parses that block,
+// names its keys and writes its canonical "run" object from it. Not in a table yet: a slurry
+// run's "run" block (SlurryControl) and the drum / incline_dam "scenario" keys.
 
 #include <cstdint>
 #include <functional>
@@ -13,6 +19,7 @@
 #include <vector>
 
 #include "sweep/engine/parameters.hpp"
+#include "sweep/engine/run_protocol.hpp"
 
 namespace sweep::orchestrator {
 
@@ -70,5 +77,34 @@ std::string alternative_parameter_key(const std::string& key);
 std::vector<std::pair<std::string, ColumnValue>> parameter_columns(const RunConfig& config);
 /// The column names alone (for the schema and the INSERT).
 std::vector<std::string> parameter_column_names();
+
+/// A key of a crowd run's "run" block (engine::RunControl). The steady-state rule nests:
+/// its keys sit in "steady_state", which may instead be true or false (wait or not); that
+/// choice is the one special case, handled where the block is parsed and written.
+struct RunControlParameter {
+  std::string path;   ///< under "run": "sample_interval", "steady_state/window"
+  std::string group;  ///< "" for the "run" object itself, else the nested object's key
+  std::string key;    ///< the key within its object
+  std::string unit;   ///< "" for numbers without one
+  ParameterType type = ParameterType::real;  ///< real or whole
+  /// What is allowed, worded as engine::validate(RunControl) says it after "must be ".
+  std::string allowed;
+  std::int64_t min_whole = 0, max_whole = INT32_MAX;  ///< whole numbers only
+  std::string engine_name;  ///< the name engine::validate() reports ("steady.window")
+
+  std::function<nlohmann::json(const engine::RunControl&)> get;
+  std::function<void(engine::RunControl&, const nlohmann::json&)> set;
+  /// Its entry in the canonical "run" object (in `group`'s object when it has one; that
+  /// object is `false` when the run does not wait for a steady state).
+  std::function<nlohmann::json(const engine::RunControl&)> canonical;
+};
+
+/// Every key of a crowd run's "run" block, in the order of the README.
+const std::vector<RunControlParameter>& run_control_table();
+/// Keys of the objects in "run": group "" gives the run object's own (a nested group once,
+/// by its name), group "steady_state" the rule's.
+std::vector<std::string> run_control_keys(const std::string& group);
+/// The entry engine::validate(RunControl) names `engine_name`, nullptr if none.
+const RunControlParameter* find_run_control_parameter(const std::string& engine_name);
 
 }  // namespace sweep::orchestrator

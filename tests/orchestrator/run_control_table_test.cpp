@@ -1,0 +1,129 @@
+// The run-control table drives a crowd run's "run" block: every key round-trips through the
+// canonical JSON, every key is refused out of its range with its JSON path and what is
+// allowed, unknown keys get a suggestion, and the engine's names map back to JSON paths.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "expect_message.hpp"
+#include "sweep/orchestrator/parameter_table.hpp"
+#include "sweep/orchestrator/run_config.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+
+std::string error_of(const json& run) {
+  try {
+    parse_run_config(json{{"run", run}}, "t.json");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// The "run" object giving `value` to the entry (in its group's object when it has one).
+void put(json& run, const RunControlParameter& p, const json& value) {
+  if (p.group.empty())
+    run[p.key] = value;
+  else
+    run[p.group][p.key] = value;
+}
+
+// A value other than the default, still allowed with every other key at its default.
+json other_value(const RunControlParameter& p) {
+  const json value = p.get(engine::RunControl{});
+  if (p.type == ParameterType::whole) return value.get<int>() + 3;
+  return value.get<double>() * 2 + 1;
+}
+
+void expect_same(const engine::RunControl& a, const engine::RunControl& b, const char* what) {
+  EXPECT_EQ(a.wait_for_steady, b.wait_for_steady) << what;
+  for (const RunControlParameter& p : run_control_table())
+    EXPECT_EQ(p.get(a), p.get(b)) << what << ": " << p.path;
+}
+
+TEST(RunControlTable, EveryEntryIsAKeyWithItsDefaultFromTheEngine) {
+  const engine::RunControl defaults;
+  const RunConfig parsed = parse_run_config(json::object(), "t.json");
+  std::set<std::string> paths;
+  for (const RunControlParameter& p : run_control_table()) {
+    EXPECT_TRUE(paths.insert(p.path).second) << p.path << " declared twice";
+    EXPECT_EQ(find_run_control_parameter(p.engine_name), &p);
+    EXPECT_EQ(p.get(parsed.control()), p.get(defaults)) << p.path;
+  }
+  EXPECT_EQ(run_keys(), run_control_keys(""));
+  EXPECT_EQ(run_control_keys("steady_state"),
+            (std::vector<std::string>{"min_time", "window", "z", "abs_tol", "max_time"}));
+}
+
+// parse -> canonical -> parse gives the same RunControl, every key set away from its default:
+// once waiting for a steady state (the rule's keys), once not (a fixed equilibration_time).
+TEST(RunControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
+  json waiting = json::object(), fixed = {{"steady_state", false}};
+  for (const RunControlParameter& p : run_control_table()) {
+    if (p.path != "equilibration_time") put(waiting, p, other_value(p));
+    if (p.group.empty()) put(fixed, p, other_value(p));
+  }
+  for (const json& run : {waiting, fixed}) {
+    const RunConfig first = parse_run_config(json{{"run", run}}, "t.json");
+    for (const RunControlParameter& p : run_control_table()) {
+      const bool given = p.group.empty()
+                             ? run.contains(p.key)
+                             : run.at(p.group).is_object() && run.at(p.group).contains(p.key);
+      if (given) {
+        EXPECT_NE(p.get(first.control()), p.get(engine::RunControl{})) << p.path;
+      }
+    }
+    const json canonical = canonical_json(first);
+    const RunConfig second = parse_run_config(canonical, "t.json");
+    expect_same(first.control(), second.control(), run.dump().c_str());
+    EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
+  }
+  EXPECT_TRUE(parse_run_config(json{{"run", waiting}}, "t.json").control().wait_for_steady);
+  EXPECT_FALSE(parse_run_config(json{{"run", fixed}}, "t.json").control().wait_for_steady);
+}
+
+// Out of range, with the engine's words of what is allowed; the values are written here, so
+// that a new entry without a case fails.
+TEST(RunControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
+  const std::map<std::string, json> bad = {
+      {"sample_interval", 0},     {"steady_state/min_time", -1}, {"steady_state/window", 1},
+      {"steady_state/z", 0},      {"steady_state/abs_tol", -1},  {"steady_state/max_time", 10},
+      {"equilibration_time", -1}, {"measurement_time", 0.25},    {"profile_bins", 0},
+      {"histogram_bins", 0},      {"histogram_range", 0},        {"msd_frames", 1},
+  };
+  std::size_t checked = 0;
+  for (const RunControlParameter& p : run_control_table()) {
+    ASSERT_TRUE(bad.count(p.path)) << "no out-of-range case for " << p.path;
+    json run = p.path == "equilibration_time" ? json{{"steady_state", false}} : json::object();
+    put(run, p, bad.at(p.path));
+    const std::string where = "t.json: /run/" + p.path + ": ";
+    const std::string allowed = "must be " + p.allowed;
+    const std::string value = bad.at(p.path).dump();
+    EXPECT_MESSAGE(error_of(run), where.c_str(), allowed.c_str(), value.c_str());
+    ++checked;
+  }
+  EXPECT_EQ(checked, bad.size());
+}
+
+TEST(RunControlTable, WrongTypesAndUnknownKeysAreRefused) {
+  for (const RunControlParameter& p : run_control_table()) {
+    json run = json::object();
+    put(run, p, p.type == ParameterType::whole ? json(1.5) : json("1"));
+    const std::string where = "t.json: /run/" + p.path + ": ";
+    EXPECT_MESSAGE(error_of(run), where.c_str(), "expected");
+  }
+  EXPECT_MESSAGE(error_of({{"steady_state", 3}}), "/run/steady_state: expected a JSON object");
+  EXPECT_MESSAGE(error_of({{"sample_intervl", 1}}), "/run/sample_intervl: unknown key",
+                 "did you mean 'sample_interval'?", "allowed keys: sample_interval, steady_state");
+  EXPECT_MESSAGE(error_of({{"steady_state", {{"windw", 3}}}}),
+                 "/run/steady_state/windw: unknown key", "did you mean 'window'?",
+                 "allowed keys: min_time, window, z, abs_tol, max_time");
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
