@@ -243,7 +243,62 @@ std::vector<RunControlParameter> build_run_control_table() {
   return t;
 }
 
+template <typename T>
+SlurryControlParameter slurry_field(T engine::SlurryControl::*field) {
+  SlurryControlParameter p;
+  p.get = [field](const engine::SlurryControl& c) { return json(c.*field); };
+  p.set = [field](engine::SlurryControl& c, const json& v) { c.*field = v.get<T>(); };
+  p.canonical = [field](const RunConfig& config) { return json(config.slurry()->control.*field); };
+  return p;
+}
+
+std::vector<SlurryControlParameter> build_slurry_control_table() {
+  std::vector<SlurryControlParameter> t;
+  const auto add = [&t](SlurryControlParameter p, std::string key, std::string unit,
+                        std::string allowed) {
+    p.key = std::move(key);
+    p.unit = std::move(unit);
+    p.allowed = std::move(allowed);
+    t.push_back(std::move(p));
+    return &t.back();
+  };
+  using engine::SlurryControl;
+  {
+    SlurryControlParameter* dt =
+        add(slurry_field(&SlurryControl::dt), "dt", "s",
+            "<= t_contact/10");  // and > 0 when given; absent: t_contact / dt_per_contact
+    dt->positive_when_given = true;
+    dt->exclusive_with = "dt_per_contact";
+    dt->canonical = [](const RunConfig& c) { return json(c.sim.time_step()); };
+  }
+  add(slurry_field(&SlurryControl::dt_per_contact), "dt_per_contact", "", ">= 10")->canonical =
+      [](const RunConfig&) { return json(); };  // resolved into dt
+  add(slurry_field(&SlurryControl::equilibration_time), "equilibration_time", "s", ">= 0 s");
+  add(slurry_field(&SlurryControl::measurement_time), "measurement_time", "s",
+      ">= sample_interval");
+  add(slurry_field(&SlurryControl::sample_interval), "sample_interval", "s", ">= dt");
+  // The bins of the other scenario are left out of its canonical JSON.
+  const auto bins = [](SlurryControlParameter* p, ScenarioKind kind) {
+    p->type = ParameterType::whole;
+    p->min_whole = 1;
+    const auto field = p->canonical;
+    p->canonical = [field, kind](const RunConfig& c) {
+      return c.kind() == kind ? field(c) : json();
+    };
+  };
+  bins(add(slurry_field(&SlurryControl::depth_bins), "depth_bins", "bins", "in [2, 10000]"),
+       ScenarioKind::drum);
+  bins(add(slurry_field(&SlurryControl::surface_bins), "surface_bins", "bins", "in [2, 10000]"),
+       ScenarioKind::incline_dam);
+  return t;
+}
+
 }  // namespace
+
+const std::vector<SlurryControlParameter>& slurry_control_table() {
+  static const std::vector<SlurryControlParameter> table = build_slurry_control_table();
+  return table;
+}
 
 const std::vector<Parameter>& parameter_table() {
   static const std::vector<Parameter> table = build_table();

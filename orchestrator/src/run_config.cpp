@@ -245,19 +245,23 @@ engine::InclineDamParams parse_dam(const json& j, const std::string& file,
   return dam;
 }
 
+// Reads a slurry run's "run" block with the slurry run-control table.
 engine::SlurryControl parse_slurry_run(const json& j, const std::string& file,
                                        const std::string& path) {
   engine::SlurryControl c;
-  reject_both(j, "dt", "dt_per_contact", file, path);
-  c.dt = number_at(j, "dt", 0.0, file, path);
-  if (j.contains("dt") && c.dt <= 0)
-    fail(file, join_path(path, "dt"), "= " + j.at("dt").dump() + ": must be > 0 s");
-  c.dt_per_contact = number_at(j, "dt_per_contact", c.dt_per_contact, file, path);
-  c.equilibration_time = number_at(j, "equilibration_time", c.equilibration_time, file, path);
-  c.measurement_time = number_at(j, "measurement_time", c.measurement_time, file, path);
-  c.sample_interval = number_at(j, "sample_interval", c.sample_interval, file, path);
-  c.depth_bins = static_cast<int>(integer_at(j, "depth_bins", c.depth_bins, 1, file, path));
-  c.surface_bins = static_cast<int>(integer_at(j, "surface_bins", c.surface_bins, 1, file, path));
+  for (const SlurryControlParameter& p : slurry_control_table()) {
+    if (!p.exclusive_with.empty()) reject_both(j, p.key, p.exclusive_with, file, path);
+    if (!j.contains(p.key)) continue;
+    const std::string key_path = join_path(path, p.key);
+    if (p.type == ParameterType::whole) {
+      p.set(c, json(whole_at(p.min_whole, p.max_whole, "", j.at(p.key), file, key_path)));
+      continue;
+    }
+    const double x = number_at(j, p.key, 0, file, path);
+    if (p.positive_when_given && x <= 0)
+      fail(file, key_path, "= " + j.at(p.key).dump() + ": must be > 0 " + p.unit);
+    p.set(c, json(x));
+  }
   return c;
 }
 
@@ -317,18 +321,15 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
 
 json canonical_slurry_json(const RunConfig& config) {
   const engine::ModelParams& m = config.sim.model;
-  const engine::SlurryControl& c = config.slurry()->control;
   json model = json::object();
   for (const Parameter& p : parameter_table())
     if (p.slurry && p.type != ParameterType::vector2) model[p.name] = p.canonical(config.sim);
-  json run = {{"dt", config.sim.time_step()},
-              {"equilibration_time", c.equilibration_time},
-              {"measurement_time", c.measurement_time},
-              {"sample_interval", c.sample_interval}};
+  json run = json::object();
+  for (const SlurryControlParameter& p : slurry_control_table())
+    if (json value = p.canonical(config); !value.is_null()) run[p.key] = std::move(value);
   json scenario;
   if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry()->scenario)) {
     model["g"] = {m.gx, m.gy};
-    run["depth_bins"] = c.depth_bins;
     // The speed as given (rpm or Fr): either parses back to the same omega.
     scenario = {{"kind", scenario_kind_name(ScenarioKind::drum)},
                 {"D", drum->D},
@@ -343,7 +344,6 @@ json canonical_slurry_json(const RunConfig& config) {
       scenario["Fr"] = drum->Fr;
   } else {
     const auto& dam = std::get<engine::InclineDamParams>(config.slurry()->scenario);
-    run["surface_bins"] = c.surface_bins;
     scenario = {{"kind", scenario_kind_name(ScenarioKind::incline_dam)},
                 {"angle_deg", dam.angle_deg},
                 {"flow_height", dam.flow_height},
@@ -399,9 +399,11 @@ const std::vector<std::string>& slurry_model_keys() {
 }
 
 const std::vector<std::string>& slurry_run_keys() {
-  static const std::vector<std::string> keys = {
-      "dt",         "dt_per_contact", "equilibration_time", "measurement_time", "sample_interval",
-      "depth_bins", "surface_bins"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const SlurryControlParameter& p : slurry_control_table()) k.push_back(p.key);
+    return k;
+  }();
   return keys;
 }
 

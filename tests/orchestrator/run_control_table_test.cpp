@@ -1,6 +1,7 @@
-// The run-control table drives a crowd run's "run" block: every key round-trips through the
-// canonical JSON, every key is refused out of its range with its JSON path and what is
-// allowed, unknown keys get a suggestion, and the engine's names map back to JSON paths.
+// The run-control tables drive a crowd run's and a slurry run's "run" block: every key
+// round-trips through the canonical JSON, every key is refused out of its range with its
+// JSON path and what is allowed, unknown keys get a suggestion, and the engine's names map
+// back to JSON paths.
 
 #include <gtest/gtest.h>
 
@@ -123,6 +124,88 @@ TEST(RunControlTable, WrongTypesAndUnknownKeysAreRefused) {
   EXPECT_MESSAGE(error_of({{"steady_state", {{"windw", 3}}}}),
                  "/run/steady_state/windw: unknown key", "did you mean 'window'?",
                  "allowed keys: min_time, window, z, abs_tol, max_time");
+}
+
+const char* kDrum = R"({"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3})";
+const char* kDam =
+    R"({"kind": "incline_dam", "angle_deg": 35, "flow_height": 0.02, "H_over_h": 1.5})";
+
+RunConfig slurry(const char* scenario, const json& run) {
+  return parse_run_config(json{{"scenario", json::parse(scenario)}, {"run", run}}, "t.json");
+}
+
+TEST(SlurryControlTable, EveryEntryIsAKeyWithItsDefaultFromTheEngine) {
+  const engine::SlurryControl defaults;
+  const RunConfig parsed = slurry(kDrum, json::object());
+  std::vector<std::string> keys;
+  for (const SlurryControlParameter& p : slurry_control_table()) {
+    keys.push_back(p.key);
+    EXPECT_EQ(p.get(parsed.slurry()->control), p.get(defaults)) << p.key;
+  }
+  EXPECT_EQ(slurry_run_keys(), keys);
+}
+
+// parse -> canonical -> parse: every key away from its default (dt given, or dt_per_contact,
+// which the canonical JSON resolves into dt); each scenario keeps its own bins.
+TEST(SlurryControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
+  const json given = {{"dt", 2e-5},
+                      {"equilibration_time", 3},
+                      {"measurement_time", 2},
+                      {"sample_interval", 0.1},
+                      {"depth_bins", 12},
+                      {"surface_bins", 50}};
+  json per_contact = given;
+  per_contact.erase("dt");
+  per_contact["dt_per_contact"] = 40;
+  for (const char* scenario : {kDrum, kDam}) {
+    for (const json& run : {given, per_contact}) {
+      const RunConfig first = slurry(scenario, run);
+      const engine::SlurryControl& c = first.slurry()->control;
+      for (const SlurryControlParameter& p : slurry_control_table())
+        if (run.contains(p.key)) {
+          EXPECT_NE(p.get(c), p.get(engine::SlurryControl{})) << p.key;
+        }
+      const json canonical = canonical_json(first);
+      const RunConfig second = parse_run_config(canonical, "t.json");
+      for (const SlurryControlParameter& p : slurry_control_table())
+        if (p.key != "dt" && !p.canonical(first).is_null()) {  // dt: the time step below
+          EXPECT_EQ(p.get(second.slurry()->control), p.get(c)) << p.key << " in " << run.dump();
+        }
+      EXPECT_EQ(second.sim.time_step(), first.sim.time_step());
+      EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
+    }
+  }
+  const json drum_run = canonical_json(slurry(kDrum, given)).at("run");
+  const json dam_run = canonical_json(slurry(kDam, given)).at("run");
+  EXPECT_TRUE(drum_run.contains("depth_bins") && !drum_run.contains("surface_bins"));
+  EXPECT_TRUE(dam_run.contains("surface_bins") && !dam_run.contains("depth_bins"));
+}
+
+TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
+  const std::map<std::string, json> bad = {
+      {"dt", 0.01},
+      {"dt_per_contact", 5},
+      {"equilibration_time", -2},
+      {"measurement_time", 0.01},
+      {"sample_interval", 1e-7},
+      {"depth_bins", 1},
+      {"surface_bins", 1},
+  };
+  std::size_t checked = 0;
+  for (const SlurryControlParameter& p : slurry_control_table()) {
+    ASSERT_TRUE(bad.count(p.key)) << "no out-of-range case for " << p.key;
+    std::string message;
+    try {
+      slurry(kDrum, json{{p.key, bad.at(p.key)}});
+    } catch (const ConfigError& error) {
+      message = error.what();
+    }
+    const std::string where = "t.json: /run/" + p.key + ": ";
+    const std::string allowed = "must be " + p.allowed;
+    EXPECT_MESSAGE(message, where.c_str(), allowed.c_str());
+    ++checked;
+  }
+  EXPECT_EQ(checked, bad.size());
 }
 
 }  // namespace

@@ -8,8 +8,9 @@
 // A second table, run_control_table(), declares a crowd run's "run" block the same way
 // (engine::RunControl: JSON path, unit, type, allowed, default, canonical entry, and the name
 // engine::validate() reports, mapped back to the JSON path); run_config.cpp parses that block,
-// names its keys and writes its canonical "run" object from it. Not in a table yet: a slurry
-// run's "run" block (SlurryControl) and the drum / incline_dam "scenario" keys.
+// names its keys and writes its canonical "run" object from it. A third,
+// slurry_control_table(), declares a slurry run's "run" block (engine::SlurryControl) alike.
+// Not in a table yet: the drum / incline_dam "scenario" keys.
 
 #include <cstdint>
 #include <functional>
@@ -20,6 +21,7 @@
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/run_protocol.hpp"
+#include "sweep/engine/slurry.hpp"
 
 namespace sweep::orchestrator {
 
@@ -106,5 +108,27 @@ const std::vector<RunControlParameter>& run_control_table();
 std::vector<std::string> run_control_keys(const std::string& group);
 /// The entry engine::validate(RunControl) names `engine_name`, nullptr if none.
 const RunControlParameter* find_run_control_parameter(const std::string& engine_name);
+
+/// A key of a slurry run's "run" block (engine::SlurryControl); its JSON key is also the
+/// name engine::validate(SlurryControl, model) reports.
+struct SlurryControlParameter {
+  std::string key;
+  std::string unit;                          ///< "" for numbers without one
+  ParameterType type = ParameterType::real;  ///< real or whole
+  /// What is allowed, worded as engine::validate() says it after "must be ".
+  std::string allowed;
+  std::int64_t min_whole = 0, max_whole = INT32_MAX;  ///< whole numbers only
+  bool positive_when_given = false;  ///< given explicitly it must be > 0 (0 means derived)
+  std::string exclusive_with;        ///< another key that sets the same thing, or ""
+
+  std::function<nlohmann::json(const engine::SlurryControl&)> get;
+  std::function<void(engine::SlurryControl&, const nlohmann::json&)> set;
+  /// Its entry in the canonical "run" object, resolved (dt from dt_per_contact, the bins of
+  /// the run's scenario only); null to leave it out.
+  std::function<nlohmann::json(const RunConfig&)> canonical;
+};
+
+/// Every key of a slurry run's "run" block, in the order of the README.
+const std::vector<SlurryControlParameter>& slurry_control_table();
 
 }  // namespace sweep::orchestrator
