@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "sweep/orchestrator/run_config.hpp"
 
@@ -293,7 +294,92 @@ std::vector<SlurryControlParameter> build_slurry_control_table() {
   return t;
 }
 
+template <typename Scenario, typename T>
+ScenarioParameter<Scenario> scenario_field(T Scenario::*field, std::string key, std::string unit,
+                                           std::string allowed) {
+  ScenarioParameter<Scenario> p;
+  p.key = std::move(key);
+  p.unit = std::move(unit);
+  p.allowed = std::move(allowed);
+  if constexpr (std::is_integral_v<T>) {
+    p.type = ParameterType::whole;
+    p.max_whole = std::is_same_v<T, int> ? INT32_MAX : INT64_MAX;
+  }
+  p.get = [field](const Scenario& s) { return json(s.*field); };
+  p.set = [field](Scenario& s, const json& v) { s.*field = v.get<T>(); };
+  p.canonical = [field](const Scenario& s, const engine::ModelParams&) { return json(s.*field); };
+  return p;
+}
+
+// wall_spacing 0 means d/2; the canonical JSON holds the spacing the run uses.
+template <typename Scenario>
+ScenarioParameter<Scenario> wall_spacing_of() {
+  ScenarioParameter<Scenario> w =
+      scenario_field(&Scenario::wall_spacing, "wall_spacing", "m", "in (0, d");
+  w.canonical = [](const Scenario& s, const engine::ModelParams& m) {
+    return json(s.wall_spacing > 0 ? s.wall_spacing : m.d / 2);
+  };
+  return w;
+}
+
+std::vector<ScenarioParameter<engine::DrumParams>> build_drum_table() {
+  using engine::DrumParams;
+  std::vector<ScenarioParameter<DrumParams>> t;
+  t.push_back(scenario_field(&DrumParams::D, "D", "m", ">= 10 d"));
+  t.push_back(scenario_field(&DrumParams::fill, "fill", "", "in (0, 0.9]"));
+  t.push_back(scenario_field(&DrumParams::packing, "packing", "", "in (0, "));
+  ScenarioParameter<DrumParams> N = scenario_field(&DrumParams::N, "N", "grains", ">= 1");
+  N.min_whole = 1;
+  N.canonical = [](const DrumParams& d, const engine::ModelParams& m) {
+    return json(d.grain_count(m));
+  };
+  t.push_back(std::move(N));
+  // The speed as given (rpm or Fr): either parses back to the same omega.
+  ScenarioParameter<DrumParams> rpm =
+      scenario_field(&DrumParams::rpm, "rpm", "rev/min", "in [0, 600] rev/min");
+  rpm.positive_when_given = true;
+  rpm.exclusive_with = "Fr";
+  rpm.canonical = [](const DrumParams& d, const engine::ModelParams&) {
+    return d.rpm > 0 ? json(d.rpm) : json();
+  };
+  t.push_back(std::move(rpm));
+  ScenarioParameter<DrumParams> Fr = scenario_field(&DrumParams::Fr, "Fr", "", "in [0, 50]");
+  Fr.positive_when_given = true;
+  Fr.canonical = [](const DrumParams& d, const engine::ModelParams&) {
+    return d.rpm > 0 ? json() : json(d.Fr);
+  };
+  t.push_back(std::move(Fr));
+  t.push_back(wall_spacing_of<DrumParams>());
+  t.push_back(scenario_field(&DrumParams::seed, "seed", "", ">= 0"));
+  return t;
+}
+
+std::vector<ScenarioParameter<engine::InclineDamParams>> build_incline_dam_table() {
+  using engine::InclineDamParams;
+  std::vector<ScenarioParameter<InclineDamParams>> t;
+  t.push_back(scenario_field(&InclineDamParams::angle_deg, "angle_deg", "deg", "in [0, 90) deg"));
+  t.push_back(scenario_field(&InclineDamParams::flow_height, "flow_height", "m", ">= 2 d"));
+  t.push_back(scenario_field(&InclineDamParams::release_length, "release_length", "m", ">= 4 d"));
+  t.push_back(scenario_field(&InclineDamParams::run_length, "run_length", "m", ">= 4 d"));
+  t.push_back(scenario_field(&InclineDamParams::H_over_h, "H_over_h", "", "in (0, 10]"));
+  t.push_back(scenario_field(&InclineDamParams::runout_length, "runout_length", "m", ">= 4 d"));
+  t.push_back(wall_spacing_of<InclineDamParams>());
+  t.push_back(scenario_field(&InclineDamParams::seed, "seed", "", ">= 0"));
+  return t;
+}
+
 }  // namespace
+
+const std::vector<ScenarioParameter<engine::DrumParams>>& drum_table() {
+  static const std::vector<ScenarioParameter<engine::DrumParams>> table = build_drum_table();
+  return table;
+}
+
+const std::vector<ScenarioParameter<engine::InclineDamParams>>& incline_dam_table() {
+  static const std::vector<ScenarioParameter<engine::InclineDamParams>> table =
+      build_incline_dam_table();
+  return table;
+}
 
 const std::vector<SlurryControlParameter>& slurry_control_table() {
   static const std::vector<SlurryControlParameter> table = build_slurry_control_table();

@@ -42,19 +42,6 @@ bool bool_at(const json& object, const std::string& key, bool fallback, const st
   return value.get<bool>();
 }
 
-long integer_at(const json& object, const std::string& key, long fallback, long lo,
-                const std::string& file, const std::string& path) {
-  if (!object.contains(key)) return fallback;
-  const json& value = object.at(key);
-  if (!value.is_number() || std::floor(value.get<double>()) != value.get<double>())
-    fail(file, join_path(path, key),
-         std::string("expected a whole number, got ") + type_name(value) + " " + value.dump());
-  const double x = value.get<double>();
-  if (x < static_cast<double>(lo))
-    fail(file, join_path(path, key), "= " + value.dump() + ": must be >= " + std::to_string(lo));
-  return static_cast<long>(x);
-}
-
 // A whole number within [min_whole, max_whole] (the range is named when the upper bound is
 // below INT32_MAX).
 std::int64_t whole_at(std::int64_t min_whole, std::int64_t max_whole, const std::string& unit,
@@ -209,40 +196,51 @@ std::string scenario_kind(const json& scenario, const std::string& file, const s
   return name;
 }
 
+// Reads the scenario table's keys found in `j` ("kind" is read before).
+template <typename Scenario>
+Scenario parse_scenario(const std::vector<ScenarioParameter<Scenario>>& table, const json& j,
+                        const std::string& file, const std::string& path) {
+  Scenario scenario;
+  for (const ScenarioParameter<Scenario>& p : table) {
+    if (!p.exclusive_with.empty()) reject_both(j, p.key, p.exclusive_with, file, path);
+    if (!j.contains(p.key)) continue;
+    const std::string key_path = join_path(path, p.key);
+    if (p.type == ParameterType::whole) {
+      p.set(scenario, json(whole_at(p.min_whole, p.max_whole, "", j.at(p.key), file, key_path)));
+      continue;
+    }
+    const double x = number_at(j, p.key, 0, file, path);
+    if (p.positive_when_given && x <= 0)
+      fail(file, key_path,
+           "= " + j.at(p.key).dump() + ": must be > 0" + (p.unit.empty() ? "" : " " + p.unit));
+    p.set(scenario, json(x));
+  }
+  return scenario;
+}
+
+// The drum's table, and the one rule beside it: its speed is given, as rpm or as Fr.
 engine::DrumParams parse_drum(const json& j, const std::string& file, const std::string& path) {
-  engine::DrumParams drum;
-  drum.D = number_at(j, "D", drum.D, file, path);
-  drum.fill = number_at(j, "fill", drum.fill, file, path);
-  drum.packing = number_at(j, "packing", drum.packing, file, path);
-  drum.N = static_cast<int>(integer_at(j, "N", 0, 1, file, path));
-  reject_both(j, "rpm", "Fr", file, path);
   if (!j.contains("rpm") && !j.contains("Fr"))
     fail(file, join_path(path, "rpm"),
          "missing: give the drum's speed as 'rpm' [rev/min] or as the Froude number 'Fr' = "
          "omega^2 (D/2) / |g|");
-  drum.rpm = number_at(j, "rpm", 0.0, file, path);
-  drum.Fr = number_at(j, "Fr", 0.0, file, path);
-  if (j.contains("rpm") && drum.rpm <= 0)
-    fail(file, join_path(path, "rpm"), "= " + j.at("rpm").dump() + ": must be > 0 rev/min");
-  if (j.contains("Fr") && drum.Fr <= 0)
-    fail(file, join_path(path, "Fr"), "= " + j.at("Fr").dump() + ": must be > 0");
-  drum.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
-  drum.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
-  return drum;
+  return parse_scenario(drum_table(), j, file, path);
 }
 
 engine::InclineDamParams parse_dam(const json& j, const std::string& file,
                                    const std::string& path) {
-  engine::InclineDamParams dam;
-  dam.angle_deg = number_at(j, "angle_deg", dam.angle_deg, file, path);
-  dam.flow_height = number_at(j, "flow_height", dam.flow_height, file, path);
-  dam.release_length = number_at(j, "release_length", dam.release_length, file, path);
-  dam.run_length = number_at(j, "run_length", dam.run_length, file, path);
-  dam.H_over_h = number_at(j, "H_over_h", dam.H_over_h, file, path);
-  dam.runout_length = number_at(j, "runout_length", dam.runout_length, file, path);
-  dam.wall_spacing = number_at(j, "wall_spacing", 0.0, file, path);
-  dam.seed = static_cast<std::uint64_t>(integer_at(j, "seed", 1, 0, file, path));
-  return dam;
+  return parse_scenario(incline_dam_table(), j, file, path);
+}
+
+template <typename Scenario>
+json canonical_scenario(const std::vector<ScenarioParameter<Scenario>>& table,
+                        const Scenario& scenario, const engine::ModelParams& model,
+                        ScenarioKind kind) {
+  json object = {{"kind", scenario_kind_name(kind)}};
+  for (const ScenarioParameter<Scenario>& p : table)
+    if (json value = p.canonical(scenario, model); !value.is_null())
+      object[p.key] = std::move(value);
+  return object;
 }
 
 // Reads a slurry run's "run" block with the slurry run-control table.
@@ -330,29 +328,11 @@ json canonical_slurry_json(const RunConfig& config) {
   json scenario;
   if (const auto* drum = std::get_if<engine::DrumParams>(&config.slurry()->scenario)) {
     model["g"] = {m.gx, m.gy};
-    // The speed as given (rpm or Fr): either parses back to the same omega.
-    scenario = {{"kind", scenario_kind_name(ScenarioKind::drum)},
-                {"D", drum->D},
-                {"fill", drum->fill},
-                {"packing", drum->packing},
-                {"N", drum->grain_count(m)},
-                {"wall_spacing", drum->wall_spacing > 0 ? drum->wall_spacing : m.d / 2},
-                {"seed", drum->seed}};
-    if (drum->rpm > 0)
-      scenario["rpm"] = drum->rpm;
-    else
-      scenario["Fr"] = drum->Fr;
+    scenario = canonical_scenario(drum_table(), *drum, m, ScenarioKind::drum);
   } else {
-    const auto& dam = std::get<engine::InclineDamParams>(config.slurry()->scenario);
-    scenario = {{"kind", scenario_kind_name(ScenarioKind::incline_dam)},
-                {"angle_deg", dam.angle_deg},
-                {"flow_height", dam.flow_height},
-                {"release_length", dam.release_length},
-                {"run_length", dam.run_length},
-                {"H_over_h", dam.H_over_h},
-                {"runout_length", dam.runout_length},
-                {"wall_spacing", dam.wall_spacing > 0 ? dam.wall_spacing : m.d / 2},
-                {"seed", dam.seed}};
+    scenario = canonical_scenario(incline_dam_table(),
+                                  std::get<engine::InclineDamParams>(config.slurry()->scenario), m,
+                                  ScenarioKind::incline_dam);
   }
   return {{"model", model}, {"scenario", scenario}, {"run", run}};
 }
@@ -414,11 +394,13 @@ const std::vector<std::string>& scenario_kinds() {
 }
 
 const std::vector<std::string>& scenario_keys(const std::string& kind) {
-  static const std::vector<std::string> drum = {"kind", "D",  "fill",         "packing", "N",
-                                                "rpm",  "Fr", "wall_spacing", "seed"};
-  static const std::vector<std::string> dam = {"kind",           "angle_deg",    "flow_height",
-                                               "release_length", "run_length",   "H_over_h",
-                                               "runout_length",  "wall_spacing", "seed"};
+  const auto keys_of = [](const auto& table) {
+    std::vector<std::string> keys = {"kind"};
+    for (const auto& p : table) keys.push_back(p.key);
+    return keys;
+  };
+  static const std::vector<std::string> drum = keys_of(drum_table());
+  static const std::vector<std::string> dam = keys_of(incline_dam_table());
   return scenario_kind_named(kind) == ScenarioKind::drum ? drum : dam;
 }
 

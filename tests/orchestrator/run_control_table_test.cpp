@@ -1,4 +1,5 @@
-// The run-control tables drive a crowd run's and a slurry run's "run" block: every key
+// The run-control tables drive a crowd run's and a slurry run's "run" block, the scenario
+// tables a drum's and an incline_dam's "scenario" block: every key
 // round-trips through the canonical JSON, every key is refused out of its range with its
 // JSON path and what is allowed, unknown keys get a suggestion, and the engine's names map
 // back to JSON paths.
@@ -206,6 +207,87 @@ TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
     ++checked;
   }
   EXPECT_EQ(checked, bad.size());
+}
+
+// Every scenario key away from its default, parse -> canonical -> parse; then each key out
+// of its range, refused with /scenario/<key> and what is allowed.
+template <typename Scenario>
+void check_scenario_table(const std::vector<ScenarioParameter<Scenario>>& table,
+                          const std::vector<json>& scenarios, const json& base,
+                          const std::map<std::string, json>& bad) {
+  for (const json& scenario : scenarios) {
+    const RunConfig first = parse_run_config(json{{"scenario", scenario}}, "t.json");
+    const Scenario& a = std::get<Scenario>(first.slurry()->scenario);
+    const json canonical = canonical_json(first);
+    const RunConfig second = parse_run_config(canonical, "t.json");
+    const Scenario& b = std::get<Scenario>(second.slurry()->scenario);
+    for (const ScenarioParameter<Scenario>& p : table) {
+      if (scenario.contains(p.key)) {
+        EXPECT_NE(p.get(a), p.get(Scenario{})) << p.key;
+      }
+      if (!p.canonical(a, first.sim.model).is_null()) {
+        EXPECT_EQ(p.get(b), p.get(a)) << p.key << " in " << scenario.dump();
+      }
+    }
+    EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
+  }
+  std::size_t checked = 0;
+  for (const ScenarioParameter<Scenario>& p : table) {
+    ASSERT_TRUE(bad.count(p.key)) << "no out-of-range case for " << p.key;
+    json scenario = base;
+    scenario.merge_patch(bad.at(p.key));
+    std::string message;
+    try {
+      parse_run_config(json{{"scenario", scenario}}, "t.json");
+    } catch (const ConfigError& error) {
+      message = error.what();
+    }
+    const std::string where = "t.json: /scenario/" + p.key + ": ";
+    const std::string allowed = "must be " + p.allowed;
+    EXPECT_MESSAGE(message, where.c_str(), allowed.c_str());
+    ++checked;
+  }
+  EXPECT_EQ(checked, bad.size());
+}
+
+TEST(ScenarioTables, DrumKeysRoundTripAndAreRefusedOutOfRange) {
+  json by_rpm = json::parse(
+      R"({"kind": "drum", "D": 0.1, "fill": 0.4, "packing": 0.7, "N": 120, "rpm": 3,
+          "wall_spacing": 0.002, "seed": 7})");
+  json by_Fr = by_rpm;
+  by_Fr.erase("rpm");
+  by_Fr["Fr"] = 0.1;
+  check_scenario_table(drum_table(), {by_rpm, by_Fr}, json::parse(kDrum),
+                       {{"D", {{"D", 0.01}}},
+                        {"fill", {{"fill", 0.95}}},
+                        {"packing", {{"packing", 0.95}}},
+                        {"N", {{"N", 0}}},
+                        {"rpm", {{"rpm", 700}}},
+                        {"Fr", {{"rpm", nullptr}, {"Fr", 60}}},
+                        {"wall_spacing", {{"wall_spacing", 1}}},
+                        {"seed", {{"seed", -1}}}});
+  std::vector<std::string> keys = {"kind"};
+  for (const auto& p : drum_table()) keys.push_back(p.key);
+  EXPECT_EQ(scenario_keys("drum"), keys);
+}
+
+TEST(ScenarioTables, InclineDamKeysRoundTripAndAreRefusedOutOfRange) {
+  const json dam = json::parse(
+      R"({"kind": "incline_dam", "angle_deg": 20, "flow_height": 0.03, "release_length": 0.5,
+          "run_length": 0.4, "H_over_h": 2, "runout_length": 0.3, "wall_spacing": 0.003,
+          "seed": 9})");
+  check_scenario_table(incline_dam_table(), {dam}, json::parse(kDam),
+                       {{"angle_deg", {{"angle_deg", 95}}},
+                        {"flow_height", {{"flow_height", 0.001}}},
+                        {"release_length", {{"release_length", 0.001}}},
+                        {"run_length", {{"run_length", 0.001}}},
+                        {"H_over_h", {{"H_over_h", 0}}},
+                        {"runout_length", {{"runout_length", 0}}},
+                        {"wall_spacing", {{"wall_spacing", -1}}},
+                        {"seed", {{"seed", -1}}}});
+  std::vector<std::string> keys = {"kind"};
+  for (const auto& p : incline_dam_table()) keys.push_back(p.key);
+  EXPECT_EQ(scenario_keys("incline_dam"), keys);
 }
 
 }  // namespace

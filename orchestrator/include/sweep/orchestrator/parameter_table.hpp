@@ -9,8 +9,9 @@
 // (engine::RunControl: JSON path, unit, type, allowed, default, canonical entry, and the name
 // engine::validate() reports, mapped back to the JSON path); run_config.cpp parses that block,
 // names its keys and writes its canonical "run" object from it. A third,
-// slurry_control_table(), declares a slurry run's "run" block (engine::SlurryControl) alike.
-// Not in a table yet: the drum / incline_dam "scenario" keys.
+// slurry_control_table(), declares a slurry run's "run" block (engine::SlurryControl) alike,
+// and drum_table() / incline_dam_table() the "scenario" keys of each kind ("kind" itself and
+// the drum's rpm-or-Fr requirement are parsed beside them).
 
 #include <cstdint>
 #include <functional>
@@ -130,5 +131,29 @@ struct SlurryControlParameter {
 
 /// Every key of a slurry run's "run" block, in the order of the README.
 const std::vector<SlurryControlParameter>& slurry_control_table();
+
+/// A key of a slurry run's "scenario" block (engine::DrumParams or InclineDamParams); its
+/// JSON key is also the name the engine's validate() reports.
+template <typename Scenario>
+struct ScenarioParameter {
+  std::string key;
+  std::string unit;                          ///< "" for numbers without one
+  ParameterType type = ParameterType::real;  ///< real or whole
+  /// What is allowed, worded as the engine's validate() begins it after "must be ".
+  std::string allowed;
+  std::int64_t min_whole = 0, max_whole = INT32_MAX;  ///< whole numbers only
+  bool positive_when_given = false;                   ///< given explicitly it must be > 0
+  std::string exclusive_with;  ///< another key that sets the same thing, or ""
+
+  std::function<nlohmann::json(const Scenario&)> get;
+  std::function<void(Scenario&, const nlohmann::json&)> set;
+  /// Its entry in the canonical "scenario" object, resolved (N from fill, wall_spacing 0 as
+  /// d/2, the drum's speed as given); null to leave it out.
+  std::function<nlohmann::json(const Scenario&, const engine::ModelParams&)> canonical;
+};
+
+/// The "scenario" keys of a drum, then of an incline_dam, besides "kind".
+const std::vector<ScenarioParameter<engine::DrumParams>>& drum_table();
+const std::vector<ScenarioParameter<engine::InclineDamParams>>& incline_dam_table();
 
 }  // namespace sweep::orchestrator
