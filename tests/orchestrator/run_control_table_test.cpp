@@ -1,6 +1,8 @@
-// The run-control table drives a crowd run's "run" block: every key round-trips through the
-// canonical JSON, every key is refused out of its range with its JSON path and what is
-// allowed, unknown keys get a suggestion, and the engine's names map back to JSON paths.
+// The run-control tables drive a crowd run's and a slurry run's "run" block, the scenario
+// tables a drum's and an incline_dam's "scenario" block: every key
+// round-trips through the canonical JSON, every key is refused out of its range with its
+// JSON path and what is allowed, unknown keys get a suggestion, and the engine's names map
+// back to JSON paths.
 
 #include <gtest/gtest.h>
 
@@ -123,6 +125,169 @@ TEST(RunControlTable, WrongTypesAndUnknownKeysAreRefused) {
   EXPECT_MESSAGE(error_of({{"steady_state", {{"windw", 3}}}}),
                  "/run/steady_state/windw: unknown key", "did you mean 'window'?",
                  "allowed keys: min_time, window, z, abs_tol, max_time");
+}
+
+const char* kDrum = R"({"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3})";
+const char* kDam =
+    R"({"kind": "incline_dam", "angle_deg": 35, "flow_height": 0.02, "H_over_h": 1.5})";
+
+RunConfig slurry(const char* scenario, const json& run) {
+  return parse_run_config(json{{"scenario", json::parse(scenario)}, {"run", run}}, "t.json");
+}
+
+TEST(SlurryControlTable, EveryEntryIsAKeyWithItsDefaultFromTheEngine) {
+  const engine::SlurryControl defaults;
+  const RunConfig parsed = slurry(kDrum, json::object());
+  std::vector<std::string> keys;
+  for (const SlurryControlParameter& p : slurry_control_table()) {
+    keys.push_back(p.key);
+    EXPECT_EQ(p.get(parsed.slurry()->control), p.get(defaults)) << p.key;
+  }
+  EXPECT_EQ(slurry_run_keys(), keys);
+}
+
+// parse -> canonical -> parse: every key away from its default (dt given, or dt_per_contact,
+// which the canonical JSON resolves into dt); each scenario keeps its own bins.
+TEST(SlurryControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
+  const json given = {{"dt", 2e-5},
+                      {"equilibration_time", 3},
+                      {"measurement_time", 2},
+                      {"sample_interval", 0.1},
+                      {"depth_bins", 12},
+                      {"surface_bins", 50}};
+  json per_contact = given;
+  per_contact.erase("dt");
+  per_contact["dt_per_contact"] = 40;
+  for (const char* scenario : {kDrum, kDam}) {
+    for (const json& run : {given, per_contact}) {
+      const RunConfig first = slurry(scenario, run);
+      const engine::SlurryControl& c = first.slurry()->control;
+      for (const SlurryControlParameter& p : slurry_control_table())
+        if (run.contains(p.key)) {
+          EXPECT_NE(p.get(c), p.get(engine::SlurryControl{})) << p.key;
+        }
+      const json canonical = canonical_json(first);
+      const RunConfig second = parse_run_config(canonical, "t.json");
+      for (const SlurryControlParameter& p : slurry_control_table())
+        if (p.key != "dt" && !p.canonical(first).is_null()) {  // dt: the time step below
+          EXPECT_EQ(p.get(second.slurry()->control), p.get(c)) << p.key << " in " << run.dump();
+        }
+      EXPECT_EQ(second.sim.time_step(), first.sim.time_step());
+      EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
+    }
+  }
+  const json drum_run = canonical_json(slurry(kDrum, given)).at("run");
+  const json dam_run = canonical_json(slurry(kDam, given)).at("run");
+  EXPECT_TRUE(drum_run.contains("depth_bins") && !drum_run.contains("surface_bins"));
+  EXPECT_TRUE(dam_run.contains("surface_bins") && !dam_run.contains("depth_bins"));
+}
+
+TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
+  const std::map<std::string, json> bad = {
+      {"dt", 0.01},
+      {"dt_per_contact", 5},
+      {"equilibration_time", -2},
+      {"measurement_time", 0.01},
+      {"sample_interval", 1e-7},
+      {"depth_bins", 1},
+      {"surface_bins", 1},
+  };
+  std::size_t checked = 0;
+  for (const SlurryControlParameter& p : slurry_control_table()) {
+    ASSERT_TRUE(bad.count(p.key)) << "no out-of-range case for " << p.key;
+    std::string message;
+    try {
+      slurry(kDrum, json{{p.key, bad.at(p.key)}});
+    } catch (const ConfigError& error) {
+      message = error.what();
+    }
+    const std::string where = "t.json: /run/" + p.key + ": ";
+    const std::string allowed = "must be " + p.allowed;
+    EXPECT_MESSAGE(message, where.c_str(), allowed.c_str());
+    ++checked;
+  }
+  EXPECT_EQ(checked, bad.size());
+}
+
+// Every scenario key away from its default, parse -> canonical -> parse; then each key out
+// of its range, refused with /scenario/<key> and what is allowed.
+template <typename Scenario>
+void check_scenario_table(const std::vector<ScenarioParameter<Scenario>>& table,
+                          const std::vector<json>& scenarios, const json& base,
+                          const std::map<std::string, json>& bad) {
+  for (const json& scenario : scenarios) {
+    const RunConfig first = parse_run_config(json{{"scenario", scenario}}, "t.json");
+    const Scenario& a = std::get<Scenario>(first.slurry()->scenario);
+    const json canonical = canonical_json(first);
+    const RunConfig second = parse_run_config(canonical, "t.json");
+    const Scenario& b = std::get<Scenario>(second.slurry()->scenario);
+    for (const ScenarioParameter<Scenario>& p : table) {
+      if (scenario.contains(p.key)) {
+        EXPECT_NE(p.get(a), p.get(Scenario{})) << p.key;
+      }
+      if (!p.canonical(a, first.sim.model).is_null()) {
+        EXPECT_EQ(p.get(b), p.get(a)) << p.key << " in " << scenario.dump();
+      }
+    }
+    EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
+  }
+  std::size_t checked = 0;
+  for (const ScenarioParameter<Scenario>& p : table) {
+    ASSERT_TRUE(bad.count(p.key)) << "no out-of-range case for " << p.key;
+    json scenario = base;
+    scenario.merge_patch(bad.at(p.key));
+    std::string message;
+    try {
+      parse_run_config(json{{"scenario", scenario}}, "t.json");
+    } catch (const ConfigError& error) {
+      message = error.what();
+    }
+    const std::string where = "t.json: /scenario/" + p.key + ": ";
+    const std::string allowed = "must be " + p.allowed;
+    EXPECT_MESSAGE(message, where.c_str(), allowed.c_str());
+    ++checked;
+  }
+  EXPECT_EQ(checked, bad.size());
+}
+
+TEST(ScenarioTables, DrumKeysRoundTripAndAreRefusedOutOfRange) {
+  json by_rpm = json::parse(
+      R"({"kind": "drum", "D": 0.1, "fill": 0.4, "packing": 0.7, "N": 120, "rpm": 3,
+          "wall_spacing": 0.002, "seed": 7})");
+  json by_Fr = by_rpm;
+  by_Fr.erase("rpm");
+  by_Fr["Fr"] = 0.1;
+  check_scenario_table(drum_table(), {by_rpm, by_Fr}, json::parse(kDrum),
+                       {{"D", {{"D", 0.01}}},
+                        {"fill", {{"fill", 0.95}}},
+                        {"packing", {{"packing", 0.95}}},
+                        {"N", {{"N", 0}}},
+                        {"rpm", {{"rpm", 700}}},
+                        {"Fr", {{"rpm", nullptr}, {"Fr", 60}}},
+                        {"wall_spacing", {{"wall_spacing", 1}}},
+                        {"seed", {{"seed", -1}}}});
+  std::vector<std::string> keys = {"kind"};
+  for (const auto& p : drum_table()) keys.push_back(p.key);
+  EXPECT_EQ(scenario_keys("drum"), keys);
+}
+
+TEST(ScenarioTables, InclineDamKeysRoundTripAndAreRefusedOutOfRange) {
+  const json dam = json::parse(
+      R"({"kind": "incline_dam", "angle_deg": 20, "flow_height": 0.03, "release_length": 0.5,
+          "run_length": 0.4, "H_over_h": 2, "runout_length": 0.3, "wall_spacing": 0.003,
+          "seed": 9})");
+  check_scenario_table(incline_dam_table(), {dam}, json::parse(kDam),
+                       {{"angle_deg", {{"angle_deg", 95}}},
+                        {"flow_height", {{"flow_height", 0.001}}},
+                        {"release_length", {{"release_length", 0.001}}},
+                        {"run_length", {{"run_length", 0.001}}},
+                        {"H_over_h", {{"H_over_h", 0}}},
+                        {"runout_length", {{"runout_length", 0}}},
+                        {"wall_spacing", {{"wall_spacing", -1}}},
+                        {"seed", {{"seed", -1}}}});
+  std::vector<std::string> keys = {"kind"};
+  for (const auto& p : incline_dam_table()) keys.push_back(p.key);
+  EXPECT_EQ(scenario_keys("incline_dam"), keys);
 }
 
 }  // namespace
