@@ -1,6 +1,6 @@
 #pragma once
-// The force law of docs/model.md "Force law" evaluated for every agent: contact with agents and walls,
-// self-propulsion, and the drag toward the Gaussian-weighted crowd velocity v_c.
+// The force law of docs/model.md "Force law" evaluated for every agent: contact with agents and
+// walls, self-propulsion, and the drag toward the Gaussian-weighted crowd velocity v_c.
 
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-// Typed, validated parameters of one simulation (docs/model.md "Notation and units" names, SI units).
-// Validation happens once, at the door; the inner code trusts these values.
+// Typed, validated parameters of one simulation (docs/model.md "Notation and units" names, SI
+// units). Validation happens once, at the door; the inner code trusts these values.
 
 #include <cstdint>
 #include <stdexcept>
@@ -42,8 +42,9 @@ struct ModelParams {
   double characteristic_speed(double R) const;
 };
 
-/// Circular arena of docs/model.md "Agents and walls": a free disk of radius R for the agents' bodies, closed by a
-/// ring of fixed wall particles of diameter d whose centres lie on radius R + d/2.
+/// Circular arena of docs/model.md "Agents and walls": a free disk of radius R for the agents'
+/// bodies, closed by a ring of fixed wall particles of diameter d whose centres lie on radius R +
+/// d/2.
 struct ArenaParams {
   double R = 6.0;             ///< radius of the free disk [m]
   int N = 0;                  ///< number of agents; 0 = round(density * pi R^2)
