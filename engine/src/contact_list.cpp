@@ -92,9 +92,4 @@ void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_
   finish_held(p, begin, end, law);
 }
 
-double ContactList::mean_partners() const {
-  const std::size_t n = start_.empty() ? 0 : start_.size() - 1;
-  return n ? static_cast<double>(partner_.size()) / static_cast<double>(n) : 0.0;
-}
-
 }  // namespace sweep::engine

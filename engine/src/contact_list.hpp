@@ -33,9 +33,6 @@ class ContactList {
   void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
                      const CrowdForceLaw& law) const;
 
-  /// Partners per particle on average (a cost figure).
-  double mean_partners() const;
-
  private:
   std::vector<std::uint32_t> start_;    ///< partners of slot s: partner_[start_[s], start_[s+1])
   std::vector<std::uint32_t> partner_;  ///< slots, ascending within each list
