@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <numbers>
 #include <numeric>
-#include <random>
+
+#include "sweep/engine/random_stream.hpp"
 
 namespace sweep::engine {
 namespace {
@@ -85,49 +86,59 @@ ParticleState initial_state(const SimulationParams& params) {
   const ModelParams& model = params.model;
   const ArenaParams& arena = params.arena;
   const std::size_t n = static_cast<std::size_t>(arena.agent_count());
-  std::mt19937_64 rng(arena.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  RandomStream random(arena.seed);
 
   // Largest lattice spacing that holds n centres in the disk of radius R - d/2, sites kept
-  // (a - d)/2 inside it so that jitter of that size cannot reach the wall.
+  // (a - d)/2 inside it so that jitter of that size cannot reach the wall. Small arenas and
+  // dense crowds do not fit a lattice: the overlaps are relaxed away, which near the packing
+  // limit succeeds for some lattice orientations and not others, so a failed attempt draws
+  // a new orientation and shift from the same stream (deterministic for a seed).
   const double rc = arena.R - model.d / 2;
-  const double angle = uniform(rng) * std::numbers::pi / 3;
-  const Vec2 shift(uniform(rng), uniform(rng));
-  auto sites_at = [&](double spacing) {
-    const double margin = std::max(0.0, spacing - model.d) / 2;
-    return lattice_in_disk(spacing, rc - margin, angle, shift * spacing);
-  };
-  double lo = 0.5 * model.d, hi = 2 * arena.R + model.d;
-  if (sites_at(lo).size() < n)
-    throw ParameterError(arena.N > 0 ? "N" : "density", arena.N > 0 ? arena.N : arena.density,
-                         "the agents do not fit in R = " + std::to_string(arena.R) +
-                             " m; use fewer agents or a larger R");
-  for (int iteration = 0; iteration < 60; ++iteration) {
-    const double mid = 0.5 * (lo + hi);
-    (sites_at(mid).size() >= n ? lo : hi) = mid;
+  constexpr int kAttempts = 16;
+  std::vector<Vec2> sites;
+  double overlap = 0;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    const double angle = random.uniform() * std::numbers::pi / 3;
+    const double shift_x = random.uniform();  // two statements: argument order is unspecified
+    const Vec2 shift(shift_x, random.uniform());
+    auto sites_at = [&](double spacing) {
+      const double margin = std::max(0.0, spacing - model.d) / 2;
+      return lattice_in_disk(spacing, rc - margin, angle, shift * spacing);
+    };
+    double lo = 0.5 * model.d, hi = 2 * arena.R + model.d;
+    if (sites_at(lo).size() < n)
+      throw ParameterError(arena.N > 0 ? "N" : "density", arena.N > 0 ? arena.N : arena.density,
+                           "the agents do not fit in R = " + std::to_string(arena.R) +
+                               " m; use fewer agents or a larger R");
+    for (int iteration = 0; iteration < 60; ++iteration) {
+      const double mid = 0.5 * (lo + hi);
+      (sites_at(mid).size() >= n ? lo : hi) = mid;
+    }
+    const double a = lo;
+    sites = sites_at(a);
+    random.shuffle(sites);
+    sites.resize(n);
+    const double jitter = 0.5 * std::max(0.0, a - model.d) * (1 - 1e-9);
+    for (Vec2& site : sites) {
+      const double phi = 2 * std::numbers::pi * random.uniform();
+      site += jitter * std::sqrt(random.uniform()) * Vec2(std::cos(phi), std::sin(phi));
+    }
+    overlap = a < model.d ? remove_overlaps(sites, model.d, rc, 20000) : 0;
+    if (overlap < 1e-6 * model.d) break;
   }
-  const double a = lo;
-  std::vector<Vec2> sites = sites_at(a);
-  std::shuffle(sites.begin(), sites.end(), rng);
-  sites.resize(n);
-  const double jitter = 0.5 * std::max(0.0, a - model.d) * (1 - 1e-9);
-  for (Vec2& site : sites) {
-    const double phi = 2 * std::numbers::pi * uniform(rng);
-    site += jitter * std::sqrt(uniform(rng)) * Vec2(std::cos(phi), std::sin(phi));
-  }
-  // Small arenas and dense crowds do not fit a lattice: relax the overlaps away.
-  if (a < model.d && remove_overlaps(sites, model.d, rc, 20000) >= 1e-6 * model.d)
+  if (overlap >= 1e-6 * model.d)
     throw ParameterError(arena.N > 0 ? "N" : "density", arena.N > 0 ? arena.N : arena.density,
                          "could not place " + std::to_string(n) +
                              " agents without overlap in R = " + std::to_string(arena.R) +
                              " m (area fraction " + std::to_string(arena.area_fraction(model.d)) +
-                             "); use fewer agents or a larger R");
+                             ", " + std::to_string(kAttempts) +
+                             " lattice orientations tried); use fewer agents or a larger R");
 
   ParticleState state;
   state.n_agents = n;
   for (const Vec2& site : sites) {
     state.r.push_back(site);
-    const double theta = 2 * std::numbers::pi * uniform(rng);
+    const double theta = 2 * std::numbers::pi * random.uniform();
     state.v.push_back(arena.v0 * Vec2(std::cos(theta), std::sin(theta)));
   }
   for (const Vec2& w : wall_ring(model, arena)) {

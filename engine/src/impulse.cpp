@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <random>
 #include <stdexcept>
+
+#include "sweep/engine/random_stream.hpp"
 
 namespace sweep::engine {
 
@@ -40,8 +41,8 @@ std::vector<std::size_t> select_impulse_agents(const ParticleState& state, const
   std::vector<std::size_t> agents(n);
   std::iota(agents.begin(), agents.end(), 0);
   if (spec.mode == ImpulseMode::dispersed) {
-    std::mt19937_64 rng(spec.seed);
-    std::shuffle(agents.begin(), agents.end(), rng);
+    RandomStream random(spec.seed);
+    random.shuffle(agents);
   } else {
     // Nearest `count` agents to a place: a radius (stripe) or a point (pockets).
     std::vector<double> distance(n);

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <random>
 #include <sstream>
 
 #include "parameter_checks.hpp"
+#include "sweep/engine/random_stream.hpp"
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
 
@@ -123,8 +123,7 @@ void validate(const DrumParams& drum, const ModelParams& model) {
 ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
   const double d = model.d, R = drum.D / 2;
   const std::size_t n = static_cast<std::size_t>(drum.grain_count(model));
-  std::mt19937_64 rng(drum.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  RandomStream random(drum.seed);
   // A triangular lattice at the bed's packing (spacing a >= d), so that the bed fills the
   // requested fraction of the drum; the jitter stays within the spare room (a - d)/2.
   const double a = d * std::sqrt(kHexagonalPacking / std::min(drum.packing, kHexagonalPacking));
@@ -134,7 +133,7 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
   std::vector<Vec2> sites;
   const int rows = static_cast<int>(std::ceil(rc / row)) + 1;
   const int cols = static_cast<int>(std::ceil(rc / a)) + 1;
-  const double shift = uniform(rng) * a;  // where the lattice sits along x
+  const double shift = random.uniform() * a;  // where the lattice sits along x
   for (int j = 0; j <= 2 * rows; ++j) {
     const double y = -rc + j * row;
     for (int i = -cols - 1; i <= cols + 1; ++i) {
@@ -153,9 +152,9 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
   ParticleState state;
   state.n_agents = n;
   for (std::size_t k = 0; k < n; ++k) {
-    const double phi = 2 * std::numbers::pi * uniform(rng);
+    const double phi = 2 * std::numbers::pi * random.uniform();
     state.r.push_back(sites[k] +
-                      jitter * std::sqrt(uniform(rng)) * Vec2(std::cos(phi), std::sin(phi)));
+                      jitter * std::sqrt(random.uniform()) * Vec2(std::cos(phi), std::sin(phi)));
     state.v.push_back(Vec2::Zero());
   }
   const double radius = R + d / 2;
@@ -192,8 +191,7 @@ void validate(const InclineDamParams& dam, const ModelParams& model) {
 
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam) {
   const double d = model.d, h = dam.flow_height;
-  std::mt19937_64 rng(dam.seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  RandomStream random(dam.seed);
   // A dense triangular lattice just looser than touching, jittered within the spare room;
   // the first row and column sit that room clear of the floor and the upstream wall.
   const double a = 1.02 * d, row = a * std::numbers::sqrt3 / 2;
@@ -202,10 +200,10 @@ ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams
   ParticleState state;
   for (int j = 0; lo + j * row <= h - d / 2 + 1e-12; ++j)
     for (int i = 0; lo + (i + 0.5 * (j & 1)) * a <= dam.release_length - lo + 1e-12; ++i) {
-      const double phi = 2 * std::numbers::pi * uniform(rng);
+      const double phi = 2 * std::numbers::pi * random.uniform();
       const Vec2 site(lo + (i + 0.5 * (j & 1)) * a, lo + j * row);
       state.r.push_back(site +
-                        jitter * std::sqrt(uniform(rng)) * Vec2(std::cos(phi), std::sin(phi)));
+                        jitter * std::sqrt(random.uniform()) * Vec2(std::cos(phi), std::sin(phi)));
       state.v.push_back(Vec2::Zero());
     }
   state.n_agents = state.r.size();

@@ -32,8 +32,10 @@ Simulation start(const SimulationParams& p, int k, int threads = 1) {
   return Simulation(p.model, p.time_step(), sweep::engine::initial_state(p), threads, p.skin, k);
 }
 
-// Numbers written by engine version 3 before the second clock existed (commit 80e06ed's
-// kernel, this run, printed with %a): crowd_interval 1 must reproduce them bit for bit.
+// Numbers written by the exact engine for this run, printed with %a: crowd_interval 1 must
+// reproduce them bit for bit. First committed from engine v3 before the second clock existed
+// (commit 80e06ed's kernel) and matched by k = 1; re-pinned once, for engine v4, whose own
+// random draws (random_stream.hpp) place the agents differently.
 TEST(TwoClocks, IntervalOneIsTheExactEngineBitForBit) {
   Simulation sim = start(crowd(6, 3), 1);
   sim.advance(3000);
@@ -42,14 +44,14 @@ TEST(TwoClocks, IntervalOneIsTheExactEngineBitForBit) {
   double sx = 0, sy = 0, svx = 0, svy = 0;
   for (std::size_t i = 0; i < s.n_agents; ++i)
     sx += s.r[i].x(), sy += s.r[i].y(), svx += s.v[i].x(), svy += s.v[i].y();
-  EXPECT_EQ(sx, 0x1.0810d80da730ap+0);
-  EXPECT_EQ(sy, 0x1.a91d699067a94p-1);
-  EXPECT_EQ(svx, -0x1.4542d8d7d604fp+1);
-  EXPECT_EQ(svy, 0x1.0d8f4e0f10e98p+2);
-  EXPECT_EQ(s.r[57], Vec2(-0x1.28eaee1f9c592p-2, -0x1.1f4651612559cp+1));
-  EXPECT_EQ(s.v[57], Vec2(0x1.b59a1e73f4cddp-3, -0x1.6f1a5ccbb8285p-1));
-  EXPECT_EQ(s.r[112], Vec2(0x1.2e7d1dc5a2499p-1, 0x1.db107e2f38685p+0));
-  EXPECT_EQ(s.v[112], Vec2(0x1.55cbbbf9f6d7dp-2, -0x1.400617d3273f3p-2));
+  EXPECT_EQ(sx, 0x1.5d521ad6a73e6p-1);
+  EXPECT_EQ(sy, -0x1.899fe92405bap-5);
+  EXPECT_EQ(svx, -0x1.07fd3a960f72p+1);
+  EXPECT_EQ(svy, 0x1.7a7f42d62aab7p-2);
+  EXPECT_EQ(s.r[57], Vec2(0x1.7d6a9381ae395p+0, 0x1.279a2cce055f4p+1));
+  EXPECT_EQ(s.v[57], Vec2(-0x1.2029877c36746p-3, 0x1.8b57dbbdfa344p-3));
+  EXPECT_EQ(s.r[112], Vec2(0x1.de3af6660a34dp+0, -0x1.4ce5ef0489dcfp+0));
+  EXPECT_EQ(s.v[112], Vec2(0x1.5b05d896a3a87p-5, 0x1.ae463641b7af2p-5));
   EXPECT_TRUE(s.vc.empty()) << "an exact run holds no v_c in its state";
 }
 

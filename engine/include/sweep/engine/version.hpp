@@ -5,6 +5,6 @@
 
 namespace sweep::engine {
 
-inline constexpr int kEngineVersion = 3;
+inline constexpr int kEngineVersion = 4;  // 4: RandomStream replaces std distributions
 
 }  // namespace sweep::engine
