@@ -6,6 +6,7 @@ add_library(sweep_orchestrator
   src/run_graph.cpp
   src/study.cpp
   src/hysteresis_study.cpp
+  src/branch_refinement.cpp
   src/grid_study.cpp
   src/fraction_bisection.cpp
   src/impulse_bisection_study.cpp

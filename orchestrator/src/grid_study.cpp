@@ -22,7 +22,7 @@ std::string list_of(const std::vector<std::string>& keys) {
 }  // namespace
 
 const std::vector<std::string>& GridStudy::keys() {
-  static const std::vector<std::string> keys = {"axes", "chain_along", "chain_direction"};
+  static const std::vector<std::string> keys = {"axes", "chain_along", "chain_direction", "refine"};
   return keys;
 }
 
@@ -137,8 +137,58 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
     if (!study->chained_) fail(file, "/chain_direction", "needs 'chain_along'");
     study->descending_ = d == "descending";
   }
-  study->expand({});
+  const RunGraph graph = study->expand({});
+  if (document.contains("refine")) {
+    if (!study->chained_)
+      fail(file, "/refine", "refines a chain: give 'chain_along' (the axis to refine along)");
+    const std::string key = study->axes_.back().key;
+    const Parameter* parameter = find_parameter(key);
+    if (!parameter || parameter->type == ParameterType::whole)
+      fail(file, "/refine",
+           "'" + key + "' takes whole numbers; refinement bisects a continuous axis");
+    if (parameter->name != key)
+      fail(file, "/refine",
+           "refinement along '" + key + "' is not supported; chain along '" + parameter->name +
+               "' (in " + parameter->unit + ") to refine it");
+    const std::optional<double> refine = parse_refine_target(document, file, key);
+    // A midpoint: the neighbour's run with the chain axis changed, from its state.
+    auto make_point = [key](const RunGraph& g, std::size_t neighbour, double value) {
+      const RunNode& from = g.node(neighbour);
+      RunNode node;
+      node.config = with_model_value(from.config, key, value);
+      node.parent = neighbour;
+      node.direction = from.direction;
+      const std::size_t at = from.point.rfind(key + "=");
+      node.point = from.point.substr(0, at) + key + "=" + format_value(value);
+      return node;
+    };
+    auto value_of = [parameter](const RunNode& node) {
+      return parameter->get(node.config.sim).get<double>();
+    };
+    study->refinement_.emplace(*refine, value_of, make_point);
+    study->refinement_->track(graph);
+  }
   return study;
+}
+
+void GridStudy::on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) {
+  if (refinement_) refinement_->on_run_done(graph, index, summary);
+}
+
+void GridStudy::on_run_failed(const RunGraph& graph, std::size_t index) {
+  if (refinement_) refinement_->on_run_failed(graph, index);
+}
+
+std::vector<std::size_t> GridStudy::propose(RunGraph& graph, int) {
+  return refinement_ ? refinement_->propose(graph) : std::vector<std::size_t>{};
+}
+
+Study::DynamicEstimate GridStudy::dynamic_estimate(const RunGraph& graph) const {
+  return refinement_ ? refinement_->estimate(graph) : DynamicEstimate{};
+}
+
+std::vector<std::string> GridStudy::report() const {
+  return refinement_ ? refinement_->report() : std::vector<std::string>{};
 }
 
 RunGraph GridStudy::expand(const ExternalRunLookup&) const {

@@ -33,8 +33,8 @@ void parse_directions(const json& document, const std::string& file, bool& forwa
 }
 
 const std::vector<std::string>& HysteresisStudy::keys() {
-  static const std::vector<std::string> keys = {"R_over_d", "R", "Cv", "directions",
-                                                "backward_start"};
+  static const std::vector<std::string> keys = {"R_over_d",       "R",     "Cv", "directions",
+                                                "backward_start", "refine"};
   return keys;
 }
 
@@ -69,8 +69,24 @@ std::unique_ptr<HysteresisStudy> HysteresisStudy::parse(const json& document,
            "branch alone");
   }
   if (!study->forward_) study->backward_start_ = BackwardStart::fresh;
+  const std::optional<double> refine = parse_refine_target(document, file, "Cv");
   // Expanding validates every run's parameters now, before anything is written.
-  study->expand({});
+  const RunGraph graph = study->expand({});
+  if (refine) {
+    // A midpoint: the neighbour's run with Cv changed, started from the neighbour's state.
+    auto make_point = [](const RunGraph& g, std::size_t neighbour, double Cv) {
+      const RunNode& from = g.node(neighbour);
+      RunNode node;
+      node.config = with_model_value(from.config, "Cv", Cv);
+      node.parent = neighbour;
+      node.direction = from.direction;
+      node.point = "Cv=" + format_value(Cv);
+      return node;
+    };
+    study->refinement_.emplace(
+        *refine, [](const RunNode& node) { return node.config.sim.model.Cv; }, make_point);
+    study->refinement_->track(graph);
+  }
   return study;
 }
 
@@ -109,6 +125,27 @@ RunGraph HysteresisStudy::expand(const ExternalRunLookup&) const {
     }
   }
   return graph;
+}
+
+void HysteresisStudy::on_run_done(const RunGraph& graph, std::size_t index,
+                                  const RunSummary& summary) {
+  if (refinement_) refinement_->on_run_done(graph, index, summary);
+}
+
+void HysteresisStudy::on_run_failed(const RunGraph& graph, std::size_t index) {
+  if (refinement_) refinement_->on_run_failed(graph, index);
+}
+
+std::vector<std::size_t> HysteresisStudy::propose(RunGraph& graph, int) {
+  return refinement_ ? refinement_->propose(graph) : std::vector<std::size_t>{};
+}
+
+Study::DynamicEstimate HysteresisStudy::dynamic_estimate(const RunGraph& graph) const {
+  return refinement_ ? refinement_->estimate(graph) : DynamicEstimate{};
+}
+
+std::vector<std::string> HysteresisStudy::report() const {
+  return refinement_ ? refinement_->report() : std::vector<std::string>{};
 }
 
 }  // namespace sweep::orchestrator

@@ -23,15 +23,16 @@ AnyRunResult slurry_result(const engine::SlurryScenario& scenario, engine::Slurr
 
 RunSummary summary_of(const AnyRunResult& result) {
   return std::visit(
-      Overloaded{[](const engine::RunResult& r) {
-                   return RunSummary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase)};
-                 },
-                 [](const DrumResult& r) {
-                   return RunSummary{0, 0, engine::regime_name(r.slurry.regime)};
-                 },
-                 [](const InclineDamResult& r) {
-                   return RunSummary{0, 0, r.slurry.scenario};
-                 }},
+      Overloaded{
+          [](const engine::RunResult& r) {
+            return RunSummary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase), r.Vavg_err};
+          },
+          [](const DrumResult& r) {
+            return RunSummary{0, 0, engine::regime_name(r.slurry.regime)};
+          },
+          [](const InclineDamResult& r) {
+            return RunSummary{0, 0, r.slurry.scenario};
+          }},
       result);
 }
 

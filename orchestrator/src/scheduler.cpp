@@ -196,8 +196,14 @@ void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
 
 void Scheduler::dispatch() {
   std::vector<std::size_t> ready = take_ready();
+  // Dynamic runs (bisection probes, refinement points) join as soon as a worker would
+  // otherwise idle; a proposal found done by an earlier session leads to the next one.
+  for (;;) {
+    const int idle = options_.jobs - static_cast<int>(in_flight_.size() + ready.size());
+    if (idle <= 0 || !add_generated_runs(idle)) break;
+    ready = take_ready();
+  }
   int free = options_.jobs - used_slots_;
-  if (ready.empty() && free > 0 && add_generated_runs(free)) ready = take_ready();
   reclaim_threads(ready.size(), free);
   if (ready.empty() || free <= 0) return;
   // The free threads shared out among the ready runs, the first ones getting the remainder.

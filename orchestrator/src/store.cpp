@@ -182,13 +182,13 @@ std::optional<RunSummary> Store::summary(const std::string& run_id) {
   std::lock_guard lock(impl_->mutex);
   // A slurry run's regime (or its scenario, on the incline) stands for the phase.
   SqliteStatement q = impl_->db->prepare(R"sql(
-    SELECT Vavg, rotation_sense, phase FROM results WHERE run_id = ?1
+    SELECT Vavg, rotation_sense, phase, Vavg_err FROM results WHERE run_id = ?1
     UNION ALL
-    SELECT 0, 0, COALESCE(regime, scenario) FROM slurry_results WHERE run_id = ?1)sql");
+    SELECT 0, 0, COALESCE(regime, scenario), 0 FROM slurry_results WHERE run_id = ?1)sql");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
   return RunSummary{q.is_null(0) ? 0.0 : q.column_double(0), static_cast<int>(q.column_int(1)),
-                    q.column_text(2)};
+                    q.column_text(2), q.is_null(3) ? 0.0 : q.column_double(3)};
 }
 
 std::optional<RunConfig> Store::done_run_config(const std::string& run_id) {

@@ -71,6 +71,44 @@ ORDER BY z.study, z.R_over_d, z.seed;
 )sql";
 }
 
+// Per grid study and point of the other axes (R/d, m, kn, beta, seed): where along Cv the
+// state changes, by the same rule as critical_points (Cv ascending; a chain in either
+// direction visits the same neighbouring pairs).
+std::string phase_boundary_view() {
+  std::ostringstream rule;
+  rule.precision(17);
+  rule << "ABS(V_above - V_below) >= " << kCriticalMinJump
+       << " AND (V_above - V_below) * (V_above - V_below) >= "
+       << kCriticalMinSignificance * kCriticalMinSignificance
+       << " * (err_below * err_below + err_above * err_above)";
+  return R"sql(
+CREATE VIEW phase_boundary AS
+WITH g AS (
+  SELECT study, R_over_d, m, kn, beta, seed, Cv, Vavg, COALESCE(Vavg_err, 0) AS err
+  FROM phase_map
+  WHERE Cv IS NOT NULL AND Vavg IS NOT NULL),
+pairs AS (
+  SELECT study, R_over_d, m, kn, beta, seed,
+         LAG(Cv) OVER along AS Cv_below, Cv AS Cv_above,
+         LAG(Vavg) OVER along AS V_below, Vavg AS V_above,
+         LAG(err) OVER along AS err_below, err AS err_above,
+         ROW_NUMBER() OVER along AS step
+  FROM g
+  WINDOW along AS (PARTITION BY study, R_over_d, m, kn, beta, seed ORDER BY Cv)),
+ranked AS (
+  SELECT *, ROW_NUMBER() OVER (PARTITION BY study, R_over_d, m, kn, beta, seed
+                               ORDER BY ABS(V_above - V_below) DESC, step) AS rank
+  FROM pairs
+  WHERE Cv_below IS NOT NULL)
+SELECT study, R_over_d, m, kn, beta, seed, (Cv_below + Cv_above) / 2 AS Cv_crit,
+       Cv_below, Cv_above, Cv_above - Cv_below AS width, V_below, V_above, err_below, err_above
+FROM ranked
+WHERE rank = 1 AND )sql" +
+         rule.str() + R"sql(
+ORDER BY study, R_over_d, m, kn, beta, seed;
+)sql";
+}
+
 constexpr const char* kViews = R"sql(
 CREATE VIEW drum_regimes AS
 SELECT sr.study, r.Cv, s.Fr, s.rpm, s.omega, s.D, s.fill, r.d, r.seed, res.regime,
@@ -101,7 +139,8 @@ JOIN studies s ON s.name = sr.study AND s.kind = 'hysteresis'
 JOIN runs r ON r.run_id = sr.run_id
 JOIN results res ON res.run_id = r.run_id
 ORDER BY sr.study, r.R_over_d, r.seed,
-         CASE sr.direction WHEN 'forward' THEN 0 ELSE 1 END, sr.position;
+         CASE sr.direction WHEN 'forward' THEN 0 ELSE 1 END,
+         CASE sr.direction WHEN 'backward' THEN -r.Cv ELSE r.Cv END;
 
 CREATE VIEW phase_map AS
 SELECT sr.study, r.Cv, r.beta, r.kn, r.m, r.R_over_d, r.seed,
@@ -141,10 +180,11 @@ ORDER BY study, direction, mode, u, seed;
 
 void create_views(SqliteConnection& db) {
   for (const char* view : {"drum_regimes", "dam_froude", "hysteresis", "critical_points",
-                           "phase_map", "impulse_thresholds"})
+                           "phase_map", "phase_boundary", "impulse_thresholds"})
     db.execute(std::string("DROP VIEW IF EXISTS ") + view);
   db.execute(kViews);
   db.execute(critical_points_view());
+  db.execute(phase_boundary_view());
 }
 
 }  // namespace sweep::orchestrator::store_detail

@@ -137,11 +137,17 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
   }
   const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
   if (dynamic.runs > 0) {
-    out << "  + " << dynamic.runs << " probes expected: " << dynamic.explanation << "\n";
+    out << "  + " << dynamic.runs << " " << dynamic.what << ": " << dynamic.explanation << "\n";
+    double longest_run = 0, longest_run_most = 0;
     for (const RunConfig& probe : dynamic.configs) {
       expected += run_cost(probe).expected_particle_steps();
       most += run_cost(probe).max_particle_steps();
+      longest_run = std::max(longest_run, run_cost(probe).expected_particle_steps());
+      longest_run_most = std::max(longest_run_most, run_cost(probe).max_particle_steps());
     }
+    // Rounds that wait for one another after a branch's chain lengthen the critical path.
+    critical_path += static_cast<double>(dynamic.rounds) * longest_run;
+    critical_path_most += static_cast<double>(dynamic.rounds) * longest_run_most;
     if (!largest && !dynamic.configs.empty()) largest = &dynamic.configs.front();
   }
   out << "cost: " << scientific(expected) << " agent-steps expected (" << scientific(most)

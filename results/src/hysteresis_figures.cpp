@@ -11,7 +11,8 @@ const char* const kHysteresisLoopSql = R"sql(SELECT R_over_d, seed, direction, p
        Vavg, Vavg_err, G, phase, converged, run_id
 FROM hysteresis
 WHERE study = ?1
-ORDER BY R_over_d, seed, CASE direction WHEN 'forward' THEN 0 ELSE 1 END, position)sql";
+ORDER BY R_over_d, seed, CASE direction WHEN 'forward' THEN 0 ELSE 1 END,
+         CASE direction WHEN 'backward' THEN -Cv ELSE Cv END)sql";
 
 std::vector<LoopBranch> read_loop_branches(const ResultsDatabase& db, const std::string& study) {
   const SqlRows rows = db.query(kHysteresisLoopSql, {study});
@@ -175,7 +176,10 @@ namespace {
 std::string fit_formula(const std::string& what, const PowerLawFit& fit) {
   std::string text =
       what + " = " + display_number(fit.prefactor) + " (R/d)^" + display_number(fit.exponent, 3);
-  if (fit.points > 2) text += " +- " + display_number(fit.exponent_error, 2);
+  if (fit.points > 2)
+    text += " +- " + display_number(fit.exponent_error, 2);
+  else
+    text += " (2 sizes: no error)";
   return text;
 }
 
@@ -235,9 +239,14 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
     plot += ", \\\n     " + name + "(x) with lines lc " + std::to_string(colour) + " dt 2 title " +
             gnuplot_quote("fit: " + fit_formula(what, *fit));
     labels.push_back(fit_formula(what, *fit));
-    figure.notes.push_back("Power-law fit, " + fit_formula(what, *fit) + " (" +
-                           std::to_string(fit->points) +
-                           " sizes, r^2 = " + display_number(fit->r_squared, 3) + ").");
+    // Two points always lie on a line: no residual, so no error and no r^2 worth printing.
+    figure.notes.push_back("Power-law fit, " + fit_formula(what, *fit) +
+                           (fit->points > 2
+                                ? " (" + std::to_string(fit->points) +
+                                      " sizes, exponent +- its standard error, r^2 = " +
+                                      display_number(fit->r_squared, 3) + ")."
+                                : ": a line through two sizes, no standard error and no r^2; "
+                                  "it needs 3 or more sizes to test the power law."));
   };
   std::string plot =
       "plot data index 0 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'Cv_crit forward', "

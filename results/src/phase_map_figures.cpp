@@ -61,6 +61,67 @@ struct Cell {
 
 }  // namespace
 
+const char* const kPhaseBoundarySql = R"sql(SELECT R_over_d, m, kn, beta, seed, Cv_crit,
+       Cv_below, Cv_above, width
+FROM phase_boundary
+WHERE study = ?1
+ORDER BY seed, R_over_d, m, kn, beta)sql";
+
+std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std::string& study) {
+  const SqlRows rows = db.query(kPhaseBoundarySql, {study});
+  if (rows.empty()) return {};
+  std::vector<Figure> figures;
+  for (const Axis& axis : kAxes) {
+    std::set<double> values;
+    for (std::size_t i = 0; i < rows.size(); ++i) values.insert(rows.number_or_nan(i, axis.column));
+    if (values.size() < 2) continue;
+    Figure figure;
+    figure.name = std::string("phase_boundary_") + axis.file_name;
+    figure.title = study + ": Cv_crit against " + axis.file_name;
+    figure.caption = std::string("Where the state changes along Cv (the `phase_boundary` view: ") +
+                     "the largest jump of Vavg between neighbouring Cv, if significant) " +
+                     "against " + axis.label + "; bars: the bracket (Cv below and above the " +
+                     "jump, refined where the study asks); thesis fig. 5.14-5.28.";
+    figure.sql = kPhaseBoundarySql;
+    figure.sql_parameters = {study};
+    std::map<std::int64_t, DataSeries> by_seed;
+    std::vector<double> x_values, y_values;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto seed = static_cast<std::int64_t>(rows.number(i, "seed").value_or(0));
+      auto [it, added] =
+          by_seed.try_emplace(seed, DataSeries{"seed " + std::to_string(seed),
+                                               {axis.column, "Cv_crit", "Cv_below", "Cv_above"},
+                                               {}});
+      const double x = rows.number_or_nan(i, axis.column);
+      it->second.rows.push_back({x, rows.number_or_nan(i, "Cv_crit"),
+                                 rows.number_or_nan(i, "Cv_below"),
+                                 rows.number_or_nan(i, "Cv_above")});
+      x_values.push_back(x);
+      y_values.push_back(rows.number_or_nan(i, "Cv_crit"));
+    }
+    std::ostringstream gp;
+    gp << "set xlabel " << gnuplot_quote(axis.label) << "\nset ylabel 'Cv_crit [Pa s]'\n"
+       << log_scale_if_wide("x", x_values) << log_scale_if_wide("y", y_values)
+       << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
+       << "set key top left\nplot ";
+    bool first = true;
+    for (auto& [seed, series] : by_seed) {
+      const std::size_t index = figure.add_series(std::move(series));
+      gp << (first ? "" : ", \\\n     ") << "data index " << index
+         << " using 1:2:3:4 with yerrorlines pt 7 ps 1.2 title "
+         << gnuplot_quote("seed " + std::to_string(seed));
+      first = false;
+    }
+    gp << "\n";
+    figure.gnuplot = gp.str();
+    figure.notes.push_back(std::to_string(rows.size()) +
+                           " boundary points; a point of the grid whose Cv chain has no "
+                           "significant jump has none.");
+    figures.push_back(std::move(figure));
+  }
+  return figures;
+}
+
 std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::string& study) {
   const SqlRows rows = db.query(kPhaseMapSql, {study});
   if (rows.empty()) return {};
@@ -145,6 +206,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
     binder.gnuplot = bp.str();
     figures.push_back(std::move(binder));
   }
+  for (Figure& f : phase_boundary_figures(db, study)) figures.push_back(std::move(f));
   if (pooled_across_seeds)
     for (Figure& f : figures)
       f.notes.push_back(

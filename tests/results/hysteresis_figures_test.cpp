@@ -76,3 +76,47 @@ TEST(HysteresisFigures, LoopFigurePlotsVavgWithItsErrorBars) {
 
 }  // namespace
 }  // namespace sweep::results
+
+namespace sweep::results {
+namespace {
+
+// Sizes with a forward and a backward point at Cv = c (R/d)^-1 (times 1 + wobble).
+std::vector<SizeCriticalPoints> sizes_on_a_power_law(const std::vector<double>& R_over_d,
+                                                     double wobble) {
+  std::vector<SizeCriticalPoints> sizes;
+  for (std::size_t i = 0; i < R_over_d.size(); ++i) {
+    const double Cv = 100 / R_over_d[i] * (1 + (i % 2 ? wobble : -wobble));
+    SizeCriticalPoints s;
+    s.R_over_d = R_over_d[i];
+    s.seed = 1;
+    s.forward = CriticalPoint{Cv, Cv - 0.05, Cv + 0.05, 0.05, 0.8, 20};
+    s.backward = CriticalPoint{0.7 * Cv, 0.7 * Cv + 0.05, 0.7 * Cv - 0.05, 0.8, 0.05, 20};
+    sizes.push_back(s);
+  }
+  return sizes;
+}
+
+std::string all_notes(const Figure& figure) {
+  std::string text;
+  for (const std::string& note : figure.notes) text += note + "\n";
+  return text;
+}
+
+TEST(HysteresisFigures, PowerLawFitGivesItsErrorOnlyWithThreeSizesOrMore) {
+  const std::optional<Figure> two =
+      critical_point_figure(analyse_critical_points(sizes_on_a_power_law({10, 20}, 0)), "s");
+  ASSERT_TRUE(two);
+  EXPECT_NE(all_notes(*two).find("no standard error"), std::string::npos) << all_notes(*two);
+  EXPECT_EQ(all_notes(*two).find("r^2 ="), std::string::npos) << all_notes(*two);
+
+  const std::optional<Figure> four = critical_point_figure(
+      analyse_critical_points(sizes_on_a_power_law({10, 20, 30, 40}, 0.05)), "s");
+  ASSERT_TRUE(four);
+  const std::string notes = all_notes(*four);
+  EXPECT_NE(notes.find("4 sizes, exponent +- its standard error"), std::string::npos) << notes;
+  EXPECT_NE(notes.find(" +- "), std::string::npos) << notes;
+  EXPECT_EQ(notes.find("no standard error"), std::string::npos) << notes;
+}
+
+}  // namespace
+}  // namespace sweep::results

@@ -12,4 +12,13 @@ namespace sweep::orchestrator {
 inline constexpr double kCriticalMinJump = 0.05;
 inline constexpr double kCriticalMinSignificance = 3;
 
+/// The rule for one pair (Vavg and standard error before and after), as the view applies it;
+/// adaptive refinement (branch_refinement.hpp) uses it to decide what to bisect.
+inline bool is_critical_jump(double V_before, double err_before, double V_after, double err_after) {
+  const double jump = V_after - V_before;
+  return (jump >= kCriticalMinJump || -jump >= kCriticalMinJump) &&
+         jump * jump >= kCriticalMinSignificance * kCriticalMinSignificance *
+                            (err_before * err_before + err_after * err_after);
+}
+
 }  // namespace sweep::orchestrator

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/branch_refinement.hpp"
 #include "sweep/orchestrator/study.hpp"
 
 namespace sweep::orchestrator {
@@ -14,7 +15,8 @@ class HysteresisStudy : public Study {
   enum class BackwardStart { forward_end, fresh };
 
   /// Parses the kind's keys: "R_over_d" or "R" (values), "Cv" (values), "directions"
-  /// (["forward", "backward"]), "backward_start" ("forward_end" or "fresh").
+  /// (["forward", "backward"]), "backward_start" ("forward_end" or "fresh") and "refine"
+  /// ({"to": width}: bisect each branch's transition along Cv to that bracket width).
   static std::unique_ptr<HysteresisStudy> parse(const nlohmann::json& document,
                                                 const std::string& file);
   static const std::vector<std::string>& keys();
@@ -23,6 +25,14 @@ class HysteresisStudy : public Study {
   /// backward chain over descending Cv, its first run (at the largest Cv) starting from the
   /// forward chain's last state or fresh.
   RunGraph expand(const ExternalRunLookup& external) const override;
+
+  // Refinement (when "refine" is given): runs added after each branch's coarse points.
+  void on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) override;
+  void on_run_failed(const RunGraph& graph, std::size_t index) override;
+  std::vector<std::size_t> propose(RunGraph& graph, int idle) override;
+  DynamicEstimate dynamic_estimate(const RunGraph& graph) const override;
+  std::vector<std::string> report() const override;
+  const std::optional<BranchRefinement>& refinement() const { return refinement_; }
 
   const std::string& size_key() const { return size_key_; }
   const std::vector<double>& sizes() const { return sizes_; }
@@ -35,6 +45,7 @@ class HysteresisStudy : public Study {
   std::vector<double> Cv_;
   bool forward_ = true, backward_ = true;
   BackwardStart backward_start_ = BackwardStart::forward_end;
+  std::optional<BranchRefinement> refinement_;
 };
 
 /// Parses a "directions" list of "forward" and/or "backward".

@@ -68,6 +68,7 @@ struct RunSummary {
   double Vavg = 0;
   int rotation_sense = 0;
   std::string phase;
+  double Vavg_err = 0;  ///< standard error of Vavg (0 for slurry runs)
 };
 
 /// How a bisection probe came out, as stored beside it.
@@ -118,8 +119,10 @@ class Study {
   /// Dynamic runs a dry run should expect beyond the graph, with the config of each.
   struct DynamicEstimate {
     std::size_t runs = 0;
-    std::vector<RunConfig> configs;  ///< one config per search (cost of one probe)
+    std::vector<RunConfig> configs;  ///< one config per run (its cost)
     std::string explanation;
+    std::string what = "probes expected";  ///< how the dry run names them
+    std::size_t rounds = 0;  ///< runs in sequence after the longest chain (its time adds)
   };
   virtual DynamicEstimate dynamic_estimate(const RunGraph&) const { return {}; }
   /// Lines for the end of a session (e.g. the critical fractions found).

@@ -18,4 +18,10 @@ extern const char* const kPhaseMapSql;
 /// frequent phase.
 std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::string& study);
 
+/// The query behind phase_boundary_figures (?1: the study).
+extern const char* const kPhaseBoundarySql;
+/// Cv_crit (the `phase_boundary` view) against each other swept axis, with its bracket;
+/// phase_map_figures includes them.
+std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std::string& study);
+
 }  // namespace sweep::results

@@ -1,0 +1,97 @@
+#pragma once
+// Adaptive refinement of chained branches (the Cv branches of a hysteresis study, the chain
+// axis of a grid study): once a branch's coarse points are done, the transition that the
+// `critical_points` view reports for it (the largest jump passing critical_point_rule.hpp)
+// is bisected until its bracket is no wider than the study's target. A new point starts
+// from the final state of its neighbour on the branch's own side (ascending branch: the next
+// lower value already run; descending: the next higher), so every state still comes from
+// the branch's previous state. What to run next is a function of the finished runs alone:
+// a resumed session proposes the same points (same run ids) and finds them done.
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/study.hpp"
+
+namespace sweep::orchestrator {
+
+/// Parses "refine": {"to": width} of a study file (width > 0, in the units of the refined
+/// axis `axis`); nullopt when the key is absent.
+std::optional<double> parse_refine_target(const nlohmann::json& document, const std::string& file,
+                                          const std::string& axis);
+
+/// `config` with the model parameter `key` (a parameter_table() key) set to `value`.
+RunConfig with_model_value(RunConfig config, const std::string& key, double value);
+
+class BranchRefinement {
+ public:
+  /// The run at `value` on the branch of `neighbour`, starting from `neighbour`'s final
+  /// state (parent, branch, direction and labels set; run_id left to RunGraph::add).
+  using PointMaker = std::function<RunNode(const RunGraph&, std::size_t neighbour, double value)>;
+  /// The refined axis' value of a node.
+  using ValueOf = std::function<double(const RunNode&)>;
+
+  BranchRefinement(double target, ValueOf value_of, PointMaker make_point)
+      : target_(target), value_of_(std::move(value_of)), make_point_(std::move(make_point)) {}
+
+  /// Registers the coarse branches of an expanded graph: nodes sharing `branch`, visited in
+  /// `position` order; a branch is ascending when its values grow along it.
+  void track(const RunGraph& graph);
+
+  void on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary);
+  void on_run_failed(const RunGraph& graph, std::size_t index);
+  /// Adds the next bisection point of every branch that can take one now.
+  std::vector<std::size_t> propose(RunGraph& graph);
+
+  /// The most refinement runs there can be (per branch, the bisections of its widest coarse
+  /// gap), each as a coarse node of its branch (its runs cost about the same): for estimates.
+  std::vector<std::size_t> max_run_templates() const;
+  /// At most this many refinement rounds follow a branch's coarse points.
+  std::size_t max_rounds() const;
+  /// One line per branch: the bracket reached, its width and the runs it took.
+  std::vector<std::string> report() const;
+
+  double target() const { return target_; }
+
+  /// The refinement part of a study's dry-run estimate.
+  Study::DynamicEstimate estimate(const RunGraph& graph) const;
+
+ private:
+  struct Point {
+    double value = 0;
+    std::size_t index = 0;  ///< in the graph
+    enum class State { waiting, done, failed } state = State::waiting;
+    double Vavg = 0, Vavg_err = 0;
+  };
+  struct Branch {
+    std::string name;
+    bool ascending = true;
+    std::vector<double> coarse;      ///< the coarse values in visit order
+    std::map<double, Point> points;  ///< by value: coarse and refined
+    std::size_t refined = 0;         ///< refinement runs added
+  };
+  /// The bracket being refined, in visit order (before, after), if the coarse branch has a
+  /// transition; `next` is the midpoint still to add or wait for (nullopt: finished).
+  struct Bracket {
+    double before = 0, after = 0;
+    std::optional<double> next;
+    bool stopped = false;  ///< a point it needs failed
+  };
+  std::optional<Bracket> bracket(const Branch& branch) const;
+  bool coarse_done(const Branch& branch) const;
+  std::size_t bisections(double gap) const;
+
+  double target_;
+  ValueOf value_of_;
+  PointMaker make_point_;
+  std::vector<Branch> branches_;
+  std::map<std::string, std::size_t> branch_of_run_;  ///< run_id -> branches_ index
+};
+
+}  // namespace sweep::orchestrator
