@@ -90,38 +90,36 @@ bool BranchRefinement::coarse_done(const Branch& branch) const {
 
 std::optional<BranchRefinement::Bracket> BranchRefinement::bracket(const Branch& branch) const {
   if (branch.coarse.size() < 2 || !coarse_done(branch)) return std::nullopt;
-  const auto jump = [&](double before, double after) {
-    return std::abs(branch.points.at(after).Vavg - branch.points.at(before).Vavg);
-  };
-  // The coarse pair the critical_points view reports: the largest jump, the first on ties.
-  std::size_t best = 1;
-  for (std::size_t k = 2; k < branch.coarse.size(); ++k)
-    if (jump(branch.coarse[k - 1], branch.coarse[k]) >
-        jump(branch.coarse[best - 1], branch.coarse[best]))
-      best = k;
-  const Point& a = branch.points.at(branch.coarse[best - 1]);
-  const Point& b = branch.points.at(branch.coarse[best]);
-  if (!is_critical_jump(a.Vavg, a.Vavg_err, b.Vavg, b.Vavg_err)) return std::nullopt;
-
-  // Follow the bisection as far as it got: each midpoint run sends it into the half that
-  // holds the larger jump (the first half on ties).
-  Bracket bracket{a.value, b.value, std::nullopt, false};
-  while (bisections(std::abs(bracket.after - bracket.before)) > 0) {
-    const double mid = 0.5 * (bracket.before + bracket.after);
-    const auto it = branch.points.find(mid);
-    if (it == branch.points.end() || it->second.state == Point::State::waiting) {
-      bracket.next = mid;
-      return bracket;
-    }
-    if (it->second.state == Point::State::failed) {
-      bracket.stopped = true;
-      return bracket;
-    }
-    if (jump(mid, bracket.after) > jump(bracket.before, mid))
-      bracket.before = mid;
-    else
-      bracket.after = mid;
+  // The branch's runs in visit order; a refinement run in flight is waited for.
+  std::vector<const Point*> visit;
+  for (const auto& [value, point] : branch.points) {
+    if (point.state == Point::State::waiting) return Bracket{0, 0, value, false, ""};
+    if (point.state == Point::State::failed)
+      return Bracket{0, 0, std::nullopt, true, "a refinement run failed"};
+    visit.push_back(&point);
   }
+  if (!branch.ascending) std::reverse(visit.begin(), visit.end());
+  // The pair the critical_points view reports: the largest jump, the first on ties.
+  std::size_t best = 1;
+  const auto jump = [&](std::size_t k) { return std::abs(visit[k]->Vavg - visit[k - 1]->Vavg); };
+  for (std::size_t k = 2; k < visit.size(); ++k)
+    if (jump(k) > jump(best)) best = k;
+  const Point& a = *visit[best - 1];
+  const Point& b = *visit[best];
+  Bracket bracket{a.value, b.value, std::nullopt, false, ""};
+  if (!is_critical_jump(a.Vavg, a.Vavg_err, b.Vavg, b.Vavg_err)) {
+    if (branch.refined == 0) return std::nullopt;  // no transition on the coarse branch
+    bracket.stopped = true;
+    bracket.why = "the change spreads over several points: no single step passes the rule";
+    return bracket;
+  }
+  if (bisections(std::abs(b.value - a.value)) == 0) return bracket;
+  if (branch.refined >= budget(branch)) {
+    bracket.stopped = true;
+    bracket.why = "its budget of " + std::to_string(budget(branch)) + " runs is spent";
+    return bracket;
+  }
+  bracket.next = 0.5 * (a.value + b.value);
   return bracket;
 }
 
@@ -130,7 +128,7 @@ std::vector<std::size_t> BranchRefinement::propose(RunGraph& graph) {
   for (std::size_t b = 0; b < branches_.size(); ++b) {
     Branch& branch = branches_[b];
     const std::optional<Bracket> next = bracket(branch);
-    if (!next || !next->next || next->stopped || branch.points.count(*next->next)) continue;
+    if (!next || !next->next || branch.points.count(*next->next)) continue;
     // From the bracket's end the branch visits first: the next lower value on an
     // ascending branch, the next higher on a descending one.
     RunNode node = make_point_(graph, branch.points.at(next->before).index, *next->next);
@@ -151,22 +149,24 @@ std::size_t BranchRefinement::bisections(double gap) const {
   return static_cast<std::size_t>(std::ceil(std::log2(gap / target_) - 1e-9));
 }
 
+std::size_t BranchRefinement::budget(const Branch& branch) const {
+  std::size_t widest = 0;
+  for (std::size_t k = 1; k < branch.coarse.size(); ++k)
+    widest = std::max(widest, bisections(std::abs(branch.coarse[k] - branch.coarse[k - 1])));
+  return widest == 0 ? 0 : widest + 2;
+}
+
 std::size_t BranchRefinement::max_rounds() const {
   std::size_t rounds = 0;
-  for (const Branch& branch : branches_)
-    for (std::size_t k = 1; k < branch.coarse.size(); ++k)
-      rounds = std::max(rounds, bisections(std::abs(branch.coarse[k] - branch.coarse[k - 1])));
+  for (const Branch& branch : branches_) rounds = std::max(rounds, budget(branch));
   return rounds;
 }
 
 std::vector<std::size_t> BranchRefinement::max_run_templates() const {
   std::vector<std::size_t> templates;
-  for (const Branch& branch : branches_) {
-    std::size_t widest = 0;
-    for (std::size_t k = 1; k < branch.coarse.size(); ++k)
-      widest = std::max(widest, bisections(std::abs(branch.coarse[k] - branch.coarse[k - 1])));
-    templates.insert(templates.end(), widest, branch.points.at(branch.coarse.front()).index);
-  }
+  for (const Branch& branch : branches_)
+    templates.insert(templates.end(), budget(branch),
+                     branch.points.at(branch.coarse.front()).index);
   return templates;
 }
 
@@ -194,13 +194,16 @@ std::vector<std::string> BranchRefinement::report() const {
       line += "coarse branch not finished, not refined";
     else if (!b)
       line += "no transition on the coarse branch, not refined";
+    else if (b->before == b->after)  // a run in flight or failed: no pair to show
+      line += b->stopped ? "refinement stopped: " + b->why
+                         : "refinement unfinished (`sweep run` again goes on)";
     else {
       const double lo = std::min(b->before, b->after), hi = std::max(b->before, b->after);
       line += "transition in [" + format_value(lo) + ", " + format_value(hi) + "], width " +
               format_value(hi - lo) + " after " + std::to_string(branch.refined) +
               " refinement run" + (branch.refined == 1 ? "" : "s");
       if (b->stopped)
-        line += " (stopped: a refinement run failed)";
+        line += " (target " + format_value(target_) + " not reached: " + b->why + ")";
       else if (b->next)
         line += " (target " + format_value(target_) + " not reached yet)";
     }

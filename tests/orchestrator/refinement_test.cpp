@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -14,6 +15,7 @@
 #include "sweep/orchestrator/hysteresis_study.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -182,10 +184,10 @@ TEST(Refinement, ABranchWithoutAJumpIsNotRefinedAndTheBoundHolds) {
   EXPECT_EQ(report.executed, 2u * 2u * 8u);
   for (const std::string& line : study->report())
     EXPECT_NE(line.find("no transition"), std::string::npos) << line;
-  // The dry run's bound: 3 bisections per branch at most, 3 rounds.
+  // The dry run's bound: per branch 3 bisections of its widest gap + 2 for a split jump.
   const Study::DynamicEstimate estimate = study->dynamic_estimate(study->expand({}));
-  EXPECT_EQ(estimate.runs, 2u * 2u * 3u);
-  EXPECT_EQ(estimate.rounds, 3u);
+  EXPECT_EQ(estimate.runs, 2u * 2u * 5u);
+  EXPECT_EQ(estimate.rounds, 5u);
 }
 
 TEST(Refinement, StudyFileErrorsNameTheField) {
@@ -213,6 +215,82 @@ TEST(Refinement, StudyFileErrorsNameTheField) {
     ADD_FAILURE() << "a grid without chain_along took 'refine'";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("chain_along"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
+
+namespace sweep::orchestrator {
+namespace {
+
+// Order that sets in gradually: Vavg ramps from 0.05 to 0.8 over Cv 2.2 .. 2.8 (forward;
+// 1.0 .. 1.6 backward), so bisection cannot find one sharp step of width 0.1.
+RunOutcome ramping_crowd(const RunNode& node) {
+  const double lo = node.direction == "backward" ? 1.0 : 2.2;
+  const double x = std::clamp((node.config.sim.model.Cv - lo) / 0.6, 0.0, 1.0);
+  return done_with(0.05 + 0.75 * x);
+}
+
+// The report's bracket of each branch, "[lo, hi]", and the view's, per (R/d, direction).
+std::map<std::string, std::string> view_brackets(Store& store) {
+  std::map<std::string, std::string> out;
+  const QueryTable t = store.query(
+      "SELECT R_over_d, forward_Cv_below, forward_Cv_above, backward_Cv_below, backward_Cv_above "
+      "FROM critical_points WHERE study = 'h'");
+  for (const auto& row : t.rows) {
+    const std::string size = format_value(std::stod(*row[0]));
+    if (row[1])
+      out["R_over_d=" + size + " forward"] =
+          "[" + format_value(std::stod(*row[1])) + ", " + format_value(std::stod(*row[2])) + "]";
+    if (row[3])
+      out["R_over_d=" + size + " backward"] =
+          "[" + format_value(std::stod(*row[3])) + ", " + format_value(std::stod(*row[4])) + "]";
+  }
+  return out;
+}
+
+void expect_report_matches_view(const Study& study, Store& store) {
+  const std::map<std::string, std::string> view = view_brackets(store);
+  for (const std::string& line : study.report()) {
+    const std::size_t in = line.find("transition in ");
+    if (in == std::string::npos) continue;
+    const std::string key = line.substr(0, line.find(" seed="));
+    const std::string bracket = line.substr(in + 14, line.find(']', in) - in - 13);
+    ASSERT_TRUE(view.count(key)) << line;
+    EXPECT_EQ(view.at(key), bracket) << line;
+  }
+}
+
+TEST(Refinement, TheReportedBracketIsTheViewsCriticalPoint) {
+  for (auto crowd : {jumping_crowd, ramping_crowd}) {
+    ScratchDir dir;
+    Store store(dir.file("s.db"), Store::Access::read_write);
+    FakeExecutor executor(crowd);
+    std::unique_ptr<Study> study;
+    const SchedulerReport report =
+        session(json::parse(kRefinedHysteresis), store, executor, 2, &study);
+    expect_report_matches_view(*study, store);
+    // Within every branch's budget (3 bisections + 2), which the dry run counts.
+    EXPECT_LE(report.executed, 2u * 2u * (8u + 5u));
+  }
+}
+
+TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor executor(ramping_crowd);
+  std::unique_ptr<Study> study;
+  session(json::parse(kRefinedHysteresis), store, executor, 2, &study);
+  for (const std::string& line : study->report())
+    EXPECT_NE(line.find("not reached: its budget of 5 runs is spent"), std::string::npos) << line;
+  // The critical point still lies in the ramp.
+  const QueryTable t = store.query("SELECT Cv_crit_forward, Cv_crit_backward FROM critical_points");
+  for (const auto& row : t.rows) {
+    EXPECT_GT(std::stod(*row[0]), 2.2);
+    EXPECT_LT(std::stod(*row[0]), 2.8);
+    EXPECT_GT(std::stod(*row[1]), 1.0);
+    EXPECT_LT(std::stod(*row[1]), 1.6);
   }
 }
 

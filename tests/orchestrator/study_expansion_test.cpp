@@ -232,8 +232,8 @@ TEST(ShippedStudies, AllParseAndExpand) {
   const auto full = load_study(SWEEP_SOURCE_DIR "/studies/hysteresis.json");
   const RunGraph graph = full->expand({});
   EXPECT_EQ(graph.run_count(), 4u * 2u * 10u);  // 4 sizes, 2 coarse branches of 10 Cv each
-  // ... refined: every branch's widest gap (2 Pa s) takes at most 5 bisections to 0.1.
-  EXPECT_EQ(full->dynamic_estimate(graph).runs, 4u * 2u * 5u);
+  // ... refined: every branch's widest gap (2 Pa s) takes 5 bisections to 0.1, + 2 spare.
+  EXPECT_EQ(full->dynamic_estimate(graph).runs, 4u * 2u * 7u);
 }
 
 TEST(RunIdentity, ParentAndImpulseEnterTheId) {

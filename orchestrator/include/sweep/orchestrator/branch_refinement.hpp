@@ -1,12 +1,15 @@
 #pragma once
 // Adaptive refinement of chained branches (the Cv branches of a hysteresis study, the chain
-// axis of a grid study): once a branch's coarse points are done, the transition that the
-// `critical_points` view reports for it (the largest jump passing critical_point_rule.hpp)
-// is bisected until its bracket is no wider than the study's target. A new point starts
-// from the final state of its neighbour on the branch's own side (ascending branch: the next
-// lower value already run; descending: the next higher), so every state still comes from
-// the branch's previous state. What to run next is a function of the finished runs alone:
-// a resumed session proposes the same points (same run ids) and finds them done.
+// axis of a grid study). Once a branch's coarse points are done, its transition as the
+// `critical_points` view defines it (among all its runs, the neighbouring pair with the
+// largest jump of Vavg, if that passes critical_point_rule.hpp) is bisected: a run at the
+// pair's midpoint, then the view's pair again, until the pair is no wider than the study's
+// target, no longer passes the rule (the change is spread out at that resolution), or the
+// branch's refinement budget is spent. A new point starts from the final state of the pair's
+// end that the branch visits first (ascending branch: the next lower value already run;
+// descending: the next higher), so every state still comes from the branch's previous state.
+// One point per branch at a time, chosen from finished runs alone: a resumed session
+// proposes the same runs (same run ids) and finds them done.
 
 #include <cstddef>
 #include <functional>
@@ -49,10 +52,10 @@ class BranchRefinement {
   /// Adds the next bisection point of every branch that can take one now.
   std::vector<std::size_t> propose(RunGraph& graph);
 
-  /// The most refinement runs there can be (per branch, the bisections of its widest coarse
-  /// gap), each as a coarse node of its branch (its runs cost about the same): for estimates.
+  /// The most refinement runs there can be (every branch's budget), each as a coarse node of
+  /// its branch (its runs cost about the same): for estimates.
   std::vector<std::size_t> max_run_templates() const;
-  /// At most this many refinement rounds follow a branch's coarse points.
+  /// At most this many refinement rounds (the largest budget) follow a branch's coarse points.
   std::size_t max_rounds() const;
   /// One line per branch: the bracket reached, its width and the runs it took.
   std::vector<std::string> report() const;
@@ -76,16 +79,20 @@ class BranchRefinement {
     std::map<double, Point> points;  ///< by value: coarse and refined
     std::size_t refined = 0;         ///< refinement runs added
   };
-  /// The bracket being refined, in visit order (before, after), if the coarse branch has a
-  /// transition; `next` is the midpoint still to add or wait for (nullopt: finished).
+  /// Where a branch's refinement stands: the view's pair (in visit order) and the midpoint
+  /// to add or wait for (nullopt: finished, or stopped with `why`).
   struct Bracket {
     double before = 0, after = 0;
     std::optional<double> next;
-    bool stopped = false;  ///< a point it needs failed
+    bool stopped = false;
+    std::string why;  ///< for a stop: a run failed, the rule, the budget
   };
   std::optional<Bracket> bracket(const Branch& branch) const;
   bool coarse_done(const Branch& branch) const;
   std::size_t bisections(double gap) const;
+  /// Refinement runs a branch may take: the bisections of its widest coarse gap, plus two
+  /// for a jump that splits (the view's pair moves to a neighbouring interval).
+  std::size_t budget(const Branch& branch) const;
 
   double target_;
   ValueOf value_of_;
