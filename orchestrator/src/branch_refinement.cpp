@@ -176,7 +176,8 @@ Study::DynamicEstimate BranchRefinement::estimate(const RunGraph& graph) const {
     estimate.configs.push_back(graph.node(index).config);
   estimate.runs = estimate.configs.size();
   estimate.rounds = max_rounds();
-  estimate.what = "refinement runs at most";
+  estimate.noun = "refinement runs";
+  estimate.bound = "at most";
   estimate.explanation =
       "bisecting each branch's transition to a bracket <= " + format_value(target_) +
       " wide, at most " + std::to_string(estimate.rounds) +

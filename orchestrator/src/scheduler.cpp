@@ -168,6 +168,17 @@ std::vector<std::size_t> Scheduler::take_ready() const {
   std::vector<std::size_t> ready;
   for (std::size_t i = 0; i < state_.size(); ++i)
     if (state_[i] == NodeState::pending && parent_state(i) == NodeState::done) ready.push_back(i);
+  // Remaining chain cost of each node: its cost plus that of its costliest line of
+  // dependants (children always come after their parent in the graph).
+  std::vector<double> chain(state_.size(), 0);
+  for (std::size_t i = state_.size(); i-- > 0;) {
+    double longest = 0;
+    for (std::size_t child : graph_.children(i))
+      if (child < chain.size()) longest = std::max(longest, chain[child]);
+    chain[i] = cost_[i] + longest;
+  }
+  std::stable_sort(ready.begin(), ready.end(),
+                   [&](std::size_t a, std::size_t b) { return chain[a] > chain[b]; });
   return ready;
 }
 
@@ -198,9 +209,11 @@ void Scheduler::dispatch() {
   std::vector<std::size_t> ready = take_ready();
   // Dynamic runs (bisection probes, refinement points) join as soon as a worker would
   // otherwise idle; a proposal found done by an earlier session leads to the next one.
+  // A study may add runs that need no idle worker (refinement: one per branch), so it is
+  // asked every time; `idle` tells one that splits work by workers (k-section) how many.
   for (;;) {
     const int idle = options_.jobs - static_cast<int>(in_flight_.size() + ready.size());
-    if (idle <= 0 || !add_generated_runs(idle)) break;
+    if (!add_generated_runs(std::max(idle, 0))) break;
     ready = take_ready();
   }
   int free = options_.jobs - used_slots_;

@@ -137,7 +137,8 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
   }
   const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
   if (dynamic.runs > 0) {
-    out << "  + " << dynamic.runs << " " << dynamic.what << ": " << dynamic.explanation << "\n";
+    out << "  + " << dynamic.runs << " " << dynamic.noun << " " << dynamic.bound << ": "
+        << dynamic.explanation << "\n";
     double longest_run = 0, longest_run_most = 0;
     for (const RunConfig& probe : dynamic.configs) {
       expected += run_cost(probe).expected_particle_steps();
@@ -227,11 +228,12 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     std::stop_source stop;  // Ctrl-C and SIGTERM request it; nothing else does
     StopSignalHandlers handlers(stop);
     std::unique_ptr<ProgressDisplay> display = make_progress_display(out, terminal);
-    const bool dynamic = study->dynamic_estimate(graph).runs > 0;
+    const Study::DynamicEstimate dynamic_runs = study->dynamic_estimate(graph);
+    const bool dynamic = dynamic_runs.runs > 0;
     display->message("study " + def.name + " (" + def.kind +
                      "): " + std::to_string(graph.run_count()) + " runs" +
-                     (dynamic ? " and the probes their outcomes call for" : "") + ", --jobs " +
-                     std::to_string(jobs) + ", database " + options.db_path);
+                     (dynamic ? " and the " + dynamic_runs.noun + " their outcomes call for" : "") +
+                     ", --jobs " + std::to_string(jobs) + ", database " + options.db_path);
     EngineRunExecutor executor(store, options.checkpoint_interval_s);
     Scheduler scheduler(*study, graph, store, executor,
                         SchedulerOptions{jobs, options.retry_failed}, display.get());

@@ -78,6 +78,18 @@ TEST(Scheduler, KeepsDependenciesUnderAnyJobs) {
   }
 }
 
+TEST(Scheduler, TheLongestChainStartsFirst) {
+  // Three sizes, each a forward-then-backward chain; the largest arena's chain costs most.
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor executor([](const RunNode&) { return done_with(0.1); });
+  session(json::parse(kHysteresis), store, executor, 1);
+  const std::vector<std::string> started = executor.started();
+  ASSERT_FALSE(started.empty());
+  EXPECT_EQ(scalar(store, "SELECT R_over_d FROM runs WHERE run_id = '" + started.front() + "'"),
+            "6.0");
+}
+
 TEST(Scheduler, RerunningAFinishedStudyExecutesNothing) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);

@@ -1,13 +1,15 @@
 #pragma once
 // Runs a study's graph: a node is ready once the run it starts from is done; runs already
 // done (same run_id in the store) are never run again; a failed run blocks its dependants
-// and the rest go on. Dynamic studies (bisection) add nodes as outcomes arrive. With fewer
-// ready runs than slots (--jobs), a run gets several threads.
+// and the rest go on. Dynamic studies (bisection, refinement) add nodes as outcomes arrive.
+// Ready runs start longest remaining chain first (its own cost plus its longest line of
+// dependants), so that the chain that bounds the study's wall time is never left waiting.
+// With fewer ready runs than slots (--jobs), a run gets several threads.
 //
 // The scheduler decides; a Dispatcher (dispatcher.hpp) carries runs to executors, on this
 // process's threads today (ThreadPoolDispatcher), on MPI ranks later; a RunLedger
 // (run_ledger.hpp) records them. One session, Scheduler::run, repeats these steps:
-//   take_ready -> (add_generated_runs when nothing is ready) -> reclaim_threads -> start
+//   take_ready -> add_generated_runs (while workers would idle) -> reclaim_threads -> start
 //   collect -> on_finished: on_done / on_failed (-> block_dependants) / on_interrupted
 // A stop request (the token handed to run()) ends dispatching; runs in flight checkpoint
 // and the report says `stopped`. A store fault (StoreError) does the same but the report
@@ -74,8 +76,8 @@ class Scheduler {
   void sync_new_nodes();  ///< brings nodes the graph gained in, their status from the ledger
   NodeState parent_state(std::size_t i) const;
   void block_dependants(std::size_t i, const std::string& reason);
-  std::vector<std::size_t> take_ready() const;
-  bool add_generated_runs(int free_slots);  ///< asks the study for more (bisection rounds)
+  std::vector<std::size_t> take_ready() const;  ///< longest remaining chain first
+  bool add_generated_runs(int free_slots);      ///< asks the study for more (bisection rounds)
   void reclaim_threads(std::size_t waiting, int& free_slots);
   void dispatch();
   void start(std::size_t i, int threads);

@@ -121,8 +121,9 @@ class Study {
     std::size_t runs = 0;
     std::vector<RunConfig> configs;  ///< one config per run (its cost)
     std::string explanation;
-    std::string what = "probes expected";  ///< how the dry run names them
-    std::size_t rounds = 0;  ///< runs in sequence after the longest chain (its time adds)
+    std::string noun = "probes";     ///< what they are, for the dry run and the log
+    std::string bound = "expected";  ///< "expected" or "at most" (an upper bound)
+    std::size_t rounds = 0;          ///< runs in sequence after the longest chain (its time adds)
   };
   virtual DynamicEstimate dynamic_estimate(const RunGraph&) const { return {}; }
   /// Lines for the end of a session (e.g. the critical fractions found).
