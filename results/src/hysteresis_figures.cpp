@@ -193,7 +193,8 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
   figure.title = study + ": critical points vs arena size";
   figure.caption =
       "Critical coordination Cv_crit of the forward branch, the backward branch and their "
-      "mean vs R/d on log-log axes; error bars: half the Cv spacing at the jump. Lines: "
+      "mean vs R/d on log-log axes; error bars: half the bracket (the two Cv of the jump, "
+      "refined where the study asks). Lines: "
       "least-squares power laws in log-log (thesis fig. 5.5). How each point was located: "
       "see 'Critical points' above.";
   figure.sql = kCriticalPointSql;

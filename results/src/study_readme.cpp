@@ -15,7 +15,7 @@ std::string pair_text(const std::optional<CriticalPoint>& point) {
       << display_number(point->V_before, 2) << " -> " << display_number(point->V_after, 2);
   if (std::isfinite(point->significance))
     out << ", " << display_number(point->significance, 2) << " sigma";
-  out << ")";
+  out << "; bracket " << display_number(point->width()) << " wide)";
   return out.str();
 }
 
@@ -38,10 +38,14 @@ void critical_point_section(std::ostringstream& md, const StudyReadme& readme) {
       out << "no fit (needs points at two or more sizes)\n";
     } else {
       out << "Cv_crit = " << display_number(fit->prefactor) << " (R/d)^"
-          << display_number(fit->exponent)
-          << (fit->points > 2 ? " +- " + display_number(fit->exponent_error, 2) : std::string())
-          << " over " << fit->points << " sizes (least squares on log Cv_crit vs log R/d, r^2 = "
-          << display_number(fit->r_squared) << ")\n";
+          << display_number(fit->exponent);
+      if (fit->points > 2)  // two points always lie on a line: no residual, no error
+        out << " +- " << display_number(fit->exponent_error, 2) << " (standard error) over "
+            << fit->points << " sizes (least squares on log Cv_crit vs log R/d, r^2 = "
+            << display_number(fit->r_squared) << ")\n";
+      else
+        out << " through 2 sizes: no standard error and no test of the power law (that "
+               "needs 3 or more sizes)\n";
     }
     return out.str();
   };

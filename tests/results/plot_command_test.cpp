@@ -112,13 +112,19 @@ TEST(PlotCommand, ReadmeReportsTheKnownCriticalPointsAndTheirFit) {
   const std::string readme = slurp(dir.file("out/known-loop/README.md"));
   // Forward ascending: order lost between Cv 2 and 2.25 (R/d 4), 1 and 1.25 (R/d 8);
   // backward descending: order back between 1.75 and 1.5, 1 and 0.75.
-  EXPECT_TRUE(contains(readme, "| 4 | 1 | **2.12** (Cv 2 -> 2.25: Vavg 0.35 -> 0.05, 21 sigma)"))
+  EXPECT_TRUE(contains(
+      readme, "| 4 | 1 | **2.12** (Cv 2 -> 2.25: Vavg 0.35 -> 0.05, 21 sigma; bracket 0.25 wide)"))
       << readme;
-  EXPECT_TRUE(contains(readme, "**1.62** (Cv 1.75 -> 1.5: Vavg 0.05 -> 0.35, 21 sigma) | 1.88 |"))
+  EXPECT_TRUE(contains(
+      readme, "**1.62** (Cv 1.75 -> 1.5: Vavg 0.05 -> 0.35, 21 sigma; bracket 0.25 wide) | 1.88 |"))
       << readme;
   EXPECT_TRUE(contains(readme, "| 8 | 1 | **1.12** (Cv 1 -> 1.25")) << readme;
   // Means 1.875 and 1.0: exponent log(1/1.875)/log(2) = -0.907.
-  EXPECT_TRUE(contains(readme, "- mean: Cv_crit = 6.59 (R/d)^-0.907 over 2 sizes")) << readme;
+  // Two sizes: the line through them, said to have no error (no "r^2 = 1").
+  EXPECT_TRUE(
+      contains(readme, "- mean: Cv_crit = 6.59 (R/d)^-0.907 through 2 sizes: no standard error"))
+      << readme;
+  EXPECT_FALSE(contains(readme, "r^2 =")) << readme;
   EXPECT_TRUE(contains(readme, "largest change |dVavg|"));
   EXPECT_TRUE(contains(readme, "FROM hysteresis\nWHERE study = 'known-loop'"));
   EXPECT_TRUE(contains(readme, "FROM critical_points"));
