@@ -296,3 +296,45 @@ TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
 
 }  // namespace
 }  // namespace sweep::orchestrator
+
+namespace sweep::orchestrator {
+namespace {
+
+// A grid chained along Cv: the jump moves with beta (Cv_crit = 100 beta + 0.3); refinement
+// brackets it per beta, and the phase_boundary view reports those brackets.
+TEST(Refinement, AGridChainedAlongCvTracesThePhaseBoundary) {
+  const json grid = json::parse(R"({
+    "name": "g", "kind": "grid", "model": {"R_over_d": 4},
+    "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
+    "axes": {"beta": [0.01, 0.02, 0.03], "Cv": {"from": 0.5, "to": 4.5, "step": 1}},
+    "chain_along": "Cv", "chain_direction": "descending", "refine": {"to": 0.1}
+  })");
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor executor([](const RunNode& node) {
+    const engine::ModelParams& m = node.config.sim.model;
+    return done_with(m.Cv >= 100 * m.beta + 0.3 ? 0.8 : 0.05);
+  });
+  const SchedulerReport report = session(grid, store, executor, 2);
+  EXPECT_TRUE(executor.order_violations().empty());
+  // Gaps of 1 take 4 bisections to 0.0625.
+  EXPECT_EQ(report.executed, 3u * (5u + 4u));
+  const QueryTable t =
+      store.query("SELECT beta, Cv_below, Cv_above, width FROM phase_boundary ORDER BY beta");
+  ASSERT_EQ(t.rows.size(), 3u);
+  for (const auto& row : t.rows) {
+    const double jump = 100 * std::stod(*row[0]) + 0.3;
+    EXPECT_LT(std::stod(*row[1]), jump) << *row[0];
+    EXPECT_GE(std::stod(*row[2]), jump) << *row[0];
+    EXPECT_LE(std::stod(*row[3]), 0.1) << *row[0];
+  }
+  // A descending chain: each refinement run starts from the next higher Cv already run.
+  const QueryTable parents = store.query(
+      "SELECT r.Cv, p.Cv FROM study_runs s JOIN runs r ON r.run_id = s.run_id "
+      "JOIN runs p ON p.run_id = r.parent_run_id WHERE s.study = 'g' AND s.position >= 5");
+  ASSERT_EQ(parents.rows.size(), 3u * 4u);
+  for (const auto& row : parents.rows) EXPECT_GT(std::stod(*row[1]), std::stod(*row[0]));
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
