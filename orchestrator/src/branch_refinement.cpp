@@ -213,4 +213,25 @@ std::vector<std::string> BranchRefinement::report() const {
   return lines;
 }
 
+void RefinableStudy::on_run_done(const RunGraph& graph, std::size_t index,
+                                 const RunSummary& summary) {
+  if (refinement_) refinement_->on_run_done(graph, index, summary);
+}
+
+void RefinableStudy::on_run_failed(const RunGraph& graph, std::size_t index) {
+  if (refinement_) refinement_->on_run_failed(graph, index);
+}
+
+std::vector<std::size_t> RefinableStudy::propose(RunGraph& graph, int) {
+  return refinement_ ? refinement_->propose(graph) : std::vector<std::size_t>{};
+}
+
+Study::DynamicEstimate RefinableStudy::dynamic_estimate(const RunGraph& graph) const {
+  return refinement_ ? refinement_->estimate(graph) : DynamicEstimate{};
+}
+
+std::vector<std::string> RefinableStudy::report() const {
+  return refinement_ ? refinement_->report() : std::vector<std::string>{};
+}
+
 }  // namespace sweep::orchestrator

@@ -171,26 +171,6 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
   return study;
 }
 
-void GridStudy::on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) {
-  if (refinement_) refinement_->on_run_done(graph, index, summary);
-}
-
-void GridStudy::on_run_failed(const RunGraph& graph, std::size_t index) {
-  if (refinement_) refinement_->on_run_failed(graph, index);
-}
-
-std::vector<std::size_t> GridStudy::propose(RunGraph& graph, int) {
-  return refinement_ ? refinement_->propose(graph) : std::vector<std::size_t>{};
-}
-
-Study::DynamicEstimate GridStudy::dynamic_estimate(const RunGraph& graph) const {
-  return refinement_ ? refinement_->estimate(graph) : DynamicEstimate{};
-}
-
-std::vector<std::string> GridStudy::report() const {
-  return refinement_ ? refinement_->report() : std::vector<std::string>{};
-}
-
 RunGraph GridStudy::expand(const ExternalRunLookup&) const {
   const StudyDefinition& def = definition();
   RunGraph graph;

@@ -127,25 +127,4 @@ RunGraph HysteresisStudy::expand(const ExternalRunLookup&) const {
   return graph;
 }
 
-void HysteresisStudy::on_run_done(const RunGraph& graph, std::size_t index,
-                                  const RunSummary& summary) {
-  if (refinement_) refinement_->on_run_done(graph, index, summary);
-}
-
-void HysteresisStudy::on_run_failed(const RunGraph& graph, std::size_t index) {
-  if (refinement_) refinement_->on_run_failed(graph, index);
-}
-
-std::vector<std::size_t> HysteresisStudy::propose(RunGraph& graph, int) {
-  return refinement_ ? refinement_->propose(graph) : std::vector<std::size_t>{};
-}
-
-Study::DynamicEstimate HysteresisStudy::dynamic_estimate(const RunGraph& graph) const {
-  return refinement_ ? refinement_->estimate(graph) : DynamicEstimate{};
-}
-
-std::vector<std::string> HysteresisStudy::report() const {
-  return refinement_ ? refinement_->report() : std::vector<std::string>{};
-}
-
 }  // namespace sweep::orchestrator

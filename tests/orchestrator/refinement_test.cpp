@@ -12,6 +12,7 @@
 
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
+#include "study_session.hpp"
 #include "sweep/orchestrator/hysteresis_study.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
@@ -24,6 +25,7 @@ using nlohmann::json;
 using testing::done_with;
 using testing::FakeExecutor;
 using testing::ScratchDir;
+using testing::session;
 
 const char* kRefinedHysteresis = R"({
   "name": "h", "kind": "hysteresis", "model": {"R_over_d": 4},
@@ -42,17 +44,6 @@ RunOutcome jumping_crowd(const RunNode& node) {
   return done_with(node.config.sim.model.Cv >= threshold(node) ? 0.8 : 0.05);
 }
 
-SchedulerReport session(const json& document, Store& store, RunExecutor& executor, int jobs,
-                        std::unique_ptr<Study>* keep = nullptr, std::stop_token stop = {}) {
-  std::unique_ptr<Study> study = parse_study(document, "s.json");
-  RunGraph graph = study->expand({});
-  store.register_study(study->definition(), graph);
-  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{jobs, false});
-  SchedulerReport report = scheduler.run(stop);
-  if (keep) *keep = std::move(study);
-  return report;
-}
-
 double number(const std::optional<std::string>& cell) {
   return std::stod(cell.value());
 }
@@ -64,7 +55,7 @@ TEST(Refinement, LocatesEachJumpToItsTargetInsideTheCoarseBracket) {
     FakeExecutor executor(jumping_crowd);
     std::unique_ptr<Study> study;
     const SchedulerReport report =
-        session(json::parse(kRefinedHysteresis), store, executor, jobs, &study);
+        session(json::parse(kRefinedHysteresis), store, executor, jobs, false, &study);
     EXPECT_TRUE(executor.order_violations().empty());
     EXPECT_EQ(report.failed + report.blocked, 0u);
     // 8 coarse points per branch 0.5 apart; 0.1 takes 3 bisections (0.25, 0.125, 0.0625).
@@ -149,8 +140,8 @@ TEST(Refinement, AResumedSessionRepeatsNothingAndFinishes) {
     }
     return jumping_crowd(node);
   });
-  const SchedulerReport first =
-      session(json::parse(kRefinedHysteresis), store, stopping, 1, nullptr, stop.get_token());
+  const SchedulerReport first = session(json::parse(kRefinedHysteresis), store, stopping, 1, false,
+                                        nullptr, stop.get_token());
   EXPECT_TRUE(first.stopped);
   std::set<std::string> done;
   for (const auto& row : store.query("SELECT run_id FROM results").rows) done.insert(*row[0]);
@@ -180,7 +171,7 @@ TEST(Refinement, ABranchWithoutAJumpIsNotRefinedAndTheBoundHolds) {
   FakeExecutor executor([](const RunNode&) { return done_with(0.05); });
   std::unique_ptr<Study> study;
   const SchedulerReport report =
-      session(json::parse(kRefinedHysteresis), store, executor, 2, &study);
+      session(json::parse(kRefinedHysteresis), store, executor, 2, false, &study);
   EXPECT_EQ(report.executed, 2u * 2u * 8u);
   for (const std::string& line : study->report())
     EXPECT_NE(line.find("no transition"), std::string::npos) << line;
@@ -218,11 +209,6 @@ TEST(Refinement, StudyFileErrorsNameTheField) {
   }
 }
 
-}  // namespace
-}  // namespace sweep::orchestrator
-
-namespace sweep::orchestrator {
-namespace {
 
 // Order that sets in gradually: Vavg ramps from 0.05 to 0.8 over Cv 2.2 .. 2.8 (forward;
 // 1.0 .. 1.6 backward), so bisection cannot find one sharp step of width 0.1.
@@ -269,7 +255,7 @@ TEST(Refinement, TheReportedBracketIsTheViewsCriticalPoint) {
     FakeExecutor executor(crowd);
     std::unique_ptr<Study> study;
     const SchedulerReport report =
-        session(json::parse(kRefinedHysteresis), store, executor, 2, &study);
+        session(json::parse(kRefinedHysteresis), store, executor, 2, false, &study);
     expect_report_matches_view(*study, store);
     // Within every branch's budget (3 bisections + 2), which the dry run counts.
     EXPECT_LE(report.executed, 2u * 2u * (8u + 5u));
@@ -281,7 +267,7 @@ TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
   Store store(dir.file("s.db"), Store::Access::read_write);
   FakeExecutor executor(ramping_crowd);
   std::unique_ptr<Study> study;
-  session(json::parse(kRefinedHysteresis), store, executor, 2, &study);
+  session(json::parse(kRefinedHysteresis), store, executor, 2, false, &study);
   for (const std::string& line : study->report())
     EXPECT_NE(line.find("not reached: its budget of 5 runs is spent"), std::string::npos) << line;
   // The critical point still lies in the ramp.
@@ -294,11 +280,6 @@ TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
   }
 }
 
-}  // namespace
-}  // namespace sweep::orchestrator
-
-namespace sweep::orchestrator {
-namespace {
 
 // A grid chained along Cv: the jump moves with beta (Cv_crit = 100 beta + 0.3); refinement
 // brackets it per beta, and the phase_boundary view reports those brackets.

@@ -13,6 +13,7 @@
 
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
+#include "study_session.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
 
@@ -23,30 +24,13 @@ using nlohmann::json;
 using testing::done_with;
 using testing::FakeExecutor;
 using testing::ScratchDir;
+using testing::session;
 
 const char* kHysteresis = R"({
   "name": "h", "kind": "hysteresis", "model": {"R_over_d": 4},
   "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
   "R_over_d": [4, 5, 6], "Cv": {"from": 0.5, "to": 3, "step": 0.5}
 })";
-
-// One `sweep run` session as the command line does it: parse, expand, register, restore.
-SchedulerReport session(const json& document, Store& store, RunExecutor& executor, int jobs,
-                        bool retry_failed = false, std::unique_ptr<Study>* keep = nullptr,
-                        std::stop_token stop = {}) {
-  std::unique_ptr<Study> study = parse_study(document, "s.json");
-  RunGraph graph = study->expand({});
-  store.register_study(study->definition(), graph);
-  const std::size_t n = graph.size();
-  study->restore(graph, store.probes(study->definition().name));
-  std::vector<std::size_t> restored;
-  for (std::size_t i = n; i < graph.size(); ++i) restored.push_back(i);
-  if (!restored.empty()) store.add_runs(study->definition(), graph, restored);
-  Scheduler scheduler(*study, graph, store, executor, SchedulerOptions{jobs, retry_failed});
-  SchedulerReport report = scheduler.run(stop);
-  if (keep) *keep = std::move(study);
-  return report;
-}
 
 std::string scalar(Store& store, const std::string& sql) {
   const QueryTable t = store.query(sql);

@@ -101,4 +101,20 @@ class BranchRefinement {
   std::map<std::string, std::size_t> branch_of_run_;  ///< run_id -> branches_ index
 };
 
+/// A study whose chained branches may be refined ("refine" in its file): the dynamic part of
+/// Study goes to its BranchRefinement; without one it is a static study.
+class RefinableStudy : public Study {
+ public:
+  using Study::Study;
+  void on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) override;
+  void on_run_failed(const RunGraph& graph, std::size_t index) override;
+  std::vector<std::size_t> propose(RunGraph& graph, int idle) override;
+  DynamicEstimate dynamic_estimate(const RunGraph& graph) const override;
+  std::vector<std::string> report() const override;
+  const std::optional<BranchRefinement>& refinement() const { return refinement_; }
+
+ protected:
+  std::optional<BranchRefinement> refinement_;  ///< set by the kind's parse
+};
+
 }  // namespace sweep::orchestrator

@@ -11,7 +11,7 @@
 
 namespace sweep::orchestrator {
 
-class GridStudy : public Study {
+class GridStudy : public RefinableStudy {
  public:
   struct Axis {
     std::string key;  ///< model key, or a scenario key of a slurry grid
@@ -34,21 +34,13 @@ class GridStudy : public Study {
   /// Per seed, the product of the axes in key order, the chain axis (if any) innermost.
   RunGraph expand(const ExternalRunLookup& external) const override;
 
-  // Refinement along the chain axis ("refine": {"to": width} beside "chain_along").
-  void on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) override;
-  void on_run_failed(const RunGraph& graph, std::size_t index) override;
-  std::vector<std::size_t> propose(RunGraph& graph, int idle) override;
-  DynamicEstimate dynamic_estimate(const RunGraph& graph) const override;
-  std::vector<std::string> report() const override;
-
   const std::vector<Axis>& axes() const { return axes_; }
 
  private:
-  using Study::Study;
+  using RefinableStudy::RefinableStudy;
   std::vector<Axis> axes_;  ///< the chain axis, if any, last
   bool chained_ = false;
   bool descending_ = false;
-  std::optional<BranchRefinement> refinement_;
 };
 
 }  // namespace sweep::orchestrator

@@ -10,7 +10,7 @@
 
 namespace sweep::orchestrator {
 
-class HysteresisStudy : public Study {
+class HysteresisStudy : public RefinableStudy {
  public:
   enum class BackwardStart { forward_end, fresh };
 
@@ -26,26 +26,17 @@ class HysteresisStudy : public Study {
   /// forward chain's last state or fresh.
   RunGraph expand(const ExternalRunLookup& external) const override;
 
-  // Refinement (when "refine" is given): runs added after each branch's coarse points.
-  void on_run_done(const RunGraph& graph, std::size_t index, const RunSummary& summary) override;
-  void on_run_failed(const RunGraph& graph, std::size_t index) override;
-  std::vector<std::size_t> propose(RunGraph& graph, int idle) override;
-  DynamicEstimate dynamic_estimate(const RunGraph& graph) const override;
-  std::vector<std::string> report() const override;
-  const std::optional<BranchRefinement>& refinement() const { return refinement_; }
-
   const std::string& size_key() const { return size_key_; }
   const std::vector<double>& sizes() const { return sizes_; }
   const std::vector<double>& Cv_values() const { return Cv_; }
 
  private:
-  using Study::Study;
+  using RefinableStudy::RefinableStudy;
   std::string size_key_;  ///< "R_over_d" or "R"
   std::vector<double> sizes_;
   std::vector<double> Cv_;
   bool forward_ = true, backward_ = true;
   BackwardStart backward_start_ = BackwardStart::forward_end;
-  std::optional<BranchRefinement> refinement_;
 };
 
 /// Parses a "directions" list of "forward" and/or "backward".
