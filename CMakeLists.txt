@@ -17,6 +17,7 @@ option(SWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 add_compile_options(-Wall -Wextra)
 if(SWEEP_NATIVE)
   add_compile_options(-march=native)
+  add_compile_definitions(SWEEP_NATIVE_BUILD)  # named in the kernel variant (kernel_variant.hpp)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

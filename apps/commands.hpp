@@ -17,5 +17,7 @@ void add_run_command(CLI::App& app);     // study_commands.cpp
 void add_status_command(CLI::App& app);  // study_commands.cpp
 void add_query_command(CLI::App& app);   // study_commands.cpp
 void add_plot_command(CLI::App& app);    // plot_command.cpp
+void add_export_command(CLI::App& app);  // export_command.cpp
+void add_schema_command(CLI::App& app);  // schema_command.cpp
 
 }  // namespace sweep::apps

@@ -3,11 +3,17 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "argument_suggestions.hpp"
 #include "commands.hpp"
+#include "sweep/orchestrator/provenance.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"sweep: phase-transition studies of dense active crowds (2-D DEM)"};
   app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print the help of every subcommand and exit");
+  app.set_version_flag("--version", [] {
+    return sweep::orchestrator::provenance_text(sweep::orchestrator::this_provenance());
+  });
   sweep::apps::add_simulate_command(app);
   sweep::apps::add_forces_command(app);
   sweep::apps::add_bench_command(app);
@@ -15,11 +21,21 @@ int main(int argc, char** argv) {
   sweep::apps::add_status_command(app);
   sweep::apps::add_query_command(app);
   sweep::apps::add_plot_command(app);
+  sweep::apps::add_export_command(app);
+  sweep::apps::add_schema_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& error) {
     return error.get_exit_code();  // a subcommand failed and has said why
   } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() != 0) {
+      const std::string unknown = sweep::apps::unknown_argument_message(
+          app, std::vector<std::string>(argv + 1, argv + argc));
+      if (!unknown.empty()) {
+        std::cerr << "error: " << unknown << "\nRun with --help for more information.\n";
+        return sweep::apps::kExitBadInput;
+      }
+    }
     const int code = app.exit(error);
     return code == 0 ? 0 : sweep::apps::kExitBadInput;
   }

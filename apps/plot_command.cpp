@@ -25,6 +25,9 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--runs", options->runs,
                   "Runs for the profile, histogram, MSD and snapshot figures (run ids or unique "
                   "prefixes; default: the most ordered, median and least ordered run)");
+  cmd->add_flag("--html", options->html,
+                "Also OUT/<study>/report.html: the README with every figure inline (SVG), its "
+                "tables and SQL, one file that opens in a browser without a server");
   cmd->callback([options, format] {
     options->format = *format == "png" ? results::ImageFormat::png : results::ImageFormat::svg;
     const int code = results::plot_studies(*options, std::cout, std::cerr);

@@ -16,6 +16,7 @@
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
 #include "sweep/engine/state_io.hpp"
+#include "sweep/orchestrator/config_overrides.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 
 namespace sweep::apps {
@@ -29,7 +30,21 @@ struct SimulateOptions {
   std::string initial;
   std::string out = "out";
   int threads = 1;
+  std::vector<std::string> overrides;  // --set key=value
 };
+
+// The config as read, with --set applied; a study file is refused with the command it needs.
+orchestrator::RunConfig read_config(const SimulateOptions& options) {
+  nlohmann::json document = orchestrator::read_json_file(options.config);
+  if (document.is_object() && document.contains("kind") && document.contains("name"))
+    throw std::invalid_argument(
+        options.config + ": a study file (\"kind\": " + document.at("kind").dump() +
+        "); run a study with `sweep run " + options.config +
+        "`. `sweep simulate` takes one run's config: {\"model\": {...}, \"run\": {...}}");
+  if (options.overrides.empty()) return orchestrator::parse_run_config(document, options.config);
+  orchestrator::apply_overrides(document, options.overrides);
+  return orchestrator::parse_run_config(document, options.config + " (with --set)");
+}
 
 void write_text(const fs::path& path, const std::string& text) {
   engine::write_file_atomically(path.string(), std::vector<std::uint8_t>(text.begin(), text.end()));
@@ -155,7 +170,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
 }
 
 int simulate(const SimulateOptions& options) {
-  const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
+  const orchestrator::RunConfig config = read_config(options);
   if (config.is_slurry()) return simulate_slurry(options, config);
   engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
                                                           : engine::read_state_csv(options.initial);
@@ -216,6 +231,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--initial", options->initial,
                   "Start from this state file (CSV kind,x,y,vx,vy; walls define the arena)");
   cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
+  cmd->add_option("--set", options->overrides,
+                  "Change the config as read: key=value, e.g. --set model.Cv=12 --set "
+                  "run.measurement_time=10 (JSON values; checked like the file's)")
+      ->allow_extra_args(false);
   cmd->add_option("--threads", options->threads, "Threads inside the run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -31,6 +31,14 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--dry-run", options->dry_run,
                 "Print the run graph and the estimated cost; run nothing, write nothing");
+  cmd->add_flag("--dot", options->dot,
+                "With --dry-run: print the run graph for Graphviz (sweep run S --dry-run --dot | "
+                "dot -Tsvg > graph.svg)")
+      ->needs("--dry-run");
+  cmd->add_option("--set", options->overrides,
+                  "Change the study file as read: key=value, e.g. --set model.Cv=12 --set "
+                  "run.frame_interval=5 (JSON values; checked like the file's)")
+      ->allow_extra_args(false);
   cmd->add_flag("--retry-failed", options->retry_failed,
                 "Run failed runs (and the runs they blocked) again");
   cmd->add_option("--checkpoint-interval", options->checkpoint_interval_s,

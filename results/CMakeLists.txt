@@ -13,8 +13,17 @@ add_library(sweep_results
   src/impulse_figures.cpp
   src/study_readme.cpp
   src/study_plot.cpp
+  src/trajectory_export.cpp
+  src/html_report.cpp
 )
 target_include_directories(sweep_results PUBLIC include)
 target_link_libraries(sweep_results
   PUBLIC sweep_orchestrator sweep_engine
   PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# `sweep plot --html` renders each study's README with cmark-gfm (Debian libcmark-gfm-dev,
+# libcmark-gfm-extensions-dev), which ships no CMake package.
+find_path(CMARK_GFM_INCLUDE_DIR cmark-gfm.h REQUIRED)
+find_library(CMARK_GFM_LIBRARY cmark-gfm REQUIRED)
+find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)
+target_include_directories(sweep_results PRIVATE ${CMARK_GFM_INCLUDE_DIR})
+target_link_libraries(sweep_results PRIVATE ${CMARK_GFM_EXTENSIONS_LIBRARY} ${CMARK_GFM_LIBRARY})

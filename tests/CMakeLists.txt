@@ -38,3 +38,29 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/results/CMakeLists.txt)
   add_subdirectory(results)
 endif()
+
+# Every study file in the repository against the committed JSON Schema, with Debian's
+# python3-jsonschema (a pyenv python on PATH may lack it).
+find_program(SWEEP_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+file(GLOB study_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.json ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-*.json)
+add_test(NAME study_files_match_the_json_schema
+  COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_studies.py
+          ${PROJECT_SOURCE_DIR}/studies/schema/study.schema.json
+          ${PROJECT_SOURCE_DIR}/studies/schema/run-config.schema.json ${study_files})
+
+# `cmake --install` puts sweep (and its man page, with help2man) under a prefix.
+if(HELP2MAN)
+  set(expect_man ON)
+else()
+  set(expect_man OFF)
+endif()
+add_test(NAME install_puts_sweep_and_its_man_page
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check -DEXPECT_MAN=${expect_man}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+
+# The crowd kernel's variants under emulated CPUs (qemu-user): which agree, and the run ids.
+add_test(NAME kernel_variants_and_run_ids
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/engine/kernel_variant_test.sh $<TARGET_FILE:sweep>
+          ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-hysteresis.json)
+set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "sweep/engine/kernel_variant.hpp"
 #include "sweep/engine/simulation.hpp"
 
 namespace sweep::engine {
@@ -451,6 +452,26 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
 
 void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) const {
   finish_slots(p, begin, end, law_);
+}
+
+// The same test, in the same order, as the resolver of accumulate_rows' target_clones.
+std::string kernel_variant() {
+  __builtin_cpu_init();
+  std::string clone = __builtin_cpu_supports("x86-64-v4")   ? "x86-64-v4"
+                      : __builtin_cpu_supports("x86-64-v3") ? "x86-64-v3"
+                                                            : "x86-64";
+#ifdef SWEEP_NATIVE_BUILD
+  clone += " -march=native";
+#endif
+  return clone;
+}
+
+// The AVX-512 and AVX2 clones both contract to FMA and sum in the same lanes: a run gives
+// the same bits on either (measured under qemu-x86_64 -cpu Haswell, and tested in
+// tests/engine/kernel_variant_test.sh); the baseline clone has no FMA and differs.
+std::string kernel_variant_identity() {
+  const std::string variant = kernel_variant();
+  return variant == "x86-64-v4" || variant == "x86-64-v3" ? "" : variant;
 }
 
 }  // namespace sweep::engine

@@ -72,6 +72,8 @@ void validate(const RunControl& c) {
   require(c.histogram_bins >= 1, "run.histogram_bins", c.histogram_bins, "must be >= 1");
   require(c.histogram_range > 0, "run.histogram_range", c.histogram_range, "must be > 0");
   require(c.msd_frames >= 2, "run.msd_frames", c.msd_frames, "must be >= 2");
+  require(c.frame_interval >= 0, "run.frame_interval", c.frame_interval,
+          "must be >= 0 s (0: no frames)");
 }
 
 // Consecutive windows of V and mean speed agree within z combined standard errors.
@@ -380,6 +382,9 @@ RunProgress RunProtocol::progress() const {
 }
 RunResult RunProtocol::result() const {
   return impl_->result();
+}
+ParticleState RunProtocol::state() const {
+  return impl_->simulation.state();
 }
 std::vector<std::uint8_t> RunProtocol::checkpoint() const {
   return impl_->checkpoint();

@@ -69,6 +69,8 @@ void validate(const SlurryControl& c, const ModelParams& model) {
           "must be in [2, 10000]");
   require(c.surface_bins >= 2 && c.surface_bins <= 10000, "surface_bins", c.surface_bins,
           "must be in [2, 10000]");
+  require(c.frame_interval >= 0, "frame_interval", c.frame_interval,
+          "must be >= 0 s (0: no frames)");
 }
 
 struct SlurryRun::Impl {
@@ -303,6 +305,9 @@ double SlurryRun::fraction_done() const {
 }
 SlurryResult SlurryRun::result() const {
   return impl_->result();
+}
+ParticleState SlurryRun::state() const {
+  return impl_->simulation.state();
 }
 std::vector<std::uint8_t> SlurryRun::checkpoint() const {
   return impl_->checkpoint();

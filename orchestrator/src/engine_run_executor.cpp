@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -21,13 +22,50 @@ double seconds_since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
 
+// When frames are due: frame k is the state at the sample nearest to k x interval (the
+// first sample past k x interval - half a sample interval: a run's samples fall a whole
+// number of time steps apart, not exactly on the nominal interval); frame 0 is the state
+// the run starts from.
+class FrameSchedule {
+ public:
+  // `now`: the run's time when it starts (0) or resumes (the frames due until then are
+  // taken: they were, before its checkpoint).
+  FrameSchedule(double interval, double sample_interval, double now)
+      : interval_(interval),
+        half_sample_(sample_interval / 2),
+        next_(now > 0 && interval > 0 ? frame_at(now) + 1 : 0) {}
+  // The frame to take at time `now`, if one is due.
+  std::optional<std::int64_t> due(double now) {
+    if (interval_ <= 0) return std::nullopt;
+    const std::int64_t k = frame_at(now);
+    if (k < next_) return std::nullopt;
+    next_ = k + 1;
+    return k;
+  }
+
+ private:
+  std::int64_t frame_at(double now) const {
+    return static_cast<std::int64_t>(std::floor((now + half_sample_) / interval_));
+  }
+  double interval_, half_sample_;
+  std::int64_t next_;
+};
+
 // Advances a resumable run (crowd or slurry) to its end: reports progress, follows the
 // scheduler's thread count, checkpoints every `interval` s and on a stop request. Returns
 // false if it was stopped.
 bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& store,
                 RunActivity& activity, const std::stop_token& stop, int threads, double interval,
-                double earlier_wall_s, clock::time_point started, int& most_threads) {
+                const FrameSchedule& frame_schedule, double earlier_wall_s,
+                clock::time_point started, int& most_threads) {
   most_threads = std::max(most_threads, run.threads());
+  FrameSchedule frames = frame_schedule;
+  // Before any checkpoint: a run resumed from one has taken every frame due until then.
+  const auto take_frame = [&] {
+    if (const std::optional<std::int64_t> k = frames.due(run.position().time))
+      store.save_frame(run_id, *k, run.state());
+  };
+  take_frame();
   auto last_checkpoint = clock::now();
   const auto save = [&] {
     store.save_checkpoint(run_id, run.checkpoint(), run.position().time,
@@ -35,6 +73,7 @@ bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& sto
     last_checkpoint = clock::now();
   };
   while (!run.advance(1)) {
+    take_frame();
     const engine::RunPosition at = run.position();
     activity.fraction = at.fraction;
     activity.sim_time_s = at.time;
@@ -49,6 +88,7 @@ bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& sto
     }
     if (seconds_since(last_checkpoint) >= interval) save();
   }
+  take_frame();
   return true;
 }
 
@@ -64,6 +104,11 @@ struct RunKind {
 // read, else started afresh; then run to its end (or to a stop request).
 RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
                  const std::stop_token& stop, double interval, const RunKind& kind) {
+  const SlurryConfig* slurry = node.config.slurry();
+  const double frame_interval =
+      slurry ? slurry->control.frame_interval : node.config.control().frame_interval;
+  const double sample_interval =
+      slurry ? slurry->control.sample_interval : node.config.control().sample_interval;
   const auto started = clock::now();
   RunOutcome outcome;
   double earlier_wall_s = 0;
@@ -79,8 +124,9 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
       }
     }
     if (!run) run = kind.start(threads);
-    if (run_to_end(*run, node.run_id, store, activity, stop, threads, interval, earlier_wall_s,
-                   started, outcome.threads)) {
+    const FrameSchedule frames(frame_interval, sample_interval, run->position().time);
+    if (run_to_end(*run, node.run_id, store, activity, stop, threads, interval, frames,
+                   earlier_wall_s, started, outcome.threads)) {
       outcome.result = kind.result(*run);
       outcome.kind = RunOutcome::Kind::done;
     } else {

@@ -241,6 +241,11 @@ std::vector<RunControlParameter> build_run_control_table() {
   whole(add(control_field(&RunControl::histogram_bins), "histogram_bins", "bins", ">= 1"), 1);
   add(control_field(&RunControl::histogram_range), "histogram_range", "U", "> 0");
   whole(add(control_field(&RunControl::msd_frames), "msd_frames", "frames", ">= 2"), 2);
+  // Frames change no result; left out at 0 so that runs without them keep their ids.
+  add(control_field(&RunControl::frame_interval), "frame_interval", "s", ">= 0 s (0: no frames)")
+      ->canonical = [](const RunControl& c) {
+    return c.frame_interval == 0 ? json() : json(c.frame_interval);
+  };
   return t;
 }
 
@@ -291,6 +296,12 @@ std::vector<SlurryControlParameter> build_slurry_control_table() {
        ScenarioKind::drum);
   bins(add(slurry_field(&SlurryControl::surface_bins), "surface_bins", "bins", "in [2, 10000]"),
        ScenarioKind::incline_dam);
+  // Frames change no result; left out at 0 so that runs without them keep their ids.
+  add(slurry_field(&SlurryControl::frame_interval), "frame_interval", "s", ">= 0 s (0: no frames)")
+      ->canonical = [](const RunConfig& c) {
+    const double interval = c.slurry()->control.frame_interval;
+    return interval == 0 ? json() : json(interval);
+  };
   return t;
 }
 

@@ -538,9 +538,9 @@ json canonical_json(const RunConfig& config) {
     if (json value = p.canonical(s); !value.is_null()) model[p.name] = std::move(value);
   json run = json::object();
   for (const RunControlParameter& p : run_control_table()) {
-    if (p.group.empty())
-      run[p.key] = p.canonical(c);
-    else if (c.wait_for_steady)
+    if (p.group.empty()) {
+      if (json value = p.canonical(c); !value.is_null()) run[p.key] = std::move(value);
+    } else if (c.wait_for_steady)
       run[p.group][p.key] = p.canonical(c);
     else
       run[p.group] = false;

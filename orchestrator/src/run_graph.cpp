@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "sweep/engine/kernel_variant.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/engine/version.hpp"
 #include "sweep/orchestrator/content_hash.hpp"
@@ -34,11 +35,15 @@ nlohmann::json impulse_json(const engine::ImpulseSpec& spec) {
 
 std::string run_identity(const RunConfig& config, const std::string& parent_run_id,
                          const std::optional<engine::ImpulseSpec>& impulse) {
-  const nlohmann::json identity = {
+  nlohmann::json identity = {
       {"config", canonical_json(config)},
       {"parent", parent_run_id.empty() ? nlohmann::json() : nlohmann::json(parent_run_id)},
       {"impulse", impulse ? impulse_json(*impulse) : nlohmann::json()},
       {"engine", engine_version()}};
+  // A kernel variant that rounds otherwise than the default one makes other runs; the
+  // default adds nothing, so that the ids of its runs stay those of before.
+  if (const std::string kernel = engine::kernel_variant_identity(); !kernel.empty())
+    identity["kernel"] = kernel;
   return content_hash(identity);
 }
 

@@ -158,6 +158,7 @@ void Store::record(const RunNode& node, const AnyRunResult& result, double wall_
     store_detail::record_slurry(db, node, std::get<InclineDamResult>(result).slurry, false, wall_s,
                                 threads, output, keep_final_state);
   }
+  store_detail::insert_provenance(db, node.run_id);
   transaction.commit();
 }
 

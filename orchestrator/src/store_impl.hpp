@@ -36,6 +36,8 @@ void create_views(SqliteConnection& db);
 /// The state a run ended in, in the checkpoint encoding (later runs start from it).
 void insert_final_state(SqliteConnection& db, const std::string& run_id,
                         const engine::ParticleState& state);
+/// The build that finished a run (this process's provenance), in run_provenance.
+void insert_provenance(SqliteConnection& db, const std::string& run_id);
 /// Drops a finished run's in-flight checkpoint.
 void delete_checkpoint(SqliteConnection& db, const std::string& run_id);
 

@@ -263,13 +263,42 @@ void add_parameter_columns(SqliteConnection& db) {
   }
 }
 
+// Layout 3: the frames a run's config asks for ("frame_interval"), each a particle state in
+// the checkpoint encoding, and the build each finished run came from (provenance.hpp).
+constexpr const char* kTablesV3 = R"sql(
+CREATE TABLE IF NOT EXISTS frames (
+  run_id         TEXT NOT NULL,
+  frame          INTEGER NOT NULL,
+  sim_time_s     REAL NOT NULL,
+  format_version INTEGER NOT NULL,
+  state          BLOB NOT NULL,
+  PRIMARY KEY (run_id, frame)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS run_provenance (
+  run_id        TEXT PRIMARY KEY,
+  sweep_version TEXT NOT NULL,
+  git_revision  TEXT NOT NULL,
+  git_dirty     INTEGER,
+  compiler      TEXT NOT NULL,
+  flags         TEXT NOT NULL,
+  kernel        TEXT NOT NULL,
+  host          TEXT NOT NULL,
+  cpu           TEXT NOT NULL
+);
+)sql";
+
+void add_frames_and_provenance(SqliteConnection& db) {
+  db.execute(kTablesV3);
+}
+
 struct Migration {
   int to;  ///< the layout it leads to, from to - 1
   std::function<void(SqliteConnection&)> apply;
 };
 
 const std::vector<Migration>& migrations() {
-  static const std::vector<Migration> steps = {{2, add_parameter_columns}};
+  static const std::vector<Migration> steps = {{2, add_parameter_columns},
+                                               {3, add_frames_and_provenance}};
   return steps;
 }
 

@@ -13,8 +13,10 @@
 #include <stop_token>
 #include <thread>
 
+#include "sweep/orchestrator/config_overrides.hpp"
 #include "sweep/orchestrator/cost_estimate.hpp"
 #include "sweep/orchestrator/engine_run_executor.hpp"
+#include "sweep/orchestrator/run_graph_dot.hpp"
 #include "sweep/orchestrator/scheduler.hpp"
 #include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -180,7 +182,13 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
   RunGraph graph;
   // Everything about the input is checked before the database is opened or created.
   try {
-    study = load_study(options.study_file);
+    if (options.overrides.empty()) {
+      study = load_study(options.study_file);
+    } else {
+      nlohmann::json document = read_json_file(options.study_file);
+      apply_overrides(document, options.overrides);
+      study = parse_study(document, options.study_file + " (with --set)");
+    }
     const std::vector<std::string> external = study->external_run_ids();
     std::unique_ptr<Store> reader;
     if (!external.empty()) {
@@ -201,9 +209,15 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
   }
 
   if (options.dry_run) {
-    print_dry_run(*study, graph, jobs, out, options.db_path);
+    if (options.dot)
+      out << run_graph_dot(study->definition().name, graph);
+    else
+      print_dry_run(*study, graph, jobs, out, options.db_path);
     return 0;
   }
+  // The command that resumes this one: same file, database and overrides.
+  const std::string resume_command = "sweep run " + options.study_file + " --db " +
+                                     options.db_path + overrides_as_options(options.overrides);
 
   try {
     Store store(options.db_path, Store::Access::read_write);
@@ -241,13 +255,13 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
       err << "error: the database failed during the run, so no more runs were started: "
           << report.store_fault << "\n(database " << options.db_path
           << "; runs in flight were stopped and checkpointed where the database allowed; "
-             "fix the cause, then `sweep run "
-          << options.study_file << "` resumes)\n";
+             "fix the cause, then `"
+          << resume_command << "` resumes)\n";
       return kExitStoreFault;
     }
     if (report.stopped) {
-      err << "stopped: " << report.interrupted << " runs checkpointed; `sweep run "
-          << options.study_file << "` resumes\n";
+      err << "stopped: " << report.interrupted << " runs checkpointed; `" << resume_command
+          << "` resumes\n";
       return kExitStopped;
     }
     return report.failed + report.blocked > 0 ? 1 : 0;
@@ -339,7 +353,17 @@ int run_query(const std::string& db_path, const std::string& sql, bool csv, std:
               std::ostream& err) {
   try {
     Store store(db_path, Store::Access::read_only);
-    const QueryTable table = store.query(sql);
+    QueryTable table;
+    try {
+      table = store.query(sql);
+    } catch (const StoreError& error) {
+      if (std::string(error.what()).find("readonly") == std::string::npos) throw;
+      err << "error: `sweep query` opens the database read-only by design, so that no query "
+             "can change a study's results (SQLite: "
+          << error.what()
+          << "); `sweep run` is the one writer. To experiment, query a copy: sqlite3 COPY.db\n";
+      return 2;
+    }
     if (csv) {
       for (std::size_t c = 0; c < table.columns.size(); ++c)
         out << (c ? "," : "") << csv_field(table.columns[c]);

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "study_readme.hpp"
+#include "sweep/results/html_report.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep/results/impulse_figures.hpp"
 #include "sweep/results/phase_map_figures.hpp"
@@ -50,6 +51,33 @@ std::vector<std::pair<std::string, long>> runs_by_status(const ResultsDatabase& 
   for (std::size_t i = 0; i < rows.size(); ++i)
     counts.emplace_back(rows.text(i, "status"), static_cast<long>(rows.number(i, "n").value_or(0)));
   return counts;
+}
+
+// The first --runs id that is no done run of the studies drawn (or the start of several),
+// said with the study and how to list its runs; "" when every one is.
+std::string unknown_requested_run(const ResultsDatabase& db, const std::vector<StudyRow>& studies,
+                                  const std::vector<std::string>& requested) {
+  std::vector<std::string> done;
+  std::string names;
+  for (const StudyRow& study : studies) {
+    const SqlRows rows = db.query(
+        "SELECT r.run_id FROM study_runs sr JOIN runs r ON r.run_id = sr.run_id "
+        "WHERE sr.study = ?1 AND r.status = 'done'",
+        {study.name});
+    for (std::size_t i = 0; i < rows.size(); ++i) done.push_back(rows.text(i, "run_id"));
+    names += (names.empty() ? "" : ", ") + study.name;
+  }
+  for (const std::string& id : requested) {
+    std::size_t matches = 0;
+    for (const std::string& run : done)
+      if (!id.empty() && run.rfind(id, 0) == 0) ++matches;
+    if (matches == 1) continue;
+    return "'" + id + "': " +
+           (matches == 0 ? "not a done run of " + names : "the start of several runs of " + names) +
+           " (`sweep query \"SELECT run_id, status FROM runs JOIN study_runs USING (run_id) WHERE "
+           "study = '...'\"` lists them)";
+  }
+  return "";
 }
 
 // Every figure the study's kind supports, then the per-run ones, then the README.
@@ -144,6 +172,13 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   file << readme.markdown();
   file.close();
   if (!file) throw ResultsError(readme_file.string() + ": cannot write");
+  if (options.html) {
+    const fs::path page = fs::path(writer.folder()) / "report.html";
+    std::ofstream html(page);
+    html << html_report(readme.markdown(), "sweep: " + study.name, writer.folder());
+    html.close();
+    if (!html) throw ResultsError(page.string() + ": cannot write");
+  }
   return report;
 }
 
@@ -176,6 +211,15 @@ int plot_studies(const PlotOptions& options, std::ostream& out, std::ostream& er
       }
     }
 
+    if (options.html && options.format != ImageFormat::svg) {
+      err << "error: --html inlines the figures as SVG; leave --format at svg\n";
+      return 2;
+    }
+    if (const std::string unknown = unknown_requested_run(db, chosen, options.runs);
+        !unknown.empty()) {
+      err << "error: --runs " << unknown << "\n";
+      return 2;
+    }
     const std::string gnuplot = options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
     if (gnuplot.empty())
       err << "warning: gnuplot not found on PATH; writing the data files and gnuplot scripts "

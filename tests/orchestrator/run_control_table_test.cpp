@@ -12,6 +12,7 @@
 #include "expect_message.hpp"
 #include "sweep/orchestrator/parameter_table.hpp"
 #include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/run_graph.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -97,6 +98,7 @@ TEST(RunControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
       {"steady_state/z", 0},      {"steady_state/abs_tol", -1},  {"steady_state/max_time", 10},
       {"equilibration_time", -1}, {"measurement_time", 0.25},    {"profile_bins", 0},
       {"histogram_bins", 0},      {"histogram_range", 0},        {"msd_frames", 1},
+      {"frame_interval", -1},
   };
   std::size_t checked = 0;
   for (const RunControlParameter& p : run_control_table()) {
@@ -125,6 +127,22 @@ TEST(RunControlTable, WrongTypesAndUnknownKeysAreRefused) {
   EXPECT_MESSAGE(error_of({{"steady_state", {{"windw", 3}}}}),
                  "/run/steady_state/windw: unknown key", "did you mean 'window'?",
                  "allowed keys: min_time, window, z, abs_tol, max_time");
+}
+
+// Frames change no result: a config that does not ask for them (or asks for none, 0) keeps
+// the canonical JSON, so the run id, it had before frame_interval existed.
+TEST(RunControlTable, FrameIntervalEntersTheRunIdOnlyWhenSet) {
+  const RunConfig plain = parse_run_config(json{{"run", {{"measurement_time", 10}}}}, "t.json");
+  const RunConfig none =
+      parse_run_config(json{{"run", {{"measurement_time", 10}, {"frame_interval", 0}}}}, "t.json");
+  const RunConfig framed = parse_run_config(
+      json{{"run", {{"measurement_time", 10}, {"frame_interval", 2.5}}}}, "t.json");
+  EXPECT_FALSE(canonical_json(plain).at("run").contains("frame_interval"));
+  EXPECT_EQ(canonical_json(none).dump(), canonical_json(plain).dump());
+  EXPECT_EQ(run_identity(none, "", std::nullopt), run_identity(plain, "", std::nullopt));
+  EXPECT_EQ(canonical_json(framed).at("run").at("frame_interval"), 2.5);
+  EXPECT_NE(run_identity(framed, "", std::nullopt), run_identity(plain, "", std::nullopt));
+  EXPECT_EQ(parse_run_config(canonical_json(framed), "c").control().frame_interval, 2.5);
 }
 
 const char* kDrum = R"({"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3})";
@@ -191,6 +209,7 @@ TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
       {"sample_interval", 1e-7},
       {"depth_bins", 1},
       {"surface_bins", 1},
+      {"frame_interval", -0.5},
   };
   std::size_t checked = 0;
   for (const SlurryControlParameter& p : slurry_control_table()) {

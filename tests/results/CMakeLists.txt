@@ -10,6 +10,8 @@ sweep_test_binary(results_tests
   plot_command_test.cpp
   slurry_figures_test.cpp
   hysteresis_figures_test.cpp
+  export_test.cpp
+  html_report_test.cpp
 )
 target_link_libraries(results_tests PRIVATE sweep_results sweep_orchestrator)
 target_compile_definitions(results_tests PRIVATE

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sweep/engine/particle_state.hpp"
+
 namespace sweep::engine {
 
 /// Where a run is: rough fraction done (for an ETA) and simulated time [s].
@@ -21,6 +23,8 @@ class ResumableRun {
   virtual bool advance(int samples = 1) = 0;
   virtual bool finished() const = 0;
   virtual RunPosition position() const = 0;
+  /// The particles now (frames of a trajectory are taken from it between advances).
+  virtual ParticleState state() const = 0;
   /// The whole progress as a versioned blob: resume() continues bit-identically.
   virtual std::vector<std::uint8_t> checkpoint() const = 0;
   virtual void set_threads(int threads) = 0;

@@ -40,6 +40,9 @@ struct RunControl {
   int histogram_bins = 40;          ///< bins of the v_r and v_theta histograms
   double histogram_range = 3.0;     ///< histograms span [-range, range] in units of U
   int msd_frames = 256;             ///< positions kept for the MSD (evenly in the window)
+  /// [s] between frames (particle states) kept for export, 0 for none. The protocol itself
+  /// ignores it: whoever drives the run takes the frames (the orchestrator stores them).
+  double frame_interval = 0.0;
 };
 
 struct RunResult {
@@ -84,6 +87,7 @@ class RunProtocol final : public ResumableRun {
   RunPosition position() const override;
   /// Results of a finished run.
   RunResult result() const;
+  ParticleState state() const override;
   /// The whole progress (particles, samples, accumulators) as a versioned blob.
   std::vector<std::uint8_t> checkpoint() const override;
   /// Continues a run from checkpoint(); bit-identical to never having stopped.

@@ -223,6 +223,7 @@ struct SlurryControl {
   double sample_interval = 0.05;   ///< [s]
   int depth_bins = 30;             ///< drum: bins of the depth profile over [0, R]
   int surface_bins = 60;           ///< dam: bins along the incline
+  double frame_interval = 0;       ///< [s] between frames kept for export (0: none; as RunControl)
 };
 void validate(const SlurryControl& control, const ModelParams& model);
 
@@ -265,6 +266,7 @@ class SlurryRun final : public ResumableRun {
   double fraction_done() const;
   RunPosition position() const override;
   SlurryResult result() const;
+  ParticleState state() const override;
   std::vector<std::uint8_t> checkpoint() const override;
   static SlurryRun resume(const ModelParams& model, const SlurryScenario& scenario,
                           const SlurryControl& control, const std::vector<std::uint8_t>& blob,

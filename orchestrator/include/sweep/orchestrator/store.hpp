@@ -20,6 +20,7 @@
 #include "sweep/engine/particle_state.hpp"
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/slurry.hpp"
+#include "sweep/orchestrator/provenance.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
 #include "sweep/orchestrator/run_result.hpp"
 #include "sweep/orchestrator/study.hpp"
@@ -38,8 +39,14 @@ RunStatus status_from_name(const std::string& name);
 
 /// Layout version (PRAGMA user_version, and meta.schema_version): older databases are
 /// migrated at a read-write open (store_schema.hpp), newer ones refused.
-///   1: the first layout; 2: runs.crowd_interval.
-constexpr int kSchemaVersion = 2;
+///   1: the first layout; 2: runs.crowd_interval; 3: frames, run_provenance.
+constexpr int kSchemaVersion = 3;
+
+/// One frame of a run's trajectory (its config's frame_interval).
+struct StoredFrame {
+  std::int64_t frame = 0;  ///< k: the first sample at or after k x frame_interval
+  engine::ParticleState state;
+};
 
 /// A query's answer, every value as text (nullopt for NULL, "<blob N bytes>" for blobs).
 struct QueryTable {
@@ -105,6 +112,23 @@ class Store {
   /// The config of a done run that has a final state (a base for another study).
   std::optional<RunConfig> done_run_config(const std::string& run_id);
   std::vector<ProbeRecord> probes(const std::string& study);
+
+  // ---- trajectories and provenance (store_frames.cpp) ----
+  /// Keeps frame `frame` of a run in flight (replacing one of that number: a resumed run
+  /// takes the frames after its checkpoint again, bit for bit the same).
+  void save_frame(const std::string& run_id, std::int64_t frame,
+                  const engine::ParticleState& state);
+  /// The frames of a run, in order.
+  std::vector<StoredFrame> frames(const std::string& run_id);
+  /// The number of the last frame kept of a run, -1 if none.
+  std::int64_t last_frame(const std::string& run_id);
+  /// The run whose id is `id_or_prefix` or starts with it; throws StoreError naming the
+  /// database for none or several.
+  std::string resolve_run_id(const std::string& id_or_prefix);
+  /// The config a run was registered with (any status).
+  std::optional<RunConfig> run_config(const std::string& run_id);
+  /// The build a finished run came from (provenance.hpp), nullopt for a run of before.
+  std::optional<Provenance> provenance(const std::string& run_id);
 
   // ---- the reader's side ----
   /// One SQL statement; its rows as text.

@@ -9,6 +9,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "sweep/orchestrator/database_path.hpp"
 
@@ -24,6 +25,8 @@ struct RunStudyOptions {
   bool dry_run = false;                ///< print the graph and the cost; touch nothing
   bool retry_failed = false;           ///< run failed runs (and their blocked dependants) again
   double checkpoint_interval_s = 300;  ///< wall seconds between checkpoints of a run
+  std::vector<std::string> overrides;  ///< --set key=value on the study file (config_overrides.hpp)
+  bool dot = false;                    ///< with dry_run: the run graph for Graphviz instead
 };
 
 int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& err, bool terminal);

@@ -5,7 +5,8 @@
 //
 // Exit codes, as the rest of sweep: 0 every figure rendered; 1 data and scripts written but
 // some figures not rendered (gnuplot missing or failing); 2 bad input (unknown study, no
-// usable database, bad options), nothing written.
+// usable database, bad options, a --runs id that is no done run of the studies drawn),
+// nothing written.
 
 #include <iosfwd>
 #include <string>
@@ -23,6 +24,7 @@ struct PlotOptions {
   std::string out_dir = "results/figures";
   ImageFormat format = ImageFormat::svg;
   std::vector<std::string> runs;  ///< runs for the per-run figures (ids or unique prefixes)
+  bool html = false;              ///< also OUT/<study>/report.html (html_report.hpp); needs svg
   /// gnuplot's path; empty: search PATH. (Tests point it elsewhere.)
   std::string gnuplot;
 };

@@ -1,0 +1,40 @@
+// `sweep export RUN_ID [--frames] --format xyz|csv --out FILE`: parse the options, call
+// sweep_results (trajectory_export.cpp does the work).
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "sweep/results/trajectory_export.hpp"
+
+namespace sweep::apps {
+
+void add_export_command(CLI::App& app) {
+  auto options = std::make_shared<results::ExportOptions>();
+  auto format = std::make_shared<std::string>("xyz");
+  CLI::App* cmd = app.add_subcommand(
+      "export",
+      "Write a run's final state, or the frames its \"frame_interval\" kept, as extended XYZ "
+      "(OVITO, ParaView, ASE) or CSV");
+  cmd->add_option("run", options->run, "Run id, or its start (`sweep query` lists them)")
+      ->required();
+  cmd->add_flag("--frames", options->frames,
+                "The frames of the run (its config's run.frame_interval) instead of its final "
+                "state");
+  cmd->add_option("--format", *format,
+                  "xyz: extended XYZ, one frame after the other, columns type, pos, velo, "
+                  "radius, vc, panic; csv: a final state as `sweep simulate --initial` reads it, "
+                  "frames as one table")
+      ->check(CLI::IsMember({"xyz", "csv"}))
+      ->capture_default_str();
+  cmd->add_option("--out", options->out, "File to write")->required();
+  cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
+  cmd->callback([options, format] {
+    options->format =
+        *format == "csv" ? results::TrajectoryFormat::csv : results::TrajectoryFormat::xyz;
+    const int code = results::export_run(*options, std::cout, std::cerr);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace sweep::apps
