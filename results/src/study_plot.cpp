@@ -233,7 +233,7 @@ int plot_studies(const PlotOptions& options, std::ostream& out, std::ostream& er
       const FigureWriter writer(folder, options.format, gnuplot);
       const StudyPlotReport report = plot_study(db, study, options, writer, out, err);
       out << study.name << " (" << study.kind << "): " << report.figures.size() << " figures in "
-          << report.folder << "/ (README.md)";
+          << report.folder << "/ (README.md" << (options.html ? ", report.html" : "") << ")";
       if (!report.not_rendered.empty())
         out << ", " << report.not_rendered.size() << " written as data + script only";
       out << "\n";
