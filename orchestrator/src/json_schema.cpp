@@ -177,6 +177,11 @@ json study_key_schema(const std::string& key) {
   if (key == "probe" || key == "fraction" || key == "base") return {{"type", "object"}};
   if (key == "modes") return {{"type", "array"}};
   if (key == "verify_bracket") return {{"type", "boolean"}};
+  if (key == "refine") {
+    json refine = closed_object({{"to", {{"type", "number"}, {"exclusiveMinimum", 0}}}});
+    refine["required"] = {"to"};
+    return refine;
+  }
   return json::object();  // Cv: a value list (hysteresis) or one per direction (impulse)
 }
 
