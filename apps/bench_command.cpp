@@ -111,7 +111,7 @@ void add_bench_command(CLI::App& app) {
       "bench", "Measure particle-steps/s of the crowd model (thesis size by default)");
   cmd->add_option("--N", options->N, "Agents at density 4/m^2 (default: R/d = 45.1, N ~ 6400)");
   cmd->add_option("--threads", options->threads, "Threads inside the run")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_in(1, kMaxThreads))
       ->capture_default_str();
   cmd->add_option("--steps", options->steps, "Timed steps")->capture_default_str();
   cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();

@@ -22,6 +22,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? 0 : sweep::apps::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "sweep: out of memory (is an input asking for more than this machine has?)\n";
+    return sweep::apps::kExitBadInput;
+  } catch (const std::exception& error) {
+    // Each subcommand reports its own errors; this is the net under them, so that nothing
+    // ends in std::terminate (an abort and a core dump) instead of a message.
+    std::cerr << "sweep: error: " << error.what() << "\n";
+    return sweep::apps::kExitBadInput;
   }
   return 0;
 }

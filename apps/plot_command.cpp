@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "sweep/orchestrator/database_path.hpp"
+#include "sweep/orchestrator/store.hpp"
 #include "sweep/results/study_plot.hpp"
 
 namespace sweep::apps {
@@ -27,6 +29,12 @@ void add_plot_command(CLI::App& app) {
                   "prefixes; default: the most ordered, median and least ordered run)");
   cmd->callback([options, format] {
     options->format = *format == "png" ? results::ImageFormat::png : results::ImageFormat::svg;
+    try {
+      orchestrator::check_database_path(options->db_path);
+    } catch (const orchestrator::StoreError& error) {
+      std::cerr << "error: " << error.what() << "\n";
+      throw CLI::RuntimeError(kExitBadInput);
+    }
     const int code = results::plot_studies(*options, std::cout, std::cerr);
     if (code != 0) throw CLI::RuntimeError(code);
   });

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "sweep/engine/circular_arena.hpp"
+#include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
@@ -154,11 +155,33 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
   return 0;
 }
 
+// The output folder, made (or found) writable before the run: a long run must not end in
+// an error about where to write.
+void prepare_output_folder(const std::string& folder) {
+  std::error_code error;
+  if (fs::exists(folder, error) && !fs::is_directory(folder, error))
+    throw std::invalid_argument("--out " + folder + ": exists and is not a folder");
+  fs::create_directories(folder, error);
+  if (error) throw std::invalid_argument("--out " + folder + ": cannot create: " + error.message());
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw std::invalid_argument("--out " + folder + ": not writable");
+}
+
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = orchestrator::load_run_config(options.config);
-  if (config.is_slurry()) return simulate_slurry(options, config);
-  engine::ParticleState initial = options.initial.empty() ? engine::initial_state(config.sim)
-                                                          : engine::read_state_csv(options.initial);
+  if (config.is_slurry()) {
+    if (options.initial.empty()) prepare_output_folder(options.out);
+    return simulate_slurry(options, config);
+  }
+  engine::ParticleState initial;
+  if (options.initial.empty()) {
+    initial = engine::initial_state(config.sim);
+  } else {
+    std::vector<int> lines;
+    initial = engine::read_state_csv(options.initial, lines);
+    engine::check_arena_state(initial, lines, config.sim.model.d, options.initial);
+  }
+  prepare_output_folder(options.out);
   engine::SimulationParams sim = config.sim;
   if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
   engine::RunProtocol run(sim, config.control(), std::move(initial), options.threads);
@@ -217,7 +240,7 @@ void add_simulate_command(CLI::App& app) {
                   "Start from this state file (CSV kind,x,y,vx,vy; walls define the arena)");
   cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
   cmd->add_option("--threads", options->threads, "Threads inside the run")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_in(1, kMaxThreads))
       ->capture_default_str();
   cmd->callback([options] {
     try {

@@ -28,14 +28,14 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("study", options->study_file, "Study file (JSON)")->required();
   cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
   cmd->add_option("--jobs,-j", options->jobs, "Worker threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_in(1, kMaxThreads));
   cmd->add_flag("--dry-run", options->dry_run,
                 "Print the run graph and the estimated cost; run nothing, write nothing");
   cmd->add_flag("--retry-failed", options->retry_failed,
                 "Run failed runs (and the runs they blocked) again");
   cmd->add_option("--checkpoint-interval", options->checkpoint_interval_s,
                   "Wall seconds between checkpoints of a run in flight")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_seconds())
       ->capture_default_str();
   cmd->callback([options] {
     exit_with(orchestrator::run_study(*options, std::cout, std::cerr, isatty(STDOUT_FILENO)));
@@ -56,13 +56,16 @@ void add_query_command(CLI::App& app) {
   auto db = std::make_shared<std::string>(kDefaultDb);
   auto sql = std::make_shared<std::string>();
   auto csv = std::make_shared<bool>(false);
+  auto timeout = std::make_shared<double>(0);
   CLI::App* cmd = app.add_subcommand(
       "query", "One SQL statement on the database, opened read-only (tables and views: README)");
   cmd->add_option("sql", *sql, "SQL, e.g. \"SELECT * FROM hysteresis\"")->required();
   cmd->add_option("--db", *db, "Results database")->capture_default_str();
   cmd->add_flag("--csv", *csv, "CSV instead of an aligned table");
-  cmd->callback([db, sql, csv] {
-    exit_with(orchestrator::run_query(*db, *sql, *csv, std::cout, std::cerr));
+  cmd->add_option("--timeout", *timeout, "Stop a query running longer than this (default: none)")
+      ->check(positive_seconds());
+  cmd->callback([db, sql, csv, timeout] {
+    exit_with(orchestrator::run_query(*db, *sql, *csv, std::cout, std::cerr, *timeout));
   });
 }
 

@@ -25,6 +25,7 @@ add_library(sweep_orchestrator
   src/progress_display.cpp
   src/stop_signal.cpp
   src/study_runner.cpp
+  src/database_path.cpp
 )
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator

@@ -19,6 +19,7 @@ sweep_test_binary(engine_tests
   engine/observables_test.cpp
   engine/impulse_test.cpp
   engine/state_io_test.cpp
+  engine/file_checks_test.cpp
   engine/run_protocol_test.cpp
   engine/moving_walls_test.cpp
   engine/slurry_test.cpp
@@ -38,3 +39,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/results/CMakeLists.txt)
   add_subdirectory(results)
 endif()
+
+add_subdirectory(reliability)

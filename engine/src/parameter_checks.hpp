@@ -17,6 +17,13 @@ inline std::string format_value(double value) {
   return out.str();
 }
 
+/// Most particles (agents and walls) one arena may hold: 50 GB at the ~500 bytes each that
+/// the state, the cell lists and the kernel's copies take. Checked before anything is
+/// allocated (or rounded into an int), so 1e12 agents are refused at once, the memory named.
+inline constexpr double kMaxParticles = 1e8;
+/// Memory one particle takes in a run, about (state, cell lists, kernel tiles).
+inline constexpr double kBytesPerParticle = 500;
+
 inline void require(bool ok, const std::string& name, double value, const std::string& allowed) {
   if (!ok) throw ParameterError(name, value, allowed);
 }

@@ -50,6 +50,17 @@ void validate(const SimulationParams& p) {
   require(a.R >= p.model.d, "R", a.R, "must be >= d = " + format_value(p.model.d) + " m");
   require(a.N >= 0, "N", a.N, "must be >= 1 (or 0 to derive it from density)");
   if (a.N == 0) require(a.density > 0, "density", a.density, "must be > 0 agents/m^2");
+  {
+    // Before agent_count() rounds it into an int and anything is allocated.
+    const double agents = a.N > 0 ? a.N : a.density * std::numbers::pi * a.R * a.R;
+    const double spacing = a.wall_spacing > 0 ? a.wall_spacing : p.model.d / 2;
+    const double walls = 2 * std::numbers::pi * (a.R + p.model.d / 2) / spacing;
+    const double gigabytes = (agents + walls) * kBytesPerParticle / 1e9;
+    require(agents + walls <= kMaxParticles, a.N > 0 ? "N" : "R", a.N > 0 ? a.N : a.R,
+            "gives " + format_value(agents) + " agents and " + format_value(walls) +
+                " wall particles, which would need about " + format_value(gigabytes) +
+                " GB of memory; at most " + format_value(kMaxParticles) + " particles are allowed");
+  }
   require(a.agent_count() >= 1, "N", a.agent_count(), "must be >= 1 agent");
   const double phi = a.area_fraction(p.model.d);
   require(phi <= 0.9, a.N > 0 ? "N" : "density", a.N > 0 ? a.N : a.density,

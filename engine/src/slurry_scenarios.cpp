@@ -101,6 +101,15 @@ int DrumParams::grain_count(const ModelParams& model) const {
 void validate(const DrumParams& drum, const ModelParams& model) {
   const double d = model.d;
   require(drum.D >= 10 * d, "D", drum.D, "must be >= 10 d = " + format_value(10 * d) + " m");
+  // Before grain_count() rounds it into an int: the grains and the wall ring it implies.
+  const double particles =
+      (drum.N > 0 ? drum.N : drum.fill * drum.packing * drum.D * drum.D / (d * d)) +
+      std::numbers::pi * drum.D / (d / 2);
+  require(particles <= kMaxParticles, "D", drum.D,
+          "gives " + format_value(particles) +
+              " grains and wall particles, which would need about " +
+              format_value(particles * kBytesPerParticle / 1e9) + " GB of memory; at most " +
+              format_value(kMaxParticles) + " particles are allowed");
   require(drum.fill > 0 && drum.fill <= 0.9, "fill", drum.fill, "must be in (0, 0.9]");
   require(drum.packing > 0 && drum.packing <= kHexagonalPacking, "packing", drum.packing,
           "must be in (0, " + format_value(kHexagonalPacking) + "] (hexagonal packing)");
@@ -186,6 +195,19 @@ void validate(const InclineDamParams& dam, const ModelParams& model) {
   require(dam.dam_height() >= d, "H_over_h", dam.H_over_h,
           "makes the dam lower than d = " + format_value(d) + " m");
   require(dam.runout_length >= 4 * d, "runout_length", dam.runout_length, "must be >= 4 d = " + d4);
+  {
+    // The layer's grains and the floor, box and dam's wall particles, before any is placed.
+    const double grains = 0.82 * dam.flow_height * dam.release_length / (d * d);
+    const double length = dam.release_length + dam.run_length + dam.runout_length;
+    const double box_height =
+        1.5 * (dam.flow_height + std::tan(dam.angle_deg * std::numbers::pi / 180) * length);
+    const double walls = (2 * length + 2 * box_height + dam.dam_height()) / (d / 2);
+    require(grains + walls <= kMaxParticles, "release_length", dam.release_length,
+            "with flow_height and the lengths gives about " + format_value(grains + walls) +
+                " particles, which would need about " +
+                format_value((grains + walls) * kBytesPerParticle / 1e9) +
+                " GB of memory; at most " + format_value(kMaxParticles) + " are allowed");
+  }
   require(dam.wall_spacing >= 0 && dam.wall_spacing <= d, "wall_spacing", dam.wall_spacing,
           "must be in (0, d = " + format_value(d) + "] m, or 0 for d/2");
 }

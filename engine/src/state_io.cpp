@@ -1,6 +1,7 @@
 #include "sweep/engine/state_io.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,11 +12,32 @@
 #include <fstream>
 #include <sstream>
 
+#include "sweep/engine/file_checks.hpp"
+
 namespace sweep::engine {
 namespace {
 
 // "SWEEPCKP" as a little-endian 64-bit word.
 constexpr std::uint64_t kMagic = 0x504B435045455753ULL;
+// "SWEEPSUM": the head of a sealed blob.
+constexpr std::uint64_t kSealMagic = 0x4D55535045455753ULL;
+constexpr std::size_t kSealHeaderBytes = 24;  // magic, payload length, checksum
+
+// FNV-1a, 64 bits: every byte changes it; a damaged blob is caught, not an attacker.
+std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (std::size_t k = 0; k < n; ++k) {
+    hash ^= data[k];
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::uint64_t load_u64(const std::uint8_t* p) {
+  std::uint64_t x = 0;
+  for (int k = 0; k < 8; ++k) x |= static_cast<std::uint64_t>(p[k]) << (8 * k);
+  return x;
+}
 
 bool parse_double(const std::string& field, double& out) {
   const char* begin = field.data();
@@ -39,9 +61,33 @@ void write_state_csv(const std::string& path, const ParticleState& state) {
   write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
 }
 
+std::vector<std::uint8_t> read_input_file(const std::string& path, std::size_t max_bytes) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0)
+    throw StateFileError(path + ": cannot open the file for reading: " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) throw StateFileError(path + ": is a folder, not a file");
+  if (!S_ISREG(info.st_mode))
+    throw StateFileError(path + ": is a device, pipe or other special file, not a regular file");
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes)
+    throw StateFileError(path + ": " + std::to_string(info.st_size) + " bytes; at most " +
+                         std::to_string(max_bytes) + " are read from such a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StateFileError(path + ": cannot open the file for reading");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(info.st_size));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::size_t>(in.gcount()) != bytes.size())
+    throw StateFileError(path + ": read failed (the file changed while it was read?)");
+  return bytes;
+}
+
 ParticleState read_state_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw StateFileError(path + ": cannot open the state file for reading");
+  std::vector<int> lines;
+  return read_state_csv(path, lines);
+}
+
+ParticleState read_state_csv(const std::string& path, std::vector<int>& file_lines) {
+  const std::vector<std::uint8_t> bytes = read_input_file(path, kMaxStateFileBytes);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
   std::string line;
   if (!std::getline(in, line))
     throw StateFileError(path + ": empty file; expected the header 'kind,x,y,vx,vy'");
@@ -49,6 +95,7 @@ ParticleState read_state_csv(const std::string& path) {
   if (line != "kind,x,y,vx,vy")
     throw StateFileError(path + ":1: header is '" + line + "'; expected 'kind,x,y,vx,vy'");
   std::vector<Vec2> agents_r, agents_v, walls_r, walls_v;
+  std::vector<int> agent_lines, wall_lines;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
@@ -70,9 +117,11 @@ ParticleState read_state_csv(const std::string& path) {
     if (kind == "agent") {
       agents_r.emplace_back(values[0], values[1]);
       agents_v.emplace_back(values[2], values[3]);
+      agent_lines.push_back(number);
     } else if (kind == "wall") {
       walls_r.emplace_back(values[0], values[1]);
       walls_v.emplace_back(values[2], values[3]);
+      wall_lines.push_back(number);
     } else {
       throw StateFileError(where + "kind is '" + kind + "'; allowed: agent, wall");
     }
@@ -85,7 +134,52 @@ ParticleState read_state_csv(const std::string& path) {
   state.v = agents_v;
   state.v.insert(state.v.end(), walls_v.begin(), walls_v.end());
   state.a.assign(state.r.size(), Vec2::Zero());
+  file_lines = agent_lines;
+  file_lines.insert(file_lines.end(), wall_lines.begin(), wall_lines.end());
   return state;
+}
+
+void check_arena_state(const ParticleState& state, const std::vector<int>& file_lines, double d,
+                       const std::string& path) {
+  const auto line = [&](std::size_t k) {
+    return k < file_lines.size() ? path + ":" + std::to_string(file_lines[k])
+                                 : path + " (particle " + std::to_string(k) + ")";
+  };
+  if (state.n_walls() < 3)
+    throw StateFileError(path + ": " + std::to_string(state.n_walls()) +
+                         " wall rows; a state file needs the wall ring that defines its arena "
+                         "(kind 'wall', centred at the origin; `sweep simulate` writes them)");
+  // The ring's radius: the walls' median distance from the origin (one stray row cannot
+  // move it, as it would a mean).
+  std::vector<double> radii;
+  for (std::size_t k = state.n_agents; k < state.size(); ++k) radii.push_back(state.r[k].norm());
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  const double ring = radii[radii.size() / 2];
+  for (std::size_t k = state.n_agents; k < state.size(); ++k)
+    if (std::abs(state.r[k].norm() - ring) > d)
+      throw StateFileError(line(k) + ": wall at distance " + std::to_string(state.r[k].norm()) +
+                           " m from the origin, the ring's radius is " + std::to_string(ring) +
+                           " m; the walls must form one ring (within d = " + std::to_string(d) +
+                           " m)");
+  for (std::size_t k = 0; k < state.n_agents; ++k)
+    if (state.r[k].norm() > ring)
+      throw StateFileError(line(k) + ": agent at distance " + std::to_string(state.r[k].norm()) +
+                           " m from the origin, outside the wall ring (radius " +
+                           std::to_string(ring) + " m)");
+  // Two particles at one point: the force between them has no direction.
+  std::vector<std::size_t> order(state.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  const auto before = [&](std::size_t a, std::size_t b) {
+    return state.r[a].x() < state.r[b].x() ||
+           (state.r[a].x() == state.r[b].x() && state.r[a].y() < state.r[b].y());
+  };
+  std::sort(order.begin(), order.end(), before);
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (state.r[order[k]] == state.r[order[k - 1]]) {
+      const std::size_t a = std::min(order[k], order[k - 1]), b = std::max(order[k], order[k - 1]);
+      throw StateFileError(line(a) + " and " + line(b) +
+                           ": two particles at the same position; each needs its own place");
+    }
 }
 
 void BinaryWriter::u32(std::uint32_t x) {
@@ -204,7 +298,35 @@ std::vector<std::uint8_t> encode_checkpoint(const ParticleState& state) {
   return out.bytes();
 }
 
-ParticleState decode_checkpoint(const std::vector<std::uint8_t>& bytes) {
+std::vector<std::uint8_t> seal_blob(const std::vector<std::uint8_t>& payload) {
+  BinaryWriter out;
+  out.u64(kSealMagic);
+  out.u64(payload.size());
+  out.u64(fnv1a(payload.data(), payload.size()));
+  std::vector<std::uint8_t> sealed = out.bytes();
+  sealed.insert(sealed.end(), payload.begin(), payload.end());
+  return sealed;
+}
+
+bool is_sealed(const std::vector<std::uint8_t>& blob) {
+  return blob.size() >= kSealHeaderBytes && load_u64(blob.data()) == kSealMagic;
+}
+
+std::vector<std::uint8_t> unseal_blob(const std::vector<std::uint8_t>& blob) {
+  if (!is_sealed(blob)) return blob;  // written before blobs were sealed
+  const std::uint64_t length = load_u64(blob.data() + 8);
+  if (length != blob.size() - kSealHeaderBytes)
+    throw StateFileError(
+        "stored blob is damaged: " + std::to_string(blob.size() - kSealHeaderBytes) +
+        " bytes where its seal says " + std::to_string(length));
+  const std::uint8_t* payload = blob.data() + kSealHeaderBytes;
+  if (fnv1a(payload, length) != load_u64(blob.data() + 16))
+    throw StateFileError("stored blob is damaged: its checksum does not match its bytes");
+  return std::vector<std::uint8_t>(payload, payload + length);
+}
+
+ParticleState decode_checkpoint(const std::vector<std::uint8_t>& sealed_or_not) {
+  const std::vector<std::uint8_t> bytes = unseal_blob(sealed_or_not);
   BinaryReader in(bytes);
   if (bytes.size() < 12 || in.u64() != kMagic)
     throw StateFileError("not a sweep checkpoint (bad magic)");

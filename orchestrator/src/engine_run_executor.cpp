@@ -70,7 +70,8 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
   try {
     const int threads = activity.threads.load();
     std::unique_ptr<engine::ResumableRun> run;
-    if (std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id)) {
+    if (std::optional<InFlightCheckpoint> saved = store.checkpoint(node.run_id);
+        saved && saved->damage.empty()) {
       try {
         run = kind.resume(saved->blob, threads);
         earlier_wall_s = saved->wall_s;
@@ -86,6 +87,12 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
     } else {
       outcome.kind = RunOutcome::Kind::interrupted;
     }
+  } catch (const StoreError& error) {
+    outcome.kind = RunOutcome::Kind::store_fault;
+    outcome.error = error.what();
+  } catch (const DamagedBlobError& error) {
+    outcome.kind = RunOutcome::Kind::blocked;
+    outcome.error = error.what();
   } catch (const std::exception& error) {
     outcome.kind = RunOutcome::Kind::failed;
     outcome.error = error.what();

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "sweep/orchestrator/parameter_table.hpp"
+#include "sweep/orchestrator/study_size.hpp"
 #include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
@@ -11,7 +12,6 @@ namespace {
 using nlohmann::json;
 
 // The grid's size is the product of its axes; beyond this it is a typo, not a study.
-constexpr std::size_t kMaxRuns = 100000;
 
 std::string list_of(const std::vector<std::string>& keys) {
   std::string out;
@@ -98,12 +98,13 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
       fail(file, "/axes/" + b, "'" + a + "' and '" + b + "' are the same parameter; sweep one");
   }
 
-  std::size_t runs = study->definition().seeds.size();
-  for (const Axis& axis : study->axes_) runs *= axis.values.size();
-  if (runs > kMaxRuns)
-    fail(file, "/axes",
-         "the grid has " + std::to_string(runs) + " runs; at most " + std::to_string(kMaxRuns) +
-             " are allowed");
+  double runs = static_cast<double>(study->definition().seeds.size());
+  std::string how = std::to_string(study->definition().seeds.size()) + " seeds";
+  for (const Axis& axis : study->axes_) {
+    runs *= static_cast<double>(axis.values.size());
+    how += " x " + std::to_string(axis.values.size()) + " " + axis.key;
+  }
+  check_study_runs(runs, how, file, "/axes");
 
   if (document.contains("chain_along")) {
     const json& c = document.at("chain_along");

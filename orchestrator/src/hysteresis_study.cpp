@@ -1,5 +1,6 @@
 #include "sweep/orchestrator/hysteresis_study.hpp"
 
+#include "sweep/orchestrator/study_size.hpp"
 #include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
@@ -69,6 +70,15 @@ std::unique_ptr<HysteresisStudy> HysteresisStudy::parse(const json& document,
            "branch alone");
   }
   if (!study->forward_) study->backward_start_ = BackwardStart::fresh;
+  const std::size_t directions = (study->forward_ ? 1 : 0) + (study->backward_ ? 1 : 0);
+  check_study_runs(static_cast<double>(study->definition().seeds.size()) *
+                       static_cast<double>(study->sizes_.size()) *
+                       static_cast<double>(study->Cv_.size()) * static_cast<double>(directions),
+                   std::to_string(study->definition().seeds.size()) + " seeds x " +
+                       std::to_string(study->sizes_.size()) + " " + study->size_key_ + " x " +
+                       std::to_string(study->Cv_.size()) + " Cv x " + std::to_string(directions) +
+                       " directions",
+                   file, "/Cv");
   // Expanding validates every run's parameters now, before anything is written.
   study->expand({});
   return study;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "sweep/orchestrator/hysteresis_study.hpp"
+#include "sweep/orchestrator/study_size.hpp"
 #include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
@@ -189,6 +190,13 @@ std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& 
            "u = " + format_value(s.u_[i]) +
                ": impulse magnitudes (in units of sqrt(beta R)) must be > 0");
 
+  // Each search takes a handful of probes; their number is bounded by the searches'.
+  check_study_runs(static_cast<double>(s.definition().seeds.size()) * 2.0 *
+                       static_cast<double>(s.modes_.size()) * static_cast<double>(s.u_.size()),
+                   std::to_string(s.definition().seeds.size()) + " seeds x 2 directions x " +
+                       std::to_string(s.modes_.size()) + " modes x " + std::to_string(s.u_.size()) +
+                       " u, counting one probe per search",
+                   file, "/u");
   if (!document.contains("probe"))
     fail(file, "/probe",
          "missing: {\"duration\": seconds each probe runs after the impulse, "

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "sweep/engine/file_checks.hpp"
+#include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/parameter_table.hpp"
 
 namespace sweep::orchestrator {
@@ -514,14 +516,106 @@ RunConfig parse_run_config(const json& config, const std::string& file,
   return result;
 }
 
-json read_json_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file + ": cannot open the file for reading");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& error) {
-    throw ConfigError(file + ": not valid JSON: " + error.what());
+namespace {
+
+// Deepest nesting of arrays and objects a JSON input may have (study files need 4 or 5),
+// and the largest JSON input read (the biggest study file is a few kB).
+constexpr std::size_t kMaxJsonDepth = 64;
+constexpr std::size_t kMaxJsonFileBytes = 16u << 20;
+
+// Builds the document like json::parse, but knows the JSON path of every value: a number
+// out of range (1e400) names its field, and nesting deeper than kMaxJsonDepth is refused
+// as it opens (nothing recurses over a document that deep afterwards).
+class PathTrackingSax : public nlohmann::detail::json_sax_dom_parser<json> {
+ public:
+  PathTrackingSax(json& result, std::string file)
+      : nlohmann::detail::json_sax_dom_parser<json>(result, true), file_(std::move(file)) {}
+
+  bool null() { return value(json_sax_dom_parser::null()); }
+  bool boolean(bool x) { return value(json_sax_dom_parser::boolean(x)); }
+  bool number_integer(json::number_integer_t x) {
+    return value(json_sax_dom_parser::number_integer(x));
   }
+  bool number_unsigned(json::number_unsigned_t x) {
+    return value(json_sax_dom_parser::number_unsigned(x));
+  }
+  bool number_float(json::number_float_t x, const json::string_t& text) {
+    return value(json_sax_dom_parser::number_float(x, text));
+  }
+  bool string(json::string_t& x) { return value(json_sax_dom_parser::string(x)); }
+  bool binary(json::binary_t& x) { return value(json_sax_dom_parser::binary(x)); }
+  bool start_object(std::size_t n) {
+    open(false);
+    return json_sax_dom_parser::start_object(n);
+  }
+  bool key(json::string_t& k) {
+    frames_.back().key = k;
+    return json_sax_dom_parser::key(k);
+  }
+  bool end_object() { return close(json_sax_dom_parser::end_object()); }
+  bool start_array(std::size_t n) {
+    open(true);
+    return json_sax_dom_parser::start_array(n);
+  }
+  bool end_array() { return close(json_sax_dom_parser::end_array()); }
+
+  template <class Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& error) {
+    std::string reason = error.what();
+    if (const auto bracket = reason.find("] "); bracket != std::string::npos)
+      reason = reason.substr(bracket + 2);  // drop "[json.exception.parse_error.101] "
+    if (error.id == 406)                    // a number that no double holds
+      fail(file_, path(), reason + "; allowed: numbers a double holds (|x| < 1.8e308)");
+    throw ConfigError(file_ + ": not valid JSON" + (frames_.empty() ? "" : " at " + path()) + ": " +
+                      reason);
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;
+    std::string key;
+  };
+
+  void open(bool array) {
+    if (frames_.size() >= kMaxJsonDepth)
+      fail(file_, path(),
+           "nested deeper than " + std::to_string(kMaxJsonDepth) +
+               " arrays/objects; a sweep file needs a handful");
+    frames_.push_back({array, 0, ""});
+  }
+  bool close(bool ok) {
+    frames_.pop_back();
+    return value(ok);
+  }
+  bool value(bool ok) {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return ok;
+  }
+  std::string path() const {
+    std::string text;
+    for (const Frame& f : frames_) text += "/" + (f.array ? std::to_string(f.index) : f.key);
+    return text;
+  }
+
+  std::string file_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+json read_json_file(const std::string& file) {
+  json result;
+  PathTrackingSax sax(result, file);
+  try {
+    const std::vector<std::uint8_t> bytes = engine::read_input_file(file, kMaxJsonFileBytes);
+    json::sax_parse(bytes.begin(), bytes.end(), &sax);
+  } catch (const json::exception& error) {
+    throw ConfigError(file + ": not valid JSON: " + error.what());
+  } catch (const engine::StateFileError& error) {
+    throw ConfigError(error.what());
+  }
+  return result;
 }
 
 RunConfig load_run_config(const std::string& file) {

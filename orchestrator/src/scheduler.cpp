@@ -258,6 +258,16 @@ void Scheduler::on_finished(RunCompletion& c) {
     case RunOutcome::Kind::interrupted:
       text = on_interrupted(i);
       break;
+    case RunOutcome::Kind::store_fault:
+      // Not the run's failure: it stays pending (with its last checkpoint) and the session
+      // stops as for any store fault (run() catches this).
+      throw StoreError(c.outcome.error);
+    case RunOutcome::Kind::blocked:
+      state_[i] = NodeState::pending;  // block_dependants blocks only waiting runs
+      block_dependants(i, c.outcome.error);
+      report_.failures.push_back(label(graph_.node(i)) + ": blocked: " + c.outcome.error);
+      text = "BLOCKED: " + c.outcome.error;
+      break;
   }
   if (display_) display_->run_finished(label(graph_.node(i)), text, snapshot());
 }
@@ -297,7 +307,16 @@ SchedulerReport Scheduler::run(std::stop_token stop) {
       if (stop.stop_requested()) stopping = true;
       if (!stopping) dispatch();
       if (in_flight_.empty()) break;  // nothing running and nothing could start
-      for (RunCompletion& c : dispatcher_.collect(std::chrono::milliseconds(250))) on_finished(c);
+      std::vector<RunCompletion> batch = dispatcher_.collect(std::chrono::milliseconds(250));
+      for (std::size_t k = 0; k < batch.size(); ++k) {
+        try {
+          on_finished(batch[k]);
+        } catch (...) {
+          // The rest of the batch has finished too: drain_in_flight must not wait for it.
+          for (std::size_t j = k + 1; j < batch.size(); ++j) in_flight_.erase(batch[j].index);
+          throw;
+        }
+      }
       if (display_) display_->tick(snapshot());
     }
   } catch (const StoreError& error) {

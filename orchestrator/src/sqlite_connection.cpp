@@ -1,13 +1,69 @@
 #include "sweep/orchestrator/sqlite_connection.hpp"
 
+#include <chrono>
+#include <set>
+
 namespace sweep::orchestrator {
 namespace {
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// PRAGMAs that only report, whatever their argument (a table's or an index's name).
+bool reporting_pragma_with_argument(const std::string& name) {
+  static const std::set<std::string> names = {
+      "table_info",       "table_xinfo",       "index_list",      "index_info", "index_xinfo",
+      "foreign_key_list", "foreign_key_check", "integrity_check", "quick_check"};
+  return names.count(name) > 0;
+}
+
+// PRAGMAs that report when given no argument (with one, most of them change a setting).
+bool reporting_pragma(const std::string& name) {
+  static const std::set<std::string> names = {
+      "database_list",   "collation_list", "function_list",  "module_list",    "pragma_list",
+      "compile_options", "user_version",   "schema_version", "application_id", "page_count",
+      "page_size",       "freelist_count", "journal_mode",   "encoding",       "data_version"};
+  return names.count(name) > 0;
+}
+
+extern "C" int authorize_reads(void*, int action, const char* first, const char* second,
+                               const char*, const char*) {
+  switch (action) {
+    case SQLITE_SELECT:
+    case SQLITE_READ:
+    case SQLITE_FUNCTION:
+    case SQLITE_RECURSIVE:
+      return SQLITE_OK;
+    case SQLITE_PRAGMA: {
+      std::string name = first ? first : "";
+      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (reporting_pragma_with_argument(name) || (!second && reporting_pragma(name)))
+        return SQLITE_OK;
+      return SQLITE_DENY;
+    }
+    default:
+      return SQLITE_DENY;
+  }
+}
+
+extern "C" int past_deadline(void* deadline) {
+  return steady_seconds() > *static_cast<const double*>(deadline) ? 1 : 0;
+}
 
 [[noreturn]] void throw_error(sqlite3* db, const std::string& path, const std::string& doing) {
   const int code = db ? sqlite3_extended_errcode(db) : SQLITE_ERROR;
   std::string reason = db ? sqlite3_errmsg(db) : "out of memory";
   if ((code & 0xff) == SQLITE_NOTADB || (code & 0xff) == SQLITE_CORRUPT)
-    reason += " (the file is damaged or not a sweep database; move it away, or pass --db)";
+    reason +=
+        " (the file is damaged or not a sweep database; move it away, or pass --db; to "
+        "recover what a damaged one holds: `sqlite3 " +
+        path + " .recover | sqlite3 recovered.db`)";
+  if ((code & 0xff) == SQLITE_AUTH)
+    reason +=
+        " (a readonly connection: it runs SELECT, WITH ... SELECT and PRAGMAs that report; no "
+        "ATTACH, VACUUM, writes or settings)";
+  if ((code & 0xff) == SQLITE_INTERRUPT) reason += " (the query ran past its --timeout)";
   if ((code & 0xff) == SQLITE_READONLY || (code & 0xff) == SQLITE_CANTOPEN ||
       (code & 0xff) == SQLITE_PERM)
     reason += " (check that the file and its folder exist and are writable)";
@@ -144,6 +200,10 @@ std::string SqliteStatement::column_text(int index) const {
               : std::string();
 }
 
+std::size_t SqliteStatement::column_bytes(int index) const {
+  return static_cast<std::size_t>(sqlite3_column_bytes(statement_, index));
+}
+
 std::vector<std::uint8_t> SqliteStatement::column_blob(int index) const {
   const auto* data = static_cast<const std::uint8_t*>(sqlite3_column_blob(statement_, index));
   const int size = sqlite3_column_bytes(statement_, index);
@@ -175,6 +235,22 @@ void SqliteConnection::execute(const std::string& sql) {
     sqlite3_free(message);
     throw_error(db_, path_, "SQL error");
   }
+}
+
+void SqliteConnection::allow_reads_only() {
+  int on = 0;
+  if (sqlite3_db_config(db_, SQLITE_DBCONFIG_DEFENSIVE, 1, &on) != SQLITE_OK || on != 1)
+    throw StoreError(path_ + ": cannot make the connection defensive");
+  sqlite3_set_authorizer(db_, authorize_reads, nullptr);
+}
+
+void SqliteConnection::set_deadline(double seconds) {
+  if (seconds <= 0) {
+    sqlite3_progress_handler(db_, 0, nullptr, nullptr);
+    return;
+  }
+  deadline_ = steady_seconds() + seconds;
+  sqlite3_progress_handler(db_, 10000, past_deadline, &deadline_);
 }
 
 SqliteTransaction::SqliteTransaction(SqliteConnection& connection) : connection_(connection) {

@@ -51,11 +51,13 @@ StopSignalHandlers::StopSignalHandlers(std::stop_source source) : source_(std::m
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &previous_int_);
   sigaction(SIGTERM, &action, &previous_term_);
+  sigaction(SIGHUP, &action, &previous_hup_);
 }
 
 StopSignalHandlers::~StopSignalHandlers() {
   sigaction(SIGINT, &previous_int_, nullptr);
   sigaction(SIGTERM, &previous_term_, nullptr);
+  sigaction(SIGHUP, &previous_hup_, nullptr);
   wake_fd.store(-1);
   while (::write(pipe_[1], &kQuit, 1) < 0 && errno == EINTR) {
   }

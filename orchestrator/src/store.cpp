@@ -4,9 +4,14 @@
 
 #include "sweep/orchestrator/store.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "store_impl.hpp"
+#include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/store_schema.hpp"
 
@@ -37,6 +42,68 @@ RunStatus status_from_name(const std::string& name) {
   throw StoreError("unknown run status '" + name + "' in the database");
 }
 
+namespace {
+
+// A file: URI for `path` (for the immutable flag), its reserved characters escaped.
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (unsigned char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      uri += escaped;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+// A database on read-only storage (a finished study on a DVD, a read-only mount) cannot
+// take a reader's WAL index beside it; such a file is read as immutable, which is exact
+// as long as no WAL file holds commits that the main file lacks.
+bool read_as_immutable(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+  std::error_code error;
+  return ::access(folder.c_str(), W_OK) != 0 &&
+         std::filesystem::file_size(path + "-wal", error) == 0 &&
+         (!error || !std::filesystem::exists(path + "-wal"));
+}
+
+// PRAGMA quick_check's findings (every page's structure, not the indexes' contents), or ""
+// when there are none; a page too damaged to be walked is one of them.
+std::string quick_check_problems(SqliteConnection& db) {
+  std::string problems;
+  int count = 0;
+  try {
+    SqliteStatement q = db.prepare("PRAGMA quick_check");
+    while (q.step()) {
+      std::string line = q.column_text(0);
+      if (line == "ok") continue;
+      std::replace(line.begin(), line.end(), '\n', ' ');
+      if (++count <= 3) problems += (problems.empty() ? "" : "; ") + line;
+    }
+  } catch (const StoreError& error) {
+    problems += (problems.empty() ? "" : "; ") + std::string(error.what());
+    ++count;
+  }
+  return count > 3 ? problems + "; ..." : problems;
+}
+
+// `sweep run` writes into no damaged file.
+void require_intact(SqliteConnection& db) {
+  const std::string problems = quick_check_problems(db);
+  if (!problems.empty())
+    throw StoreError(db.path() + ": the database is damaged (quick_check: " + problems +
+                     "), so `sweep run` writes nothing into it. Recover what it holds with "
+                     "`sqlite3 " +
+                     db.path() +
+                     " .recover | sqlite3 recovered.db`, then run with --db "
+                     "recovered.db (or move the file away to start afresh)");
+}
+
+}  // namespace
+
 Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   if (access == Access::read_write) {
@@ -49,6 +116,9 @@ Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Im
                        error.message());
     impl_->db = std::make_unique<SqliteConnection>(
         path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
+  } else if (std::filesystem::exists(path) && read_as_immutable(path)) {
+    impl_->db = std::make_unique<SqliteConnection>(
+        file_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_FULLMUTEX);
   } else {
     impl_->db =
         std::make_unique<SqliteConnection>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX);
@@ -57,14 +127,24 @@ Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Im
   if (access == Access::read_only) {
     require_current_schema(db);
     db.execute("PRAGMA query_only = ON");
+    db.allow_reads_only();
     return;
   }
-  // A file that is not one of sweep's is refused before anything is written to it.
+  // A file that is not one of sweep's, or a damaged one, is refused before anything is
+  // written to it.
   stored_schema_version(db);
+  require_intact(db);
   db.execute("PRAGMA journal_mode = WAL");
   // WAL + NORMAL: a killed process loses nothing committed (only power loss could).
   db.execute("PRAGMA synchronous = NORMAL");
   create_or_migrate(db);
+}
+
+void Store::finish_writing() {
+  std::lock_guard lock(impl_->mutex);
+  // Best effort: a reader that has the file open keeps it in WAL mode (no waiting for it).
+  sqlite3_busy_timeout(impl_->db->handle(), 0);
+  sqlite3_exec(impl_->db->handle(), "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
 }
 
 Store::~Store() = default;
@@ -86,7 +166,7 @@ void insert_final_state(SqliteConnection& db, const std::string& id,
       .bind(3, static_cast<std::int64_t>(state.n_agents))
       .bind(4, static_cast<std::int64_t>(state.n_walls()))
       .bind(5, state.time)
-      .bind(6, engine::encode_checkpoint(state));
+      .bind(6, engine::seal_blob(engine::encode_checkpoint(state)));
   q.run();
 }
 
@@ -131,7 +211,7 @@ void Store::save_checkpoint(const std::string& run_id, const std::vector<std::ui
       std::string("INSERT OR REPLACE INTO checkpoints (run_id, written, sim_time_s, wall_s, blob) "
                   "VALUES (?1, ") +
       kNow + ", ?2, ?3, ?4)");
-  q.bind(1, run_id).bind(2, sim_time_s).bind(3, wall_s).bind(4, blob);
+  q.bind(1, run_id).bind(2, sim_time_s).bind(3, wall_s).bind(4, engine::seal_blob(blob));
   q.run();
 }
 
@@ -140,7 +220,14 @@ std::optional<InFlightCheckpoint> Store::checkpoint(const std::string& run_id) {
   SqliteStatement q = impl_->db->prepare("SELECT blob, wall_s FROM checkpoints WHERE run_id = ?1");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
-  return InFlightCheckpoint{q.column_blob(0), q.column_double(1)};
+  InFlightCheckpoint saved{{}, q.column_double(1), ""};
+  try {
+    saved.blob = engine::unseal_blob(q.column_blob(0));
+  } catch (const engine::StateFileError& error) {
+    saved.damage = error.what();  // the run starts afresh rather than from damaged bytes
+    saved.wall_s = 0;
+  }
+  return saved;
 }
 
 void Store::record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
@@ -163,11 +250,16 @@ void Store::record(const RunNode& node, const AnyRunResult& result, double wall_
 
 void Store::record_failed(const std::string& run_id, const std::string& reason, double wall_s) {
   std::lock_guard lock(impl_->mutex);
+  SqliteTransaction transaction(*impl_->db);
   SqliteStatement q = impl_->db->prepare(
       std::string("UPDATE runs SET status = 'failed', error = ?2, wall_s = ?3, finished = ") +
       kNow + " WHERE run_id = ?1");
   q.bind(1, run_id).bind(2, reason).bind(3, wall_s);
   q.run();
+  // A failed run is not resumed: --retry-failed starts it afresh, not from the state it
+  // failed in.
+  store_detail::delete_checkpoint(*impl_->db, run_id);
+  transaction.commit();
 }
 
 std::optional<engine::ParticleState> Store::final_state(const std::string& run_id) {
@@ -175,7 +267,12 @@ std::optional<engine::ParticleState> Store::final_state(const std::string& run_i
   SqliteStatement q = impl_->db->prepare("SELECT state FROM final_states WHERE run_id = ?1");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
-  return engine::decode_checkpoint(q.column_blob(0));
+  try {
+    return engine::decode_checkpoint(q.column_blob(0));
+  } catch (const engine::StateFileError& error) {
+    throw DamagedBlobError(impl_->path + ": the final state of run " + run_id +
+                           " cannot be used: " + error.what());
+  }
 }
 
 std::optional<RunSummary> Store::summary(const std::string& run_id) {
@@ -217,24 +314,39 @@ std::vector<ProbeRecord> Store::probes(const std::string& study) {
 }
 
 QueryTable Store::query(const std::string& sql) {
+  QueryTable table;
+  query(
+      sql, [&](const std::vector<std::string>& columns) { table.columns = columns; },
+      [&](const std::vector<std::optional<std::string>>& row) { table.rows.push_back(row); });
+  return table;
+}
+
+void Store::query(
+    const std::string& sql, const std::function<void(const std::vector<std::string>&)>& on_columns,
+    const std::function<void(const std::vector<std::optional<std::string>>&)>& on_row) {
   std::lock_guard lock(impl_->mutex);
   SqliteStatement q = impl_->db->prepare(sql);
-  QueryTable table;
-  for (int c = 0; c < q.columns(); ++c) table.columns.push_back(q.column_name(c));
+  std::vector<std::string> columns;
+  for (int c = 0; c < q.columns(); ++c) columns.push_back(q.column_name(c));
+  on_columns(columns);
+  std::vector<std::optional<std::string>> row(columns.size());
   while (q.step()) {
-    std::vector<std::optional<std::string>> row;
     for (int c = 0; c < q.columns(); ++c) {
       if (q.is_null(c)) {
-        row.emplace_back();
+        row[c].reset();
       } else if (q.is_blob(c)) {
-        row.emplace_back("<blob " + std::to_string(q.column_blob(c).size()) + " bytes>");
+        row[c] = "<blob " + std::to_string(q.column_bytes(c)) + " bytes>";
       } else {
-        row.emplace_back(q.column_text(c));
+        row[c] = q.column_text(c);
       }
     }
-    table.rows.push_back(std::move(row));
+    on_row(row);
   }
-  return table;
+}
+
+void Store::set_query_timeout(double seconds) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->db->set_deadline(seconds);
 }
 
 std::vector<StudyProgress> Store::progress(const std::string& study) {
@@ -272,6 +384,12 @@ std::vector<StudyProgress> Store::progress(const std::string& study) {
     p.done_thread_s += q.column_double(8);
   }
   return out;
+}
+
+std::string Store::quick_check() {
+  std::lock_guard lock(impl_->mutex);
+  const std::string problems = quick_check_problems(*impl_->db);
+  return problems.empty() ? "ok" : problems;
 }
 
 std::string Store::integrity_check() {

@@ -1,9 +1,11 @@
 #include "sweep/orchestrator/study.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "sweep/orchestrator/parameter_table.hpp"
+#include "sweep/orchestrator/study_size.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -157,6 +159,17 @@ RunConfig derive_config(const StudyDefinition& study, const std::vector<ModelOve
           (with.empty() ? "" : ", ") + o.key + " = " + o.value.dump() + " (" + o.json_path + ")";
     throw ConfigError(prefix + inner + (with.empty() ? "" : "; in the run with " + with));
   }
+}
+
+void check_study_runs(double runs, const std::string& how, const std::string& file,
+                      const std::string& json_path) {
+  if (runs <= kMaxStudyRuns) return;
+  char count[32];
+  std::snprintf(count, sizeof count, "%.3g", runs);
+  fail(file, json_path,
+       "the study has " + std::string(count) + " runs (" + how + "); at most " +
+           std::to_string(static_cast<long>(kMaxStudyRuns)) +
+           " are allowed in one study file (split it, or coarsen the lists)");
 }
 
 }  // namespace sweep::orchestrator

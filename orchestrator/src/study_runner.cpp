@@ -33,9 +33,12 @@ struct flock whole_file_lock(short type) {
   return lock;
 }
 
+// The lock file is named after the resolved database file, so that a symlink or a `./`
+// path to the same database meets the same lock.
 class WriterLock {
  public:
-  explicit WriterLock(const std::string& db_path) : path_(db_path + ".lock") {
+  explicit WriterLock(const std::string& db_path)
+      : path_(resolved_database_path(db_path) + ".lock") {
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw StoreError(path_ + ": cannot create the lock file: " + std::strerror(errno));
     struct flock lock = whole_file_lock(F_WRLCK);
@@ -57,7 +60,7 @@ class WriterLock {
 
 // True while some `sweep run` holds the writer lock (tested, never taken).
 bool writer_active(const std::string& db_path) {
-  const int fd = ::open((db_path + ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open((resolved_database_path(db_path) + ".lock").c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;
   struct flock lock = whole_file_lock(F_WRLCK);
   const bool held = ::fcntl(fd, F_OFD_GETLK, &lock) == 0 && lock.l_type != F_UNLCK;
@@ -180,6 +183,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
   RunGraph graph;
   // Everything about the input is checked before the database is opened or created.
   try {
+    check_database_path(options.db_path);
     study = load_study(options.study_file);
     const std::vector<std::string> external = study->external_run_ids();
     std::unique_ptr<Store> reader;
@@ -206,8 +210,15 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
   }
 
   try {
-    Store store(options.db_path, Store::Access::read_write);
+    // The lock first: a second writer is refused before it migrates or writes anything.
+    const std::filesystem::path folder = std::filesystem::path(options.db_path).parent_path();
+    std::error_code folder_error;
+    if (!folder.empty()) std::filesystem::create_directories(folder, folder_error);
+    if (folder_error)
+      throw StoreError(options.db_path + ": cannot create the folder " + folder.string() + ": " +
+                       folder_error.message());
     WriterLock lock(options.db_path);
+    Store store(options.db_path, Store::Access::read_write);
     const StudyDefinition& def = study->definition();
     store.register_study(def, graph);
     const std::size_t static_nodes = graph.size();
@@ -231,6 +242,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
                         SchedulerOptions{jobs, options.retry_failed}, display.get());
     const SchedulerReport report = scheduler.run(stop.get_token());
 
+    if (report.store_fault.empty()) store.finish_writing();
     for (const std::string& line : study->report()) display->message(line);
     display->message(std::to_string(report.executed) + " runs executed, " +
                      std::to_string(report.already_done) + " were already done, " +
@@ -263,6 +275,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
 int show_status(const std::string& db_path, const std::string& study, std::ostream& out,
                 std::ostream& err) {
   try {
+    check_database_path(db_path);
     Store store(db_path, Store::Access::read_only);
     const std::vector<StudyProgress> studies = store.progress(study);
     if (studies.empty()) {
@@ -276,6 +289,12 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
       }
       out << db_path << ": no studies yet\n";
       return 0;
+    }
+    if (std::string check = store.quick_check(); check != "ok") {
+      std::replace(check.begin(), check.end(), '\n', ' ');
+      err << "warning: " << db_path << " is damaged (quick_check: " << check.substr(0, 300)
+          << "); what it reports may be wrong or incomplete; recover it with `sqlite3 " << db_path
+          << " .recover | sqlite3 recovered.db`\n";
     }
     const bool active = writer_active(db_path);
     out << db_path << ": "
@@ -336,40 +355,71 @@ std::string csv_field(const std::optional<std::string>& value) {
 }  // namespace
 
 int run_query(const std::string& db_path, const std::string& sql, bool csv, std::ostream& out,
-              std::ostream& err) {
+              std::ostream& err, double timeout_s) {
   try {
+    check_database_path(db_path);
     Store store(db_path, Store::Access::read_only);
-    const QueryTable table = store.query(sql);
+    store.set_query_timeout(timeout_s);
+    using Row = std::vector<std::optional<std::string>>;
+    std::size_t rows = 0;
     if (csv) {
-      for (std::size_t c = 0; c < table.columns.size(); ++c)
-        out << (c ? "," : "") << csv_field(table.columns[c]);
-      out << "\n";
-      for (const auto& row : table.rows) {
+      const auto print = [&](const Row& row) {
         for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csv_field(row[c]);
         out << "\n";
-      }
+      };
+      store.query(
+          sql,
+          [&](const std::vector<std::string>& columns) {
+            print(Row(columns.begin(), columns.end()));
+          },
+          [&](const Row& row) {
+            print(row);
+            ++rows;
+          });
       return 0;
     }
-    std::vector<std::size_t> width(table.columns.size());
-    for (std::size_t c = 0; c < width.size(); ++c) width[c] = table.columns[c].size();
-    for (const auto& row : table.rows)
-      for (std::size_t c = 0; c < row.size(); ++c)
-        width[c] = std::max(width[c], row[c] ? row[c]->size() : 4);
-    const auto print_row = [&](const std::vector<std::optional<std::string>>& row) {
+    // Aligned: the column widths from the first rows; later rows stream past (a longer
+    // value only shifts its line), so the answer is never held whole in memory.
+    constexpr std::size_t kRowsMeasured = 1000;
+    Row header;
+    std::vector<Row> first;
+    std::vector<std::size_t> width;
+    bool flushed = false;
+    const auto print_row = [&](const Row& row) {
       for (std::size_t c = 0; c < row.size(); ++c) {
         const std::string text = row[c] ? *row[c] : "NULL";
         out << (c ? "  " : "") << text;
-        if (c + 1 < row.size()) out << std::string(width[c] - text.size(), ' ');
+        if (c + 1 < row.size() && text.size() < width[c])
+          out << std::string(width[c] - text.size(), ' ');
       }
       out << "\n";
     };
-    std::vector<std::optional<std::string>> header(table.columns.begin(), table.columns.end());
-    print_row(header);
-    std::vector<std::optional<std::string>> rule;
-    for (std::size_t w : width) rule.emplace_back(std::string(w, '-'));
-    print_row(rule);
-    for (const auto& row : table.rows) print_row(row);
-    out << "(" << table.rows.size() << " row" << (table.rows.size() == 1 ? "" : "s") << ")\n";
+    const auto flush = [&] {
+      flushed = true;
+      for (const Row& row : first)
+        for (std::size_t c = 0; c < row.size(); ++c)
+          width[c] = std::max(width[c], row[c] ? row[c]->size() : 4);
+      print_row(header);
+      Row rule;
+      for (std::size_t w : width) rule.emplace_back(std::string(w, '-'));
+      print_row(rule);
+      for (const Row& row : first) print_row(row);
+      first.clear();
+    };
+    store.query(
+        sql,
+        [&](const std::vector<std::string>& columns) {
+          header.assign(columns.begin(), columns.end());
+          for (const std::string& name : columns) width.push_back(name.size());
+        },
+        [&](const Row& row) {
+          ++rows;
+          if (flushed) return print_row(row);
+          first.push_back(row);
+          if (first.size() == kRowsMeasured) flush();
+        });
+    if (!flushed) flush();
+    out << "(" << rows << " row" << (rows == 1 ? "" : "s") << ")\n";
     return 0;
   } catch (const StoreError& error) {
     err << "error: " << error.what() << "\n";

@@ -15,6 +15,7 @@ sweep_test_binary(orchestrator_tests
   scheduler_test.cpp
   engine_runs_test.cpp
   study_cli_test.cpp
+  reliability_test.cpp
 )
 target_link_libraries(orchestrator_tests PRIVATE sweep_orchestrator)
 add_dependencies(orchestrator_tests sweep)

@@ -45,10 +45,15 @@ struct RunActivity {
 };
 
 struct RunOutcome {
-  enum class Kind { done, failed, interrupted };
+  /// failed: the physics (a blow-up, an agent out of the arena, a run that cannot start);
+  /// store_fault: the store failed under the run (a StoreError: disk full, a read-only or
+  /// vanished file), which is not the run's fault: it stays pending with its last
+  /// checkpoint and the session stops; blocked: what it starts from cannot be used (a
+  /// parent's final state that is damaged).
+  enum class Kind { done, failed, interrupted, store_fault, blocked };
   Kind kind = Kind::failed;
   AnyRunResult result;  ///< when done: a crowd's, a drum's or an incline dam's results
-  std::string error;    ///< when failed
+  std::string error;    ///< when failed, store_fault or blocked: why
   double wall_s = 0;    ///< wall time of the run, earlier sessions included
   int threads = 0;      ///< most threads the engine used (it uses at most one per 1000 particles)
 };

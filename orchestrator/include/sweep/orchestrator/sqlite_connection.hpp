@@ -60,6 +60,8 @@ class SqliteStatement {
   std::int64_t column_int(int index) const;
   std::string column_text(int index) const;
   std::vector<std::uint8_t> column_blob(int index) const;
+  /// Size of a blob or text value in bytes, without copying it.
+  std::size_t column_bytes(int index) const;
 
  private:
   sqlite3* db_;
@@ -77,6 +79,13 @@ class SqliteConnection {
   SqliteConnection& operator=(const SqliteConnection&) = delete;
 
   void execute(const std::string& sql);
+  /// From here on, reads only, whatever the SQL: SQLITE_DBCONFIG_DEFENSIVE, and an
+  /// authorizer that denies every action but SELECT, reading columns, functions, recursive
+  /// CTEs and PRAGMAs that only report (no ATTACH, hence no VACUUM INTO, which attaches its
+  /// target; no write, no setting changed). A denied statement fails with SQLITE_AUTH.
+  void allow_reads_only();
+  /// Statements still running `seconds` from now are interrupted (SQLITE_INTERRUPT); 0: none.
+  void set_deadline(double seconds);
   SqliteStatement prepare(std::string_view sql) { return SqliteStatement(db_, sql, path_); }
   const std::string& path() const { return path_; }
   sqlite3* handle() const { return db_; }
@@ -84,6 +93,7 @@ class SqliteConnection {
  private:
   std::string path_;
   sqlite3* db_ = nullptr;
+  double deadline_ = 0;  ///< steady-clock seconds; 0: none
 };
 
 /// BEGIN IMMEDIATE on construction (the write lock up front, so no deadlock on upgrade);

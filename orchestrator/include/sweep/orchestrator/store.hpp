@@ -10,6 +10,7 @@
 // is written in one transaction (all of it, or none of it after a crash).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,6 +33,13 @@ class StoreError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A stored blob (a final state) whose checksum or format does not hold: not a store
+/// fault (the database works), but the state cannot be used.
+class DamagedBlobError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 enum class RunStatus { pending, running, done, failed, blocked };
 std::string status_name(RunStatus status);
 RunStatus status_from_name(const std::string& name);
@@ -48,8 +56,9 @@ struct QueryTable {
 };
 
 struct InFlightCheckpoint {
-  std::vector<std::uint8_t> blob;
-  double wall_s = 0;  ///< wall time the run had used when it was written
+  std::vector<std::uint8_t> blob;  ///< the engine's bytes (the store's seal checked and removed)
+  double wall_s = 0;               ///< wall time the run had used when it was written
+  std::string damage;              ///< why the stored bytes cannot be used (blob empty), or ""
 };
 
 /// Per study: runs by status and the sums an ETA needs.
@@ -67,14 +76,23 @@ class Store {
  public:
   enum class Access { read_write, read_only };
 
-  /// read_write creates the file (and its folder) and the schema if missing; read_only never
-  /// creates or writes anything. Throws StoreError for a missing, unwritable or corrupt file.
+  /// read_write creates the file (and its folder) and the schema if missing, and refuses a
+  /// damaged file (PRAGMA quick_check, with a pointer to `sqlite3 .recover`); read_only never
+  /// creates or writes anything, and its connection reads only whatever SQL it is given
+  /// (SqliteConnection::allow_reads_only); on a folder it cannot write (read-only storage)
+  /// with no WAL file to replay it opens the file as immutable. Throws StoreError for a
+  /// missing, unwritable or corrupt file.
   Store(const std::string& path, Access access);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
 
   const std::string& path() const;
+
+  /// The end of a writing session: the file goes back to rollback-journal mode (one
+  /// self-contained file, which readers on read-only storage can open); skipped while a
+  /// reader holds it. The next read_write open turns WAL on again.
+  void finish_writing();
 
   // ---- the writer's side (`sweep run`) ----
   /// Records the study and all of the graph's runs (new ones as pending) in one transaction;
@@ -98,8 +116,10 @@ class Store {
   void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
               const OutputOptions& output, bool keep_final_state,
               const std::optional<ProbeOutcome>& probe = std::nullopt);
+  /// Marks a run failed and drops its checkpoint (a retry starts afresh).
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
 
+  /// Throws DamagedBlobError when the stored state's checksum or format does not hold.
   std::optional<engine::ParticleState> final_state(const std::string& run_id);
   std::optional<RunSummary> summary(const std::string& run_id);
   /// The config of a done run that has a final state (a base for another study).
@@ -109,10 +129,19 @@ class Store {
   // ---- the reader's side ----
   /// One SQL statement; its rows as text.
   QueryTable query(const std::string& sql);
+  /// One SQL statement, its rows handed over one at a time as they come (nothing of the
+  /// answer held here): `on_columns` once, then `on_row` per row.
+  void query(const std::string& sql,
+             const std::function<void(const std::vector<std::string>&)>& on_columns,
+             const std::function<void(const std::vector<std::optional<std::string>>&)>& on_row);
+  /// Statements running `seconds` from now are interrupted (a StoreError); 0: no limit.
+  void set_query_timeout(double seconds);
   /// All studies, or the one named (empty if unknown).
   std::vector<StudyProgress> progress(const std::string& study = "");
   /// "ok" or SQLite's list of problems.
   std::string integrity_check();
+  /// The same from PRAGMA quick_check (the pages' structure; seconds on a large file).
+  std::string quick_check();
 
  private:
   struct Impl;

@@ -32,8 +32,10 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
 int show_status(const std::string& db_path, const std::string& study, std::ostream& out,
                 std::ostream& err);
 
-/// One SQL statement on the database opened read-only; an aligned table or CSV.
+/// One SQL statement on the database opened read-only (a connection that reads only,
+/// whatever the SQL); an aligned table or CSV, rows printed as they come. A statement still
+/// running after `timeout_s` seconds (0: no limit) is stopped with exit code 2.
 int run_query(const std::string& db_path, const std::string& sql, bool csv, std::ostream& out,
-              std::ostream& err);
+              std::ostream& err, double timeout_s = 0);
 
 }  // namespace sweep::orchestrator

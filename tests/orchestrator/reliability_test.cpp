@@ -1,0 +1,161 @@
+// The store and the file readers under hostile input and damage (issue 16): database
+// paths, JSON out of range or nested too deep, a connection that only reads, checkpoints
+// whose bytes changed, a damaged file refused for writing, failed runs' checkpoints.
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scratch_dir.hpp"
+#include "sweep/orchestrator/database_path.hpp"
+#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/study_file.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+using nlohmann::json;
+using testing::ScratchDir;
+namespace fs = std::filesystem;
+
+template <class Error, class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(DatabasePath, EmptyMemoryAndUriNamesAreRefused) {
+  for (const std::string path : {"", ":memory:", "file:x.db", "file:x.db?mode=memory"})
+    EXPECT_NE(error_of<StoreError>([&] { check_database_path(path); }), "") << path;
+  EXPECT_EQ(error_of<StoreError>([&] { check_database_path("results/new.db"); }), "");
+  ScratchDir dir;
+  EXPECT_NE(error_of<StoreError>([&] { check_database_path(dir.file("")); }).find("folder"),
+            std::string::npos);
+}
+
+TEST(DatabasePath, SymlinksAndDotPathsResolveToOneFile) {
+  ScratchDir dir;
+  { Store store(dir.file("a.db"), Store::Access::read_write); }
+  fs::create_directories(dir.file("sub"));
+  fs::create_symlink(dir.file("a.db"), dir.file("sub/link.db"));
+  const std::string real = resolved_database_path(dir.file("a.db"));
+  EXPECT_EQ(resolved_database_path(dir.file("sub/link.db")), real);
+  EXPECT_EQ(resolved_database_path(dir.file("sub/../a.db")), real);
+  EXPECT_EQ(resolved_database_path(dir.file("./a.db")), real);
+}
+
+TEST(JsonInput, NumbersOutOfRangeNameTheirPath) {
+  ScratchDir dir;
+  const std::string file = dir.write("c.json", R"({"model": {"R_over_d": 4, "Cv": [1, 2e400]}})");
+  const std::string message = error_of<ConfigError>([&] { read_json_file(file); });
+  EXPECT_NE(message.find("c.json: /model/Cv/1"), std::string::npos) << message;
+  EXPECT_NE(message.find("2e400"), std::string::npos) << message;
+}
+
+TEST(JsonInput, DeepNestingIsRefusedAsItOpens) {
+  ScratchDir dir;
+  const std::string file =
+      dir.write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_NE(error_of<ConfigError>([&] { read_json_file(file); }).find("nested deeper than 64"),
+            std::string::npos);
+  const std::string fine = dir.write("ok.json", std::string(60, '[') + std::string(60, ']'));
+  EXPECT_NO_THROW(read_json_file(fine));
+}
+
+std::unique_ptr<Study> two_runs() {
+  return parse_study(json::parse(R"({
+    "name": "r", "kind": "hysteresis", "model": {"R_over_d": 4},
+    "run": {"steady_state": false, "equilibration_time": 0.2, "measurement_time": 0.2,
+            "sample_interval": 0.1},
+    "R_over_d": [4], "Cv": [0.5, 1], "directions": ["forward"]})"),
+                     "r.json");
+}
+
+TEST(ReadOnlyStore, RefusesEveryWriteAndCreatesNoFile) {
+  ScratchDir dir;
+  const std::string db = dir.file("s.db");
+  {
+    Store writer(db, Store::Access::read_write);
+    const auto study = two_runs();
+    writer.register_study(study->definition(), study->expand({}));
+  }
+  Store reader(db, Store::Access::read_only);
+  for (const std::string& sql :
+       {"VACUUM INTO '" + dir.file("copy.db") + "'", "ATTACH '" + dir.file("att.db") + "' AS x",
+        std::string("CREATE TABLE t (x)"), std::string("DELETE FROM runs"),
+        std::string("PRAGMA user_version = 9"), std::string("PRAGMA journal_mode = DELETE")})
+    EXPECT_NE(error_of<StoreError>([&] { reader.query(sql); }).find("readonly"), std::string::npos)
+        << sql;
+  EXPECT_FALSE(fs::exists(dir.file("copy.db")));
+  EXPECT_FALSE(fs::exists(dir.file("att.db")));
+  EXPECT_EQ(*reader.query("SELECT COUNT(*) FROM runs").rows[0][0], "2");
+  EXPECT_EQ(reader.query("PRAGMA table_info(runs)").rows.empty(), false);
+}
+
+TEST(StoredCheckpoint, ChangedBytesAreDamageNotAResume) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = two_runs();
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  const std::string id = graph.node(0).run_id;
+  store.save_checkpoint(id, {1, 2, 3, 4, 5, 6, 7, 8}, 1.0, 2.0);
+  ASSERT_EQ(store.checkpoint(id)->blob, (std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(store.checkpoint(id)->damage, "");
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(dir.file("s.db").c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "UPDATE checkpoints SET blob = CAST(substr(blob, 1, 27) || x'ff' || "
+                         "substr(blob, 29) AS BLOB)",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  const std::optional<InFlightCheckpoint> damaged = store.checkpoint(id);
+  ASSERT_TRUE(damaged);
+  EXPECT_NE(damaged->damage.find("checksum"), std::string::npos) << damaged->damage;
+  EXPECT_TRUE(damaged->blob.empty());
+}
+
+TEST(StoredCheckpoint, AFailedRunDropsItsCheckpoint) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = two_runs();
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  const std::string id = graph.node(0).run_id;
+  store.save_checkpoint(id, {1, 2, 3}, 1.0, 2.0);
+  store.record_failed(id, "blow-up", 3.0);
+  EXPECT_FALSE(store.checkpoint(id));
+  EXPECT_EQ(store.status(id), RunStatus::failed);
+}
+
+TEST(DamagedDatabase, IsRefusedForWritingWithAPointerToRecover) {
+  ScratchDir dir;
+  const std::string db = dir.file("s.db");
+  {
+    Store store(db, Store::Access::read_write);
+    const auto study = two_runs();
+    store.register_study(study->definition(), study->expand({}));
+    store.finish_writing();
+  }
+  const auto pages = fs::file_size(db) / 4096;
+  ASSERT_GE(pages, 4u);
+  {
+    std::fstream file(db, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(static_cast<std::streamoff>(4096 * (pages / 2)));
+    file << std::string(4096, '\x5a');
+  }
+  const std::string message =
+      error_of<StoreError>([&] { Store store(db, Store::Access::read_write); });
+  EXPECT_NE(message.find(".recover"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace sweep::orchestrator
