@@ -10,6 +10,7 @@
 
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/database_path.hpp"
+#include "sweep/orchestrator/engine_run_executor.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
@@ -155,6 +156,25 @@ TEST(DamagedDatabase, IsRefusedForWritingWithAPointerToRecover) {
   const std::string message =
       error_of<StoreError>([&] { Store store(db, Store::Access::read_write); });
   EXPECT_NE(message.find(".recover"), std::string::npos) << message;
+}
+
+// The store failing under a run in flight (here its checkpoints table gone; on a full disk,
+// SQLite's I/O error) is a store fault, which leaves the run pending, not a failed run.
+TEST(StoreFault, UnderARunInFlightIsNotTheRunsFailure) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = two_runs();
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(dir.file("s.db").c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "DROP TABLE checkpoints", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  EngineRunExecutor executor(store, 0.0);  // a checkpoint after every sample
+  RunActivity activity;
+  const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity, {});
+  EXPECT_EQ(outcome.kind, RunOutcome::Kind::store_fault) << outcome.error;
+  EXPECT_NE(outcome.error.find("checkpoints"), std::string::npos) << outcome.error;
 }
 
 }  // namespace
