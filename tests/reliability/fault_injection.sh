@@ -211,14 +211,15 @@ rows=$( (ulimit -v 400000; "$SWEEP" query --db tiny.sqlite \
 if [ "$rows" -eq 3000003 ]; then pass "3e6 aligned rows streamed under a 400 MB limit"; else fail "aligned streamed query printed $rows lines"; fi
 
 echo "== read-only storage"
-if mkdir -p ro && mount -t tmpfs tmpfs ro 2>/dev/null; then
-  cp tiny.sqlite ro/ && mount -o remount,ro ro
+mkdir -p ro
+if mount -t tmpfs tmpfs ro 2>/dev/null && cp tiny.sqlite ro/ && mount -o remount,ro ro 2>/dev/null; then
   run_case "query on a read-only file system" 0 "^2$" "$SWEEP" query --csv --db ro/tiny.sqlite "SELECT COUNT(*) FROM results"
   run_case "status on a read-only file system" 0 "tiny" "$SWEEP" status --db ro/tiny.sqlite
   run_case "sweep run on a read-only file system: exit 2" 2 "" "$SWEEP" run tiny.json --db ro/tiny.sqlite
   umount ro
 else
-  echo "skip read-only storage: cannot mount a tmpfs here (needs root)"
+  umount ro 2>/dev/null
+  echo "skip read-only storage: cannot mount a read-only tmpfs here (needs root)"
 fi
 
 echo "== damaged files"
