@@ -31,6 +31,7 @@ add_library(sweep_orchestrator
   src/json_schema.cpp
   src/config_overrides.cpp
   src/run_graph_dot.cpp
+  src/database_path.cpp
 )
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator

@@ -20,6 +20,7 @@ sweep_test_binary(engine_tests
   engine/observables_test.cpp
   engine/impulse_test.cpp
   engine/state_io_test.cpp
+  engine/file_checks_test.cpp
   engine/run_protocol_test.cpp
   engine/moving_walls_test.cpp
   engine/slurry_test.cpp
@@ -65,3 +66,4 @@ add_test(NAME kernel_variants_and_run_ids
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/engine/kernel_variant_test.sh $<TARGET_FILE:sweep>
           ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-hysteresis.json)
 set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)
+add_subdirectory(reliability)

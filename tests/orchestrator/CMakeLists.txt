@@ -18,6 +18,7 @@ sweep_test_binary(orchestrator_tests
   study_cli_test.cpp
   command_line_test.cpp
   json_schema_test.cpp
+  reliability_test.cpp
 )
 target_link_libraries(orchestrator_tests PRIVATE sweep_orchestrator)
 add_dependencies(orchestrator_tests sweep)
