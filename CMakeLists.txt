@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SWEEP_NATIVE "Tune for this machine's CPU (-march=native); the default build runs on any x86-64" OFF)
 option(SWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWEEP_MPI "Run studies on MPI ranks (mpirun/srun) when MPI is found" ON)
 
 add_compile_options(-Wall -Wextra)
 if(SWEEP_NATIVE)
@@ -24,6 +25,16 @@ find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: without MPI, `sweep run` under mpirun says how to get it (orchestrator/).
+if(SWEEP_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "MPI found: `mpirun -np K sweep run STUDY.json` runs on K - 1 worker ranks")
+else()
+  message(STATUS "MPI not found (apt-get install libopenmpi-dev openmpi-bin): sweep run uses threads only")
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(orchestrator)

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "sweep/orchestrator/mpi_dispatcher.hpp"
 #include "sweep/orchestrator/study_runner.hpp"
 
 namespace sweep::apps {
@@ -29,6 +30,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
   cmd->add_option("--jobs,-j", options->jobs, "Worker threads (default: all cores)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads-per-run", options->threads_per_run,
+                  "Threads of each run (under mpirun/srun: of each worker rank; default 1); "
+                  "without it, free threads are shared out among the runs")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--dry-run", options->dry_run,
                 "Print the run graph and the estimated cost; run nothing, write nothing");
   cmd->add_flag("--retry-failed", options->retry_failed,
@@ -38,7 +43,10 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->callback([options] {
-    exit_with(orchestrator::run_study(*options, std::cout, std::cerr, isatty(STDOUT_FILENO)));
+    const bool terminal = isatty(STDOUT_FILENO);
+    exit_with(orchestrator::launched_by_mpi()
+                  ? orchestrator::run_study_under_mpi(*options, std::cout, std::cerr, terminal)
+                  : orchestrator::run_study(*options, std::cout, std::cerr, terminal));
   });
 }
 

@@ -25,7 +25,17 @@ add_library(sweep_orchestrator
   src/progress_display.cpp
   src/stop_signal.cpp
   src/study_runner.cpp
+  src/mpi_launch.cpp
 )
+# The MPI dispatcher and worker ranks (mpi_dispatcher.hpp), or the message saying how to get
+# them.
+if(MPI_CXX_FOUND)
+  target_sources(sweep_orchestrator PRIVATE
+    src/mpi_wire.cpp src/mpi_dispatcher.cpp src/mpi_worker.cpp src/mpi_study.cpp)
+  target_link_libraries(sweep_orchestrator PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(sweep_orchestrator PRIVATE src/mpi_unavailable.cpp)
+endif()
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator
   PUBLIC sweep_engine nlohmann_json::nlohmann_json

@@ -12,10 +12,27 @@
 
 namespace sweep::orchestrator {
 
-EngineRunExecutor::EngineRunExecutor(Store& store, double checkpoint_interval_s)
-    : store_(store), checkpoint_interval_s_(checkpoint_interval_s) {}
-
 namespace {
+
+// The store of this process.
+class StoreRunStates : public RunStateStore {
+ public:
+  explicit StoreRunStates(Store& store) : store_(store) {}
+  std::optional<InFlightCheckpoint> checkpoint(const std::string& run_id) override {
+    return store_.checkpoint(run_id);
+  }
+  std::optional<engine::ParticleState> final_state(const std::string& run_id) override {
+    return store_.final_state(run_id);
+  }
+  void save_checkpoint(const std::string& run_id, const std::vector<std::uint8_t>& blob,
+                       double sim_time_s, double wall_s) override {
+    store_.save_checkpoint(run_id, blob, sim_time_s, wall_s);
+  }
+
+ private:
+  Store& store_;
+};
+
 using clock = std::chrono::steady_clock;
 double seconds_since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
@@ -24,7 +41,7 @@ double seconds_since(clock::time_point t) {
 // Advances a resumable run (crowd or slurry) to its end: reports progress, follows the
 // scheduler's thread count, checkpoints every `interval` s and on a stop request. Returns
 // false if it was stopped.
-bool run_to_end(engine::ResumableRun& run, const std::string& run_id, Store& store,
+bool run_to_end(engine::ResumableRun& run, const std::string& run_id, RunStateStore& store,
                 RunActivity& activity, const std::stop_token& stop, int threads, double interval,
                 double earlier_wall_s, clock::time_point started, int& most_threads) {
   most_threads = std::max(most_threads, run.threads());
@@ -62,7 +79,7 @@ struct RunKind {
 
 // A run of either kind: resumed from its checkpoint if the store holds one this engine can
 // read, else started afresh; then run to its end (or to a stop request).
-RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
+RunOutcome drive(const RunNode& node, RunStateStore& store, RunActivity& activity,
                  const std::stop_token& stop, double interval, const RunKind& kind) {
   const auto started = clock::now();
   RunOutcome outcome;
@@ -82,6 +99,7 @@ RunOutcome drive(const RunNode& node, Store& store, RunActivity& activity,
     if (run_to_end(*run, node.run_id, store, activity, stop, threads, interval, earlier_wall_s,
                    started, outcome.threads)) {
       outcome.result = kind.result(*run);
+      store.finished(node.run_id, *run);
       outcome.kind = RunOutcome::Kind::done;
     } else {
       outcome.kind = RunOutcome::Kind::interrupted;
@@ -109,43 +127,73 @@ RunKind slurry_kind(const engine::ModelParams& model, const SlurryConfig& slurry
           }};
 }
 
+// `store` gives the parent's final state; it may be null where no run starts (a result is
+// read from a checkpoint).
+RunKind crowd_kind(const RunTask& task, RunStateStore* store) {
+  return {[&task](const std::vector<std::uint8_t>& blob, int threads) {
+            const RunConfig& config = task.node.config;
+            return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
+                engine::RunProtocol::resume(config.sim, config.control(), blob, threads)));
+          },
+          [&task, store](int threads) {
+            const RunNode& node = task.node;
+            const engine::SimulationParams& sim = node.config.sim;
+            engine::ParticleState initial;
+            if (!task.parent_run_id.empty()) {
+              std::optional<engine::ParticleState> parent =
+                  store ? store->final_state(task.parent_run_id) : std::nullopt;
+              if (!parent)
+                throw std::runtime_error("the final state of parent run " + task.parent_run_id +
+                                         " is not in the database");
+              initial = std::move(*parent);
+              // A new run: its own clock, and forces recomputed under its own parameters.
+              initial.time = 0;
+              initial.step = 0;
+              for (engine::Vec2& a : initial.a) a.setZero();
+              if (node.impulse)
+                engine::apply_impulse(initial, *node.impulse, sim.model, sim.arena.R);
+            } else {
+              initial = engine::initial_state(sim);
+            }
+            return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
+                sim, node.config.control(), std::move(initial), threads));
+          },
+          [](const engine::ResumableRun& run) {
+            return AnyRunResult(static_cast<const engine::RunProtocol&>(run).result());
+          }};
+}
+
 }  // namespace
+
+EngineRunExecutor::EngineRunExecutor(Store& store, double checkpoint_interval_s)
+    : own_states_(std::make_unique<StoreRunStates>(store)),
+      states_(*own_states_),
+      checkpoint_interval_s_(checkpoint_interval_s) {}
+
+EngineRunExecutor::EngineRunExecutor(RunStateStore& states, double checkpoint_interval_s)
+    : states_(states), checkpoint_interval_s_(checkpoint_interval_s) {}
+
+EngineRunExecutor::~EngineRunExecutor() = default;
 
 RunOutcome EngineRunExecutor::execute(const RunTask& task, RunActivity& activity,
                                       std::stop_token stop) {
   const RunNode& node = task.node;
-  const engine::SimulationParams& sim = node.config.sim;
   if (const SlurryConfig* slurry = node.config.slurry())
-    return drive(node, store_, activity, stop, checkpoint_interval_s_,
-                 slurry_kind(sim.model, *slurry));
-  const RunKind crowd{
-      [&](const std::vector<std::uint8_t>& blob, int threads) {
-        return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
-            engine::RunProtocol::resume(sim, node.config.control(), blob, threads)));
-      },
-      [&](int threads) {
-        engine::ParticleState initial;
-        if (!task.parent_run_id.empty()) {
-          std::optional<engine::ParticleState> parent = store_.final_state(task.parent_run_id);
-          if (!parent)
-            throw std::runtime_error("the final state of parent run " + task.parent_run_id +
-                                     " is not in the database");
-          initial = std::move(*parent);
-          // A new run: its own clock, and forces recomputed under its own parameters.
-          initial.time = 0;
-          initial.step = 0;
-          for (engine::Vec2& a : initial.a) a.setZero();
-          if (node.impulse) engine::apply_impulse(initial, *node.impulse, sim.model, sim.arena.R);
-        } else {
-          initial = engine::initial_state(sim);
-        }
-        return std::unique_ptr<engine::ResumableRun>(std::make_unique<engine::RunProtocol>(
-            sim, node.config.control(), std::move(initial), threads));
-      },
-      [](const engine::ResumableRun& run) {
-        return AnyRunResult(static_cast<const engine::RunProtocol&>(run).result());
-      }};
-  return drive(node, store_, activity, stop, checkpoint_interval_s_, crowd);
+    return drive(node, states_, activity, stop, checkpoint_interval_s_,
+                 slurry_kind(node.config.sim.model, *slurry));
+  return drive(node, states_, activity, stop, checkpoint_interval_s_, crowd_kind(task, &states_));
+}
+
+AnyRunResult result_from_checkpoint(const RunConfig& config,
+                                    const std::vector<std::uint8_t>& checkpoint) {
+  RunTask task{RunNode{}, ""};
+  task.node.config = config;
+  const SlurryConfig* slurry = task.node.config.slurry();
+  const RunKind kind =
+      slurry ? slurry_kind(task.node.config.sim.model, *slurry) : crowd_kind(task, nullptr);
+  const std::unique_ptr<engine::ResumableRun> run = kind.resume(checkpoint, 1);
+  if (!run->finished()) throw std::runtime_error("the checkpoint is of a run not yet finished");
+  return kind.result(*run);
 }
 
 }  // namespace sweep::orchestrator

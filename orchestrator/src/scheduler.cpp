@@ -32,6 +32,7 @@ Scheduler::Scheduler(Study& study, RunGraph& graph, Store& store, RunExecutor& e
       options_(options),
       display_(display) {
   if (options_.jobs < 1) options_.jobs = 1;
+  options_.jobs = std::max(options_.jobs, options_.threads_per_run);
 }
 
 Scheduler::Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatcher& dispatcher,
@@ -43,6 +44,7 @@ Scheduler::Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatche
       options_(options),
       display_(display) {
   if (options_.jobs < 1) options_.jobs = 1;
+  options_.jobs = std::max(options_.jobs, options_.threads_per_run);
 }
 
 Scheduler::~Scheduler() = default;
@@ -197,6 +199,14 @@ void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
 void Scheduler::dispatch() {
   std::vector<std::size_t> ready = take_ready();
   int free = options_.jobs - used_slots_;
+  const int per_run = options_.threads_per_run;
+  if (per_run > 0) {  // fixed threads per run: whole runs' worth of free threads only
+    if (ready.empty() && free >= per_run && add_generated_runs(free / per_run))
+      ready = take_ready();
+    const int n = std::min<int>(static_cast<int>(ready.size()), free / per_run);
+    for (int k = 0; k < n; ++k) start(ready[k], per_run);
+    return;
+  }
   if (ready.empty() && free > 0 && add_generated_runs(free)) ready = take_ready();
   reclaim_threads(ready.size(), free);
   if (ready.empty() || free <= 0) return;

@@ -175,7 +175,8 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
 }  // namespace
 
 int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& err, bool terminal) {
-  const int jobs = options.jobs > 0 ? options.jobs : default_jobs();
+  const int jobs =
+      options.remote ? options.remote->slots : (options.jobs > 0 ? options.jobs : default_jobs());
   std::unique_ptr<Study> study;
   RunGraph graph;
   // Everything about the input is checked before the database is opened or created.
@@ -222,13 +223,19 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     StopSignalHandlers handlers(stop);
     std::unique_ptr<ProgressDisplay> display = make_progress_display(out, terminal);
     const bool dynamic = study->dynamic_estimate(graph).runs > 0;
-    display->message("study " + def.name + " (" + def.kind +
-                     "): " + std::to_string(graph.run_count()) + " runs" +
-                     (dynamic ? " and the probes their outcomes call for" : "") + ", --jobs " +
-                     std::to_string(jobs) + ", database " + options.db_path);
+    display->message(
+        "study " + def.name + " (" + def.kind + "): " + std::to_string(graph.run_count()) +
+        " runs" + (dynamic ? " and the probes their outcomes call for" : "") + ", " +
+        (options.remote ? options.remote->description : "--jobs " + std::to_string(jobs)) +
+        ", database " + options.db_path);
     EngineRunExecutor executor(store, options.checkpoint_interval_s);
-    Scheduler scheduler(*study, graph, store, executor,
-                        SchedulerOptions{jobs, options.retry_failed}, display.get());
+    StoreLedger ledger(store);
+    const std::unique_ptr<Dispatcher> dispatcher =
+        options.remote ? options.remote->connect(store, stop)
+                       : std::make_unique<ThreadPoolDispatcher>(jobs, executor);
+    Scheduler scheduler(*study, graph, ledger, *dispatcher,
+                        SchedulerOptions{jobs, options.retry_failed, options.threads_per_run},
+                        display.get());
     const SchedulerReport report = scheduler.run(stop.get_token());
 
     for (const std::string& line : study->report()) display->message(line);

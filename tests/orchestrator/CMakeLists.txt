@@ -15,6 +15,13 @@ sweep_test_binary(orchestrator_tests
   scheduler_test.cpp
   engine_runs_test.cpp
   study_cli_test.cpp
+  mpi_run_test.cpp
 )
-target_link_libraries(orchestrator_tests PRIVATE sweep_orchestrator)
+target_link_libraries(orchestrator_tests PRIVATE sweep_orchestrator SQLite::SQLite3)
+# The MPI tests start `mpirun`; without MPI they are skipped.
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(orchestrator_tests PRIVATE SWEEP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+else()
+  target_compile_definitions(orchestrator_tests PRIVATE SWEEP_MPIEXEC="")
+endif()
 add_dependencies(orchestrator_tests sweep)

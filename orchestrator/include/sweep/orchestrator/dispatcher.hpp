@@ -2,15 +2,16 @@
 // Where runs execute. The scheduler decides which run starts and with how many threads; a
 // Dispatcher only carries a run to something that executes it and brings the outcome back.
 //
-// The seam: ThreadPoolDispatcher (below) executes runs on this process's threads. A second
-// implementation, one that sends each run to an MPI rank, is planned; it implements the same
-// three calls:
-//   - submit(): send the task (RunTask holds everything a run needs; the parent's final state
-//     is read from the store by the executor, so a rank needs the database or a copy of it);
+// The seam: ThreadPoolDispatcher (below) executes runs on this process's threads;
+// MpiDispatcher (mpi_dispatcher.hpp) sends each run to an MPI worker rank. Both implement
+// the same calls:
+//   - submit(): start the task (RunTask holds everything a run needs; the checkpoint and the
+//     parent's final state are in the store: the MPI dispatcher reads them on rank 0 and
+//     sends them with the task);
 //   - collect(): receive finished runs' outcomes, waiting at most `timeout`;
-//   - the shared RunActivity and the stop token, which a thread pool shares by memory, become
-//     messages: thread-count changes and stop requests go to the rank, progress (fraction,
-//     simulated time) comes back; collect() is where a rank dispatcher applies them.
+//   - the shared RunActivity and the stop token, which a thread pool shares by memory, are
+//     messages for the MPI dispatcher: thread-count changes and stop requests go to the
+//     rank, progress (fraction, simulated time) comes back; collect() applies them.
 // The scheduler never touches a worker directly, so nothing else changes.
 
 #include <atomic>

@@ -5,7 +5,7 @@
 // ready runs than slots (--jobs), a run gets several threads.
 //
 // The scheduler decides; a Dispatcher (dispatcher.hpp) carries runs to executors, on this
-// process's threads today (ThreadPoolDispatcher), on MPI ranks later; a RunLedger
+// process's threads (ThreadPoolDispatcher) or on MPI ranks (MpiDispatcher); a RunLedger
 // (run_ledger.hpp) records them. One session, Scheduler::run, repeats these steps:
 //   take_ready -> (add_generated_runs when nothing is ready) -> reclaim_threads -> start
 //   collect -> on_finished: on_done / on_failed (-> block_dependants) / on_interrupted
@@ -32,6 +32,10 @@ namespace sweep::orchestrator {
 struct SchedulerOptions {
   int jobs = 1;
   bool retry_failed = false;  ///< run failed (and so blocked) runs again
+  /// > 0: every run gets exactly this many threads and none are taken back (an MPI worker
+  /// rank's cores), so at most jobs / threads_per_run runs are in flight; 0: the jobs'
+  /// threads are shared out among the ready runs.
+  int threads_per_run = 0;
 };
 
 struct SchedulerReport {
