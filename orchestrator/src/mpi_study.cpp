@@ -50,8 +50,8 @@ int run_on_workers(RunStudyOptions options, int size, std::ostream& out, std::os
     const double efficiency = stats->session_wall_s > 0
                                   ? stats->worker_busy_s / (stats->workers * stats->session_wall_s)
                                   : 0;
-    out << "mpi: " << stats->runs << " runs on " << stats->workers
-        << " worker ranks; dispatch overhead " << fixed(overhead_ms, 2)
+    out << "mpi: " << stats->runs << " runs on " << stats->workers << " worker rank"
+        << (stats->workers > 1 ? "s" : "") << "; dispatch overhead " << fixed(overhead_ms, 2)
         << " ms per run (round trip at rank 0 minus the worker's time in the run); workers "
            "busy "
         << fixed(100 * efficiency, 1) << "% of " << fixed(stats->session_wall_s, 2) << " s wall; "
