@@ -149,6 +149,37 @@ TEST(Scheduler, FewReadyRunsGetSeveralThreads) {
   EXPECT_EQ(seen[0], 1);  // 8 ready runs on 4 workers: one thread each
 }
 
+// What an MPI worker rank needs: every run gets exactly threads_per_run threads, so at most
+// jobs / threads_per_run runs are in flight, however few or many runs are ready.
+TEST(Scheduler, FixedThreadsPerRunAreNeitherSharedOutNorTakenBack) {
+  const auto fixed_session = [](const json& document, Store& store, RunExecutor& executor) {
+    std::unique_ptr<Study> study = parse_study(document, "s.json");
+    RunGraph graph = study->expand({});
+    store.register_study(study->definition(), graph);
+    SchedulerOptions options{4, false};
+    options.threads_per_run = 2;
+    return Scheduler(*study, graph, store, executor, options).run();
+  };
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  json one_chain = json::parse(kHysteresis);
+  one_chain["R_over_d"] = {4};
+  one_chain["directions"] = {"forward"};
+  FakeExecutor executor([](const RunNode&) { return done_with(0.1); });
+  EXPECT_EQ(fixed_session(one_chain, store, executor).executed, 6u);
+  for (int threads : executor.threads_seen()) EXPECT_EQ(threads, 2);  // not the 4 free
+
+  Store other(dir.file("t.db"), Store::Access::read_write);
+  FakeExecutor wide([](const RunNode&) { return done_with(0.1); }, std::chrono::milliseconds(5));
+  EXPECT_EQ(fixed_session(json::parse(R"({"name": "g", "kind": "grid", "model": {"R_over_d": 4},
+                                          "axes": {"Cv": [0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4]}})"),
+                          other, wide)
+                .executed,
+            8u);
+  for (int threads : wide.threads_seen()) EXPECT_EQ(threads, 2);  // not 1 each on 4 runs
+  EXPECT_LE(wide.max_running(), 2);
+}
+
 TEST(Scheduler, StopRequestInterruptsAndANewSessionFinishes) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
