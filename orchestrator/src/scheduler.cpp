@@ -32,6 +32,7 @@ Scheduler::Scheduler(Study& study, RunGraph& graph, Store& store, RunExecutor& e
       options_(options),
       display_(display) {
   if (options_.jobs < 1) options_.jobs = 1;
+  options_.jobs = std::max(options_.jobs, options_.threads_per_run);
 }
 
 Scheduler::Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatcher& dispatcher,
@@ -43,6 +44,7 @@ Scheduler::Scheduler(Study& study, RunGraph& graph, RunLedger& ledger, Dispatche
       options_(options),
       display_(display) {
   if (options_.jobs < 1) options_.jobs = 1;
+  options_.jobs = std::max(options_.jobs, options_.threads_per_run);
 }
 
 Scheduler::~Scheduler() = default;
@@ -206,17 +208,25 @@ void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
 }
 
 void Scheduler::dispatch() {
+  const int per_run = options_.threads_per_run;
+  // Runs that can be in flight at once: one per thread, or one per `per_run` threads.
+  const int capacity = per_run > 0 ? options_.jobs / per_run : options_.jobs;
   std::vector<std::size_t> ready = take_ready();
   // Dynamic runs (bisection probes, refinement points) join as soon as a worker would
   // otherwise idle; a proposal found done by an earlier session leads to the next one.
   // A study may add runs that need no idle worker (refinement: one per branch), so it is
   // asked every time; `idle` tells one that splits work by workers (k-section) how many.
   for (;;) {
-    const int idle = options_.jobs - static_cast<int>(in_flight_.size() + ready.size());
+    const int idle = capacity - static_cast<int>(in_flight_.size() + ready.size());
     if (!add_generated_runs(std::max(idle, 0))) break;
     ready = take_ready();
   }
   int free = options_.jobs - used_slots_;
+  if (per_run > 0) {  // fixed threads per run: whole runs' worth of free threads only
+    const int n = std::min<int>(static_cast<int>(ready.size()), free / per_run);
+    for (int k = 0; k < n; ++k) start(ready[k], per_run);
+    return;
+  }
   reclaim_threads(ready.size(), free);
   if (ready.empty() || free <= 0) return;
   // The free threads shared out among the ready runs, the first ones getting the remainder.
