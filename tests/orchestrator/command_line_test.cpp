@@ -14,6 +14,7 @@
 #include <fstream>
 #include <thread>
 
+#include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/engine/kernel_variant.hpp"
 #include "sweep/orchestrator/provenance.hpp"
@@ -22,55 +23,14 @@
 namespace sweep::orchestrator {
 namespace {
 
+using testing::Finished;
 using testing::ScratchDir;
+using testing::slurp;
+using testing::spawn;
+using testing::still_running;
+using testing::sweep;
+using testing::wait_for;
 namespace fs = std::filesystem;
-
-struct Finished {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = SWEEP_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(120);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-Finished wait_for(const ScratchDir& dir, pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Finished f;
-  f.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  f.out = slurp(dir.file("stdout.txt"));
-  f.err = slurp(dir.file("stderr.txt"));
-  return f;
-}
-
-Finished sweep(const ScratchDir& dir, const std::vector<std::string>& args) {
-  return wait_for(dir, spawn(dir, args));
-}
-
-bool still_running(pid_t pid) {
-  siginfo_t info{};
-  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-         info.si_pid == 0;
-}
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

@@ -18,6 +18,7 @@
 #include <set>
 #include <thread>
 
+#include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/sqlite_connection.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -25,7 +26,16 @@
 namespace sweep::orchestrator {
 namespace {
 
+using testing::Finished;
 using testing::ScratchDir;
+using testing::slurp;
+using testing::still_running;
+using testing::wait_for;
+
+// Starts `program ARGS...` in its own process group: nothing here signals the test runner.
+pid_t spawn_in_group(const ScratchDir& dir, const std::vector<std::string>& command) {
+  return testing::spawn_command(dir, command, {0, true});
+}
 namespace fs = std::filesystem;
 
 const std::string kMpiexec = SWEEP_MPIEXEC;  // "" when built without MPI
@@ -41,49 +51,6 @@ const char* kStudy = R"({
   "Cv": {"from": 0.5, "to": 2, "step": 0.5}
 })";
 constexpr int kRuns = 16;
-
-struct Finished {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Starts `program ARGS...`, stdout and stderr to files in `dir`.
-pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& command) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // its own process group: nothing here signals the test runner
-    std::vector<std::string> copy = command;
-    std::vector<char*> argv;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(120);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-Finished wait_for(const ScratchDir& dir, pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Finished f;
-  f.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  f.out = slurp(dir.file("stdout.txt"));
-  f.err = slurp(dir.file("stderr.txt"));
-  return f;
-}
-
-bool still_running(pid_t pid) {
-  siginfo_t info{};
-  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-         info.si_pid == 0;
-}
 
 std::vector<std::string> mpirun(int ranks, const std::vector<std::string>& args) {
   std::vector<std::string> command = {kMpiexec, "--allow-run-as-root", "--oversubscribe",
@@ -203,8 +170,8 @@ class MpiRun : public ::testing::Test {
   // The thread pool's database of the study, the reference.
   std::string thread_pool_db() {
     const std::string db = dir_.file("pool.db");
-    const Finished f =
-        wait_for(dir_, spawn(dir_, sweep_alone({"run", study_, "--db", db, "--jobs", "2"})));
+    const Finished f = wait_for(
+        dir_, spawn_in_group(dir_, sweep_alone({"run", study_, "--db", db, "--jobs", "2"})));
     EXPECT_EQ(f.code, 0) << f.err;
     return db;
   }
@@ -217,7 +184,8 @@ TEST_F(MpiRun, ThreeRanksGiveTheThreadPoolsRunIdsAndBitIdenticalResults) {
   const std::string pool = thread_pool_db();
   const std::string db = dir_.file("mpi.db");
   const Finished f = wait_for(
-      dir_, spawn(dir_, mpirun(3, {"run", study_, "--db", db, "--checkpoint-interval", "0.05"})));
+      dir_, spawn_in_group(
+                dir_, mpirun(3, {"run", study_, "--db", db, "--checkpoint-interval", "0.05"})));
   ASSERT_EQ(f.code, 0) << f.out << f.err;
   EXPECT_NE(f.out.find("2 MPI worker ranks x 1 thread per run"), std::string::npos) << f.out;
   EXPECT_NE(f.out.find("mpi: " + std::to_string(kRuns) + " runs on 2 worker ranks"),
@@ -236,12 +204,13 @@ TEST_F(MpiRun, KillNineOfAWorkerRankThenTheSameCommandLosesNothingAndRepeatsNoth
   const std::string db = dir_.file("mpi.db");
   const std::vector<std::string> command =
       mpirun(3, {"run", study_, "--db", db, "--checkpoint-interval", "0.05"});
-  const pid_t launcher = spawn(dir_, command);
+  const pid_t launcher = spawn_in_group(dir_, command);
   // Some runs recorded, and a checkpoint a worker streamed stored by rank 0.
   ASSERT_TRUE(wait_for_progress(launcher, db, 3, 1)) << "the study ended before the kill";
   {  // `sweep status` reads the database while rank 0 writes it
     ScratchDir other;
-    const Finished status = wait_for(other, spawn(other, sweep_alone({"status", "--db", db})));
+    const Finished status =
+        wait_for(other, spawn_in_group(other, sweep_alone({"status", "--db", db})));
     EXPECT_EQ(status.code, 0) << status.err;
     if (still_running(launcher)) {  // it was running all along
       EXPECT_NE(status.out.find("a `sweep run` is writing to it now"), std::string::npos)
@@ -261,7 +230,7 @@ TEST_F(MpiRun, KillNineOfAWorkerRankThenTheSameCommandLosesNothingAndRepeatsNoth
     EXPECT_EQ(store.integrity_check(), "ok");
   }
 
-  const Finished resumed = wait_for(dir_, spawn(dir_, command));
+  const Finished resumed = wait_for(dir_, spawn_in_group(dir_, command));
   ASSERT_EQ(resumed.code, 0) << resumed.out << resumed.err;
   EXPECT_NE(resumed.out.find(std::to_string(before.size()) + " were already done"),
             std::string::npos)
@@ -282,7 +251,7 @@ TEST_F(MpiRun, SigtermToEveryRankCheckpointsTheRunsInFlightAndRankZeroExits130) 
   // Checkpoints only on the signal: the interval is far longer than the study.
   const std::vector<std::string> command =
       mpirun(3, {"run", study_, "--db", db, "--checkpoint-interval", "3600"});
-  const pid_t launcher = spawn(dir_, command);
+  const pid_t launcher = spawn_in_group(dir_, command);
   ASSERT_TRUE(wait_for_progress(launcher, db, 2, 0)) << "the study ended before the signal";
   // As Slurm's --signal does: every task gets SIGTERM.
   for (int rank = 0; rank < 3; ++rank) {
@@ -298,7 +267,7 @@ TEST_F(MpiRun, SigtermToEveryRankCheckpointsTheRunsInFlightAndRankZeroExits130) 
     EXPECT_LT(scalar(check, "SELECT COUNT(*) FROM results"), kRuns);
     EXPECT_GE(scalar(check, "SELECT COUNT(*) FROM checkpoints"), 1) << "nothing checkpointed";
   }
-  const Finished resumed = wait_for(dir_, spawn(dir_, command));
+  const Finished resumed = wait_for(dir_, spawn_in_group(dir_, command));
   ASSERT_EQ(resumed.code, 0) << resumed.out << resumed.err;
   EXPECT_EQ(compare_databases(thread_pool_db(), db), "");
 }
@@ -308,7 +277,8 @@ TEST(MpiUnavailable, UnderALauncherABuildWithoutMpiSaysHowToGetItAndExitsTwo) {
   ScratchDir dir;
   const std::string db = dir.file("x.db");
   setenv("OMPI_COMM_WORLD_SIZE", "2", 1);  // what mpirun sets
-  const pid_t pid = spawn(dir, sweep_alone({"run", dir.write("s.json", kStudy), "--db", db}));
+  const pid_t pid =
+      spawn_in_group(dir, sweep_alone({"run", dir.write("s.json", kStudy), "--db", db}));
   unsetenv("OMPI_COMM_WORLD_SIZE");
   const Finished f = wait_for(dir, pid);
   EXPECT_EQ(f.code, 2);

@@ -14,73 +14,21 @@
 #include <map>
 #include <thread>
 
+#include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/store.hpp"
 
 namespace sweep::orchestrator {
 namespace {
 
+using testing::Finished;
 using testing::ScratchDir;
+using testing::slurp;
+using testing::spawn;
+using testing::still_running;
+using testing::sweep;
+using testing::wait_for;
 namespace fs = std::filesystem;
-
-struct Finished {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Starts `sweep ARGS...` with stdout and stderr sent to files in `dir`. A non-zero
-// `file_size_limit` (bytes) makes writes past it fail as on a full disk (RLIMIT_FSIZE, with
-// SIGXFSZ ignored so that write() returns EFBIG).
-pid_t spawn(const ScratchDir& dir, const std::vector<std::string>& args,
-            rlim_t file_size_limit = 0) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (file_size_limit > 0) {
-      signal(SIGXFSZ, SIG_IGN);
-      const rlimit limit{file_size_limit, file_size_limit};
-      if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(121);
-    }
-    std::vector<char*> argv;
-    std::string binary = SWEEP_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(120);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-Finished wait_for(const ScratchDir& dir, pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Finished f;
-  f.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  f.out = slurp(dir.file("stdout.txt"));
-  f.err = slurp(dir.file("stderr.txt"));
-  return f;
-}
-
-Finished sweep(const ScratchDir& dir, const std::vector<std::string>& args) {
-  return wait_for(dir, spawn(dir, args));
-}
-
-// Whether `pid` is still running (without reaping it). Polling loops below wait on the
-// child's progress until it is there or the child has ended, never for a fixed number of
-// sleeps, which a loaded machine can outlast.
-bool still_running(pid_t pid) {
-  siginfo_t info{};
-  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-         info.si_pid == 0;
-}
 
 // Room the fault test leaves on the "disk" beyond the database: enough to register the
 // study and record a run or two, not the whole study.
