@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "sweep/engine/crowd_force.hpp"
+#include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 
@@ -21,7 +22,11 @@ void add_forces_command(CLI::App& app) {
   cmd->callback([config_path, state_path] {
     try {
       const orchestrator::RunConfig config = orchestrator::load_run_config(*config_path);
-      const engine::ParticleState state = engine::read_state_csv(*state_path);
+      std::vector<int> lines;
+      const engine::ParticleState state = engine::read_state_csv(*state_path, lines);
+      // The same checks as `simulate --initial`: a state without walls, twins or agents
+      // outside the ring is refused with its lines, not evaluated.
+      engine::check_arena_state(state, lines, config.sim.model.d, *state_path);
       const engine::ForceField field = engine::compute_forces(config.sim.model, state);
       std::cout.precision(17);
       std::cout << "index,fx,fy,vcx,vcy,neighbours\n";

@@ -26,6 +26,16 @@
 namespace sweep::orchestrator {
 namespace {
 
+// Readers warn about a damaged database (`sweep run` refuses one) and go on.
+void warn_if_damaged(Store& store, const std::string& db_path, std::ostream& err) {
+  std::string check = store.quick_check();
+  if (check == "ok") return;
+  std::replace(check.begin(), check.end(), '\n', ' ');
+  err << "warning: " << db_path << " is damaged (quick_check: " << check.substr(0, 300)
+      << "); what it reports may be wrong or incomplete; recover it with `sqlite3 " << db_path
+      << " .recover | sqlite3 recovered.db`\n";
+}
+
 // One `sweep run` writes to a database at a time: an open-file-description lock on a file
 // beside it (the kernel drops it when the process dies, even by kill -9).
 struct flock whole_file_lock(short type) {
@@ -319,12 +329,7 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
       out << db_path << ": no studies yet\n";
       return 0;
     }
-    if (std::string check = store.quick_check(); check != "ok") {
-      std::replace(check.begin(), check.end(), '\n', ' ');
-      err << "warning: " << db_path << " is damaged (quick_check: " << check.substr(0, 300)
-          << "); what it reports may be wrong or incomplete; recover it with `sqlite3 " << db_path
-          << " .recover | sqlite3 recovered.db`\n";
-    }
+    warn_if_damaged(store, db_path, err);
     const bool active = writer_active(db_path);
     out << db_path << ": "
         << (active ? "a `sweep run` is writing to it now" : "no `sweep run` active") << "\n";
@@ -388,6 +393,7 @@ int run_query(const std::string& db_path, const std::string& sql, bool csv, std:
   try {
     check_database_path(db_path);
     Store store(db_path, Store::Access::read_only);
+    warn_if_damaged(store, db_path, err);
     store.set_query_timeout(timeout_s);
     using Row = std::vector<std::optional<std::string>>;
     std::size_t rows = 0;

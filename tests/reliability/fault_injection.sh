@@ -164,6 +164,7 @@ echo "== state files"
 printf '{"model": {"R_over_d": 4}, "run": {"steady_state": false, "equilibration_time": 0.1, "measurement_time": 0.1, "sample_interval": 0.05}}' >short.json
 printf 'kind,x,y,vx,vy\nagent,0,0,0,0\nagent,0.5,0,0,0\n' >nowalls.csv
 run_case "a state without wall rows (a segfault before)" 2 "0 wall rows" "$SWEEP" simulate short.json --initial nowalls.csv --out simout
+run_case "sweep forces refuses a state without wall rows too" 2 "0 wall rows" "$SWEEP" forces short.json --state nowalls.csv
 # A ring of 60 walls on radius 2.25 m; agents given as "x y" pairs.
 walls() { awk 'BEGIN { for (k = 0; k < 60; k++) printf "wall,%.17g,%.17g,0,0\n", 2.25 * cos(2 * 3.141592653589793 * k / 60), 2.25 * sin(2 * 3.141592653589793 * k / 60) }'; }
 state() {
@@ -238,6 +239,7 @@ page=$(sqlite3 damaged.sqlite "SELECT MAX(pageno) FROM dbstat WHERE name = 'samp
 dd if=/dev/urandom of=damaged.sqlite bs=4096 seek=$((page - 1)) count=1 conv=notrunc 2>/dev/null
 run_case "sweep run refuses a database with damaged data, pointing to .recover" 2 "damaged \(quick_check.*\.recover" "$SWEEP" run tiny.json --db damaged.sqlite
 run_case "sweep status warns about a damaged database" 0 "warning: .*damaged" "$SWEEP" status --db damaged.sqlite
+run_case "sweep query warns about a damaged database" 0 "warning: .*damaged" "$SWEEP" query --db damaged.sqlite "SELECT COUNT(*) FROM studies"
 cp tiny.sqlite damaged2.sqlite
 dd if=/dev/urandom of=damaged2.sqlite bs=4096 seek=1 count=3 conv=notrunc 2>/dev/null
 run_case "sweep run refuses a database with a damaged schema, pointing to .recover" 2 "\.recover" "$SWEEP" run tiny.json --db damaged2.sqlite
