@@ -114,6 +114,8 @@ ResultsDatabase::ResultsDatabase(const std::string& path) : path_(path) {
     // The orchestrator owns the schema; a database of another layout may not hold the
     // tables and views the figures read.
     orchestrator::require_current_schema(*db_);
+    // Figures only read: the same guard as `sweep query` (no write, no ATTACH, no setting).
+    db_->allow_reads_only();
   } catch (const orchestrator::StoreError& error) {
     throw ResultsError(error.what());
   }

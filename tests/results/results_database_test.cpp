@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "../orchestrator/scratch_dir.hpp"
 #include "sweep/orchestrator/sqlite_connection.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -33,6 +35,19 @@ TEST(ResultsDatabase, RefusesASecondStatement) {
   const std::string error = message_of(db, "SELECT 1 AS one; SELECT 2 AS two");
   EXPECT_NE(error.find("r.db: one SQL statement at a time"), std::string::npos) << error;
   EXPECT_NE(error.find("SELECT 2 AS two"), std::string::npos) << error;
+}
+
+TEST(ResultsDatabase, ReadsOnlyWhateverTheSql) {
+  ScratchDir dir;
+  const std::string path = dir.file("r.db");
+  { orchestrator::Store store(path, orchestrator::Store::Access::read_write); }
+  const ResultsDatabase db(path);
+  EXPECT_NE(message_of(db, "DELETE FROM studies"), "");
+  EXPECT_NE(message_of(db, "ATTACH DATABASE '" + dir.file("other.db") + "' AS other"), "");
+  EXPECT_NE(message_of(db, "VACUUM INTO '" + dir.file("copy.db") + "'"), "");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("other.db")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("copy.db")));
+  EXPECT_EQ(message_of(db, "SELECT COUNT(*) AS n FROM studies"), "");
 }
 
 TEST(ResultsDatabase, TypedValuesAndParameters) {
