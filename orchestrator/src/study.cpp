@@ -172,4 +172,14 @@ void check_study_runs(double runs, const std::string& how, const std::string& fi
            " are allowed in one study file (split it, or coarsen the lists)");
 }
 
+void check_study_cost(double agent_steps, const std::string& file) {
+  if (agent_steps <= kMaxStudyAgentSteps) return;
+  char count[64];
+  std::snprintf(count, sizeof count, "%.3g agent-steps (%.3g core-years at 5e7/s)", agent_steps,
+                agent_steps / 5e7 / 3.15e7);
+  throw ConfigError(file + ": the study's runs cost up to " + std::string(count) + "; at most " +
+                    "1e16 are allowed in one study file (check max_time, the arena sizes and "
+                    "the lists)");
+}
+
 }  // namespace sweep::orchestrator

@@ -21,6 +21,7 @@
 #include "sweep/orchestrator/stop_signal.hpp"
 #include "sweep/orchestrator/store.hpp"
 #include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/study_size.hpp"
 #include "sweep/orchestrator/value_list.hpp"
 
 namespace sweep::orchestrator {
@@ -222,6 +223,12 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     graph = study->expand([&](const std::string& run_id) -> std::optional<RunConfig> {
       return reader ? reader->done_run_config(run_id) : std::nullopt;
     });
+    double most = 0;  // agent-steps of every run at its cap, the dynamic ones' bound too
+    for (const RunNode& node : graph.nodes())
+      if (!node.external) most += run_cost(node.config).max_particle_steps();
+    for (const RunConfig& config : study->dynamic_estimate(graph).configs)
+      most += run_cost(config).max_particle_steps();
+    check_study_cost(most, options.study_file);
   } catch (const ConfigError& error) {
     err << "error: " << error.what() << "\n";
     return 2;

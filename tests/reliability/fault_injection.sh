@@ -144,6 +144,13 @@ cat >hugehyst.json <<'JSON'
  "R_over_d": {"from": 4, "to": 5, "count": 1000}, "Cv": {"from": 1, "to": 2, "count": 1000}}
 JSON
 run_case "a 2e6-run hysteresis study is refused with its count" 2 "2e\+06 runs" "$SWEEP" run hugehyst.json --dry-run
+cat >costly.json <<'JSON'
+{"name": "costly", "kind": "grid", "model": {"R_over_d": 1000},
+ "run": {"steady_state": {"min_time": 100, "window": 50, "max_time": 1e7}, "measurement_time": 100},
+ "axes": {"Cv": [1, 2]}}
+JSON
+run_case "a study of few but absurdly long runs is refused with its agent-steps" 2 "1.22e\+17 agent-steps" "$SWEEP" run costly.json --dry-run --db costly.sqlite
+[ ! -e costly.sqlite ] && pass "  ... and no database created" || fail "the refused costly study created its database"
 printf '{"model": {"R_over_d": 1e6}}' >hugearena.json
 start=$(date +%s%N)
 run_case "an arena of 3e12 agents is refused with the memory" 2 "GB of memory" "$SWEEP" simulate hugearena.json --out simout

@@ -16,4 +16,13 @@ inline constexpr double kMaxStudyRuns = 100000;
 void check_study_runs(double runs, const std::string& how, const std::string& file,
                       const std::string& json_path);
 
+/// Most agent-steps a study's runs may cost at their caps (max_time): 1e16 is about six
+/// years of one core at 5e7 particle-steps/s; more is a typo (a cap or an arena 1000x too
+/// large), not a study.
+inline constexpr double kMaxStudyAgentSteps = 1e16;
+
+/// Refuses (ConfigError naming `file`) a study whose runs, at their caps, cost more than
+/// kMaxStudyAgentSteps `agent_steps`.
+void check_study_cost(double agent_steps, const std::string& file);
+
 }  // namespace sweep::orchestrator
