@@ -209,7 +209,6 @@ TEST(Refinement, StudyFileErrorsNameTheField) {
   }
 }
 
-
 // Order that sets in gradually: Vavg ramps from 0.05 to 0.8 over Cv 2.2 .. 2.8 (forward;
 // 1.0 .. 1.6 backward), so bisection cannot find one sharp step of width 0.1.
 RunOutcome ramping_crowd(const RunNode& node) {
@@ -279,7 +278,6 @@ TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
     EXPECT_LT(std::stod(*row[1]), 1.6);
   }
 }
-
 
 // A grid chained along Cv: the jump moves with beta (Cv_crit = 100 beta + 0.3); refinement
 // brackets it per beta, and the phase_boundary view reports those brackets.

@@ -74,7 +74,6 @@ TEST(HysteresisFigures, LoopFigurePlotsVavgWithItsErrorBars) {
   }
 }
 
-
 // Sizes with a forward and a backward point at Cv = c (R/d)^-1 (times 1 + wobble).
 std::vector<SizeCriticalPoints> sizes_on_a_power_law(const std::vector<double>& R_over_d,
                                                      double wobble) {
