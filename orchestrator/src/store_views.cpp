@@ -11,18 +11,24 @@
 namespace sweep::orchestrator::store_detail {
 namespace {
 
+// critical_point_rule.hpp's test on the pair (V_<a>, err_<a>) -> (V_<b>, err_<b>), as SQL.
+std::string jump_rule_sql(const std::string& a, const std::string& b) {
+  const std::string jump = "(V_" + b + " - V_" + a + ")";
+  std::ostringstream rule;
+  rule.precision(17);
+  rule << "ABS" << jump << " >= " << kCriticalMinJump << " AND " << jump << " * " << jump
+       << " >= " << kCriticalMinSignificance * kCriticalMinSignificance << " * (err_" << a
+       << " * err_" << a << " + err_" << b << " * err_" << b << ")";
+  return rule.str();
+}
+
 // The critical points of each branch of the `hysteresis` view (critical_point_rule.hpp):
 // runs paired with their predecessor in the order the branch visits Cv (up forward, down
 // backward), the pair with the largest |dVavg| kept if it passes the rule. Per R/d and seed:
 // the forward and backward points, their mean, each bracket (Cv below and above, width)
 // and the pair's Vavg and standard errors in visit order.
 std::string critical_points_view() {
-  std::ostringstream rule;
-  rule.precision(17);
-  rule << "ABS(V_after - V_before) >= " << kCriticalMinJump
-       << " AND (V_after - V_before) * (V_after - V_before) >= "
-       << kCriticalMinSignificance * kCriticalMinSignificance
-       << " * (err_before * err_before + err_after * err_after)";
+  const std::string rule = jump_rule_sql("before", "after");
   std::string columns;
   for (const char* direction : {"forward", "backward"}) {
     const std::string d = direction, p = d.substr(0, 1) + ".";
@@ -57,7 +63,7 @@ point AS (
          V_before, V_after, err_before, err_after
   FROM ranked
   WHERE rank = 1 AND )sql" +
-         rule.str() + R"sql(),
+         rule + R"sql(),
 sizes AS (SELECT DISTINCT study, R_over_d, seed FROM h)
 SELECT z.study, z.R_over_d, z.seed, f.Cv_crit AS Cv_crit_forward, b.Cv_crit AS Cv_crit_backward,
        (f.Cv_crit + b.Cv_crit) / 2 AS Cv_crit_mean)sql" +
@@ -75,12 +81,7 @@ ORDER BY z.study, z.R_over_d, z.seed;
 // state changes, by the same rule as critical_points (Cv ascending; a chain in either
 // direction visits the same neighbouring pairs).
 std::string phase_boundary_view() {
-  std::ostringstream rule;
-  rule.precision(17);
-  rule << "ABS(V_above - V_below) >= " << kCriticalMinJump
-       << " AND (V_above - V_below) * (V_above - V_below) >= "
-       << kCriticalMinSignificance * kCriticalMinSignificance
-       << " * (err_below * err_below + err_above * err_above)";
+  const std::string rule = jump_rule_sql("below", "above");
   return R"sql(
 CREATE VIEW phase_boundary AS
 WITH g AS (
@@ -104,7 +105,7 @@ SELECT study, R_over_d, m, kn, beta, seed, (Cv_below + Cv_above) / 2 AS Cv_crit,
        Cv_below, Cv_above, Cv_above - Cv_below AS width, V_below, V_above, err_below, err_above
 FROM ranked
 WHERE rank = 1 AND )sql" +
-         rule.str() + R"sql(
+         rule + R"sql(
 ORDER BY study, R_over_d, m, kn, beta, seed;
 )sql";
 }
