@@ -1,10 +1,42 @@
 #include "sweep/orchestrator/sqlite_connection.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <set>
 
 namespace sweep::orchestrator {
 namespace {
+
+// A file: URI for `path` (for the immutable flag), its reserved characters escaped.
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (unsigned char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      uri += escaped;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+// A folder this process cannot write: read-only storage (a finished study on a DVD, a
+// read-only mount), where SQLite cannot put a reader's WAL index or lock beside the file.
+bool on_read_only_storage(const std::string& path) {
+  return ::access(std::filesystem::absolute(path).parent_path().c_str(), W_OK) != 0;
+}
+
+// Commits in a WAL file that the main file lacks (an immutable reader would not see them).
+bool wal_holds_commits(const std::string& path) {
+  std::error_code error;
+  const std::string wal = path + "-wal";
+  return std::filesystem::exists(wal, error) && std::filesystem::file_size(wal, error) > 0;
+}
 
 double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -264,6 +296,18 @@ SqliteTransaction::~SqliteTransaction() {
 void SqliteTransaction::commit() {
   connection_.execute("COMMIT");
   done_ = true;
+}
+
+std::unique_ptr<SqliteConnection> open_for_reading(const std::string& path, int flags) {
+  if (std::filesystem::exists(path) && on_read_only_storage(path)) {
+    if (wal_holds_commits(path))
+      throw StoreError(path + ": on read-only storage with commits still in " + path +
+                       "-wal (a `sweep run` did not end cleanly), which a reader cannot "
+                       "replay here; copy both files to writable storage and read them there");
+    return std::make_unique<SqliteConnection>(file_uri(path),
+                                              SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | flags);
+  }
+  return std::make_unique<SqliteConnection>(path, SQLITE_OPEN_READONLY | flags);
 }
 
 }  // namespace sweep::orchestrator

@@ -4,8 +4,6 @@
 
 #include "sweep/orchestrator/store.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -43,32 +41,6 @@ RunStatus status_from_name(const std::string& name) {
 }
 
 namespace {
-
-// A file: URI for `path` (for the immutable flag), its reserved characters escaped.
-std::string file_uri(const std::string& path) {
-  std::string uri = "file:";
-  for (unsigned char c : std::filesystem::absolute(path).string()) {
-    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
-      char escaped[4];
-      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
-      uri += escaped;
-    } else {
-      uri += static_cast<char>(c);
-    }
-  }
-  return uri + "?immutable=1";
-}
-
-// A database on read-only storage (a finished study on a DVD, a read-only mount) cannot
-// take a reader's WAL index beside it; such a file is read as immutable, which is exact
-// as long as no WAL file holds commits that the main file lacks.
-bool read_as_immutable(const std::string& path) {
-  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-  std::error_code error;
-  return ::access(folder.c_str(), W_OK) != 0 &&
-         std::filesystem::file_size(path + "-wal", error) == 0 &&
-         (!error || !std::filesystem::exists(path + "-wal"));
-}
 
 // PRAGMA quick_check's findings (every page's structure, not the indexes' contents), or ""
 // when there are none; a page too damaged to be walked is one of them.
@@ -116,12 +88,8 @@ Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Im
                        error.message());
     impl_->db = std::make_unique<SqliteConnection>(
         path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
-  } else if (std::filesystem::exists(path) && read_as_immutable(path)) {
-    impl_->db = std::make_unique<SqliteConnection>(
-        file_uri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_FULLMUTEX);
   } else {
-    impl_->db =
-        std::make_unique<SqliteConnection>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX);
+    impl_->db = open_for_reading(path, SQLITE_OPEN_FULLMUTEX);
   }
   SqliteConnection& db = *impl_->db;
   if (access == Access::read_only) {

@@ -104,7 +104,7 @@ ResultsDatabase::ResultsDatabase(const std::string& path) : path_(path) {
     throw ResultsError(path + ": no such database (run a study first: sweep run studies/...)");
   try {
     // A `sweep run` may be writing (WAL) at the same time: the connection waits for it.
-    db_ = std::make_unique<orchestrator::SqliteConnection>(path, SQLITE_OPEN_READONLY);
+    db_ = orchestrator::open_for_reading(path);
     db_->execute("PRAGMA query_only = ON");
     const SqlRows tables = query(
         "SELECT COUNT(*) AS n FROM sqlite_master WHERE type = 'table' AND name IN ('meta', "

@@ -158,9 +158,20 @@ std::map<std::string, std::string> done_runs(const std::string& db) {
   return runs;
 }
 
+// kStudy with runs long enough (~0.3 s each on a fast core) that a checkpoint is always
+// caught in flight: with kStudy's own runs a quiet machine ended the study in 0.6 s before
+// any checkpoint was seen.
+const char* kLongerStudy = R"({
+  "name": "cli", "kind": "hysteresis",
+  "model": {"R_over_d": 4, "crowd_interval": 1},
+  "run": {"steady_state": false, "equilibration_time": 2, "measurement_time": 6},
+  "R_over_d": [4, 5],
+  "Cv": {"from": 0.5, "to": 2, "step": 0.5}
+})";
+
 TEST(StudyCli, KillNineThenResumeLosesNothingAndRecordsNothingTwice) {
   ScratchDir dir;
-  const std::string study = dir.write("cli.json", kStudy);
+  const std::string study = dir.write("cli.json", kLongerStudy);
   const std::string db = dir.file("sweep.db");
   const pid_t pid =
       spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "0.05"});
@@ -245,7 +256,7 @@ TEST(StudyCli, AStoreFaultFailsLoudlyWithTheDatabaseAndSqlitesErrorNotAsAStop) {
   const rlim_t limit = static_cast<rlim_t>(fs::file_size(db)) + kFaultMarginBytes;
   const Finished faulted =
       wait_for(dir, spawn(dir, {"run", study, "--db", db, "--jobs", "1"}, limit));
-  EXPECT_EQ(faulted.code, 3) << faulted.err;
+  EXPECT_EQ(faulted.code, 2) << faulted.err;
   EXPECT_NE(faulted.err.find(db), std::string::npos) << faulted.err;
   EXPECT_NE(faulted.err.find("disk I/O error"), std::string::npos) << faulted.err;  // SQLite
   EXPECT_EQ(faulted.err.find("stopped:"), std::string::npos) << faulted.err;

@@ -220,9 +220,24 @@ if [ "$rows" -eq 3000003 ]; then pass "3e6 aligned rows streamed under a 400 MB 
 
 echo "== read-only storage"
 mkdir -p ro
-if mount -t tmpfs tmpfs ro 2>/dev/null && cp tiny.sqlite ro/ && mount -o remount,ro ro 2>/dev/null; then
+# The same database left in WAL mode (as a killed `sweep run` leaves it), its WAL checkpointed.
+cp tiny.sqlite tiny-wal.sqlite && sqlite3 tiny-wal.sqlite "PRAGMA journal_mode=WAL" >/dev/null
+# And one whose WAL still holds a commit (copied while a writer had it open).
+mkdir -p walc && cp tiny.sqlite walc/tiny-walc.sqlite && python3 -c "
+import shutil, sqlite3
+c = sqlite3.connect('walc/tiny-walc.sqlite'); c.execute('PRAGMA journal_mode=WAL')
+c.execute('CREATE TABLE scratch(a)'); c.commit()
+shutil.copy('walc/tiny-walc.sqlite', 'tiny-walc.sqlite'); shutil.copy('walc/tiny-walc.sqlite-wal', 'tiny-walc.sqlite-wal')"
+if mount -t tmpfs tmpfs ro 2>/dev/null && cp tiny.sqlite tiny-wal.sqlite tiny-walc.sqlite tiny-walc.sqlite-wal ro/ && mount -o remount,ro ro 2>/dev/null; then
   run_case "query on a read-only file system" 0 "^2$" "$SWEEP" query --csv --db ro/tiny.sqlite "SELECT COUNT(*) FROM results"
   run_case "status on a read-only file system" 0 "tiny" "$SWEEP" status --db ro/tiny.sqlite
+  run_case "plot on a read-only file system" 0 "" "$SWEEP" plot tiny --db ro/tiny.sqlite --out plot-ro
+  [ -s plot-ro/tiny/hysteresis_loops.svg ] && pass "plot on a read-only file system drew the loop" || fail "plot on a read-only file system drew no loop: $(ls -R plot-ro | head -c 300)"
+  run_case "query of a WAL-mode file on a read-only file system" 0 "^2$" "$SWEEP" query --csv --db ro/tiny-wal.sqlite "SELECT COUNT(*) FROM results"
+  run_case "plot of a WAL-mode file on a read-only file system" 0 "" "$SWEEP" plot tiny --db ro/tiny-wal.sqlite --out plot-ro-wal
+  [ -s plot-ro-wal/tiny/hysteresis_loops.svg ] && pass "plot of a WAL-mode file on a read-only file system drew the loop" || fail "plot of a WAL-mode file on a read-only file system drew no loop"
+  run_case "query of a file whose WAL holds commits, on a read-only file system: exit 2" 2 "commits still in" "$SWEEP" query --db ro/tiny-walc.sqlite "SELECT 1"
+  run_case "plot of a file whose WAL holds commits, on a read-only file system: exit 2" 2 "commits still in" "$SWEEP" plot tiny --db ro/tiny-walc.sqlite --out plot-ro-walc
   run_case "sweep run on a read-only file system: exit 2" 2 "" "$SWEEP" run tiny.json --db ro/tiny.sqlite
   umount ro
 else
@@ -290,7 +305,7 @@ cp tiny.sqlite full.sqlite
 limit=$(( $(stat -c %s full.sqlite) / 1024 + 64 ))  # 1 kB blocks: room for a run or two
 code=0
 (trap '' XFSZ; ulimit -f $limit; exec "$SWEEP" run slow.json --db full.sqlite --jobs 1 --checkpoint-interval 0.05) >full.txt 2>&1 || code=$?
-if [ $code -eq 3 ] && grep -q "disk I/O error\|database or disk is full\|File too large" full.txt; then pass "a full disk stops the run with exit 3 naming the error"; else fail "full disk: exit $code: $(head -c 600 full.txt)"; fi
+if [ $code -eq 2 ] && grep -q "disk I/O error\|database or disk is full\|File too large" full.txt; then pass "a full disk stops the run with exit 2 naming the error"; else fail "full disk: exit $code: $(head -c 600 full.txt)"; fi
 run_case "  ... and no run is marked failed" 0 "^0$" "$SWEEP" query --csv --db full.sqlite "SELECT COUNT(*) FROM runs WHERE status = 'failed'"
 run_case "  ... and a session with room finishes the study" 0 "" "$SWEEP" run slow.json --db full.sqlite --jobs 2
 

@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -95,6 +96,11 @@ class SqliteConnection {
   sqlite3* db_ = nullptr;
   double deadline_ = 0;  ///< steady-clock seconds; 0: none
 };
+
+/// A reader's connection to an existing file (SQLITE_OPEN_READONLY | `flags`). On a folder it
+/// cannot write (read-only storage), with no WAL file to replay, the file is opened as
+/// immutable: SQLite then needs no WAL index or lock beside it, in either journal mode.
+std::unique_ptr<SqliteConnection> open_for_reading(const std::string& path, int flags = 0);
 
 /// BEGIN IMMEDIATE on construction (the write lock up front, so no deadlock on upgrade);
 /// ROLLBACK unless commit() was called.

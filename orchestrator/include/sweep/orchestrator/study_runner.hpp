@@ -18,7 +18,10 @@
 
 namespace sweep::orchestrator {
 
-constexpr int kExitStoreFault = 3;
+// A database or disk fault during the run exits as bad input does: sweep cannot go on, and
+// nothing about the runs is wrong (they stay pending with their checkpoints); 1 is kept
+// for runs the physics failed.
+constexpr int kExitStoreFault = 2;
 constexpr int kExitStopped = 130;
 
 class Dispatcher;
