@@ -87,6 +87,13 @@ std::string scientific(double x) {
   return text;
 }
 
+// An SQL string literal of `text`.
+std::string sql_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
 int default_jobs() {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores > 0 ? static_cast<int>(cores) : 1;
@@ -133,25 +140,101 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
   }
   if (order.size() > shown) out << "  ... and " << order.size() - shown << " more branches\n";
 
-  double expected = 0, most = 0;
-  // Cost of the chain ending at each node: chained runs cannot overlap.
+  // Configs to time, one per system size, and the dynamic runs' configs with the graph's.
+  std::vector<const RunConfig*> configs;
+  for (const RunNode& node : graph.nodes())
+    if (!node.external) configs.push_back(&node.config);
+  const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
+  for (const RunConfig& probe : dynamic.configs) configs.push_back(&probe);
+  if (configs.empty()) return;
+
+  // The engine's speed at each system size, with as many runs at once as will run: a run's
+  // cost is its agent-steps over the rate measured at its own size.
+  const int concurrent =
+      std::max(1, std::min(jobs, static_cast<int>(std::thread::hardware_concurrency())));
+  std::map<int, const RunConfig*> sizes;
+  for (const RunConfig* config : configs) sizes.try_emplace(config->particle_count(), config);
+  std::map<int, double> rate;
+  try {
+    // At most 8 sizes are timed (0.3 s each); the others take the nearest timed size's rate.
+    const std::size_t stride = (sizes.size() + 7) / 8;
+    std::size_t k = 0;
+    for (const auto& [n, config] : sizes)
+      if (k++ % stride == 0 || n == sizes.rbegin()->first)
+        rate[n] = measure_throughput(*config, concurrent);
+  } catch (const std::exception& error) {
+    out << "engine throughput unknown: " << error.what() << "\n";
+    return;
+  }
+  const auto seconds_per_step = [&](int n) {
+    auto it = rate.lower_bound(n);
+    if (it == rate.end()) --it;
+    if (it != rate.begin() && it->first != n) {
+      const auto below = std::prev(it);
+      if (n - below->first < it->first - n) it = below;
+    }
+    return 1.0 / it->second;
+  };
+
+  // Runs that wait for the steady-state rule meet it later than their first chance; the
+  // finished ones in this database say how much later (this study's, else any study's).
+  double steady_factor = 1;
+  std::string steady_note =
+      "no finished steady-state runs in " + db_path +
+      " to learn from: each run taken as steady at its first chance (a lower bound)";
+  if (std::filesystem::exists(db_path)) {
+    try {
+      Store store(db_path, Store::Access::read_only);
+      const std::string rows =
+          "FROM runs WHERE status = 'done' AND est_particle_steps > 0 AND "
+          "json_type(config_json, '$.run.steady_state') = 'object'";
+      for (const bool own_study : {true, false}) {
+        const QueryTable t =
+            store.query("SELECT COUNT(*), SUM(1.0 * steps * N) / SUM(est_particle_steps) " + rows +
+                        (own_study ? " AND study = " + sql_quote(def.name) : std::string()));
+        const long n = t.rows.empty() || !t.rows[0][0] ? 0 : std::stol(*t.rows[0][0]);
+        if (n >= 3 && t.rows[0][1]) {
+          steady_factor = std::max(1.0, std::stod(*t.rows[0][1]));
+          char text[200];
+          std::snprintf(text, sizeof text,
+                        "the %ld finished steady-state runs of %s took %.2fx their "
+                        "first-chance agent-steps; the expected figures use that",
+                        n, own_study ? ("study " + def.name).c_str() : db_path.c_str(),
+                        steady_factor);
+          steady_note = text;
+          break;
+        }
+      }
+    } catch (const StoreError&) {
+    }
+  }
+  const auto expected_seconds = [&](const RunConfig& config) {
+    const RunCost cost = run_cost(config);
+    const bool steady = !config.slurry() && config.control().wait_for_steady;
+    return cost.expected_particle_steps() * (steady ? steady_factor : 1.0) *
+           seconds_per_step(config.particle_count());
+  };
+  const auto most_seconds = [&](const RunConfig& config) {
+    return run_cost(config).max_particle_steps() * seconds_per_step(config.particle_count());
+  };
+
+  double expected = 0, most = 0, work = 0, work_most = 0;
+  // Time of the chain ending at each node: chained runs cannot overlap.
   std::vector<double> path(graph.size(), 0), path_most(graph.size(), 0);
   double critical_path = 0, critical_path_most = 0;
-  const RunConfig* largest = nullptr;
   for (std::size_t i = 0; i < graph.size(); ++i) {
     const RunNode& node = graph.node(i);
     if (node.external) continue;
     const RunCost cost = run_cost(node.config);
     expected += cost.expected_particle_steps();
     most += cost.max_particle_steps();
-    path[i] = cost.expected_particle_steps() + (node.parent ? path[*node.parent] : 0);
-    path_most[i] = cost.max_particle_steps() + (node.parent ? path_most[*node.parent] : 0);
+    work += expected_seconds(node.config);
+    work_most += most_seconds(node.config);
+    path[i] = expected_seconds(node.config) + (node.parent ? path[*node.parent] : 0);
+    path_most[i] = most_seconds(node.config) + (node.parent ? path_most[*node.parent] : 0);
     critical_path = std::max(critical_path, path[i]);
     critical_path_most = std::max(critical_path_most, path_most[i]);
-    if (!largest || node.config.particle_count() > largest->particle_count())
-      largest = &node.config;
   }
-  const Study::DynamicEstimate dynamic = study.dynamic_estimate(graph);
   if (dynamic.runs > 0) {
     out << "  + " << dynamic.runs << " " << dynamic.noun << " " << dynamic.bound << ": "
         << dynamic.explanation << "\n";
@@ -159,29 +242,29 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
     for (const RunConfig& probe : dynamic.configs) {
       expected += run_cost(probe).expected_particle_steps();
       most += run_cost(probe).max_particle_steps();
-      longest_run = std::max(longest_run, run_cost(probe).expected_particle_steps());
-      longest_run_most = std::max(longest_run_most, run_cost(probe).max_particle_steps());
+      work += expected_seconds(probe);
+      work_most += most_seconds(probe);
+      longest_run = std::max(longest_run, expected_seconds(probe));
+      longest_run_most = std::max(longest_run_most, most_seconds(probe));
     }
     // Rounds that wait for one another after a branch's chain lengthen the critical path.
     critical_path += static_cast<double>(dynamic.rounds) * longest_run;
     critical_path_most += static_cast<double>(dynamic.rounds) * longest_run_most;
-    if (!largest && !dynamic.configs.empty()) largest = &dynamic.configs.front();
   }
-  out << "cost: " << scientific(expected) << " agent-steps expected (" << scientific(most)
-      << " if no run meets the steady-state rule before its cap)\n";
-  if (!largest) return;
-  try {
-    const double rate = measure_throughput(*largest);
-    const double wall = std::max(expected / (rate * jobs), critical_path / rate);
-    const double wall_most = std::max(most / (rate * jobs), critical_path_most / rate);
-    out << "engine: " << scientific(rate)
-        << " agent-steps/s per thread (measured on N = " << largest->particle_count() << ")\n";
-    out << "estimate with --jobs " << jobs << ": " << format_duration(wall) << " (at most "
-        << format_duration(wall_most) << "; the longest chain alone takes "
-        << format_duration(critical_path / rate) << " on one thread)\n";
-  } catch (const std::exception& error) {
-    out << "engine throughput unknown: " << error.what() << "\n";
-  }
+  out << "cost: " << scientific(expected) << " agent-steps at the first chance of every "
+      << "steady state (" << scientific(most) << " if no run meets the rule before its cap)\n";
+  out << "engine: ";
+  for (auto it = rate.begin(); it != rate.end(); ++it)
+    out << (it == rate.begin() ? "" : ", ") << scientific(it->second) << " at N = " << it->first;
+  out << " agent-steps/s per thread, " << concurrent << " run" << (concurrent == 1 ? "" : "s")
+      << " at a time (measured now)\n";
+  out << "steady state: " << steady_note << "\n";
+  // More jobs than CPUs share them: the runs at once are the CPUs.
+  const double wall = std::max(work / concurrent, critical_path);
+  const double wall_most = std::max(work_most / concurrent, critical_path_most);
+  out << "estimate with --jobs " << jobs << ": " << format_duration(wall) << " (at most "
+      << format_duration(wall_most) << "; the longest chain alone takes "
+      << format_duration(critical_path) << ")\n";
   if (std::filesystem::exists(db_path)) {
     try {
       Store store(db_path, Store::Access::read_only);

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "sweep/engine/circular_arena.hpp"
+
 namespace sweep::orchestrator {
 namespace {
 
@@ -58,6 +62,27 @@ TEST(CostEstimate, FixedEquilibrationAndSlurryRuns) {
   EXPECT_DOUBLE_EQ(grains.expected_sim_time_s, 7);
   EXPECT_DOUBLE_EQ(grains.max_sim_time_s, 7);
   EXPECT_DOUBLE_EQ(grains.expected_particle_steps(), 200 * 7 / 1e-4);  // 1.4e7
+}
+
+// The dry run times a crowd moving as a running one does (0.5-1.2 U), not at the slow
+// initial v0: how often the bins are rebuilt follows the speed.
+TEST(CostEstimate, TheTimedCrowdMovesAtItsSpeedScale) {
+  RunConfig config = crowd(300, 1e-3);
+  config.sim.arena.R = 5;
+  config.sim.model.beta = 0.04;  // U = sqrt(beta R) = sqrt(0.2) m/s
+  const engine::ParticleState initial = engine::initial_state(config.sim);
+  const engine::ParticleState timed = crowd_timing_state(config);
+  ASSERT_EQ(timed.size(), initial.size());
+  for (std::size_t i = 0; i < timed.n_agents; ++i) {
+    EXPECT_NEAR(timed.v[i].norm(), std::sqrt(0.2), 1e-12) << i;
+    EXPECT_NEAR(timed.v[i].normalized().dot(initial.v[i].normalized()), 1, 1e-12) << i;
+    EXPECT_EQ(timed.r[i], initial.r[i]);
+  }
+  for (std::size_t i = timed.n_agents; i < timed.size(); ++i) EXPECT_EQ(timed.v[i].norm(), 0);
+  // Two copies at once, one thread each: a rate per thread.
+  const double rate = measure_throughput(config, 2, 0.05);
+  EXPECT_GT(rate, 1e4);
+  EXPECT_LT(rate, 1e10);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,6 +88,37 @@ TEST(StudyCli, BadInputExitsTwoAndCreatesNoDatabase) {
   EXPECT_NE(external.err.find("which does not exist"), std::string::npos) << external.err;
   EXPECT_EQ(sweep(dir, {"run", dir.write("ok.json", kStudy), "--db", db, "--jobs", "0"}).code, 2);
   EXPECT_FALSE(fs::exists(dir.file("results")));
+}
+
+// The dry run scales each steady-state run's first-chance cost by how late the finished
+// runs in the database met the rule: SUM(steps N) / SUM(est_particle_steps), this study's.
+TEST(StudyCli, DryRunLearnsHowLateRunsMeetTheSteadyState) {
+  ScratchDir dir;
+  const std::string study = dir.write("steady.json", R"({
+    "name": "steady", "kind": "hysteresis", "model": {"R_over_d": 4},
+    "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 40}, "sample_interval": 0.25,
+            "measurement_time": 1},
+    "R_over_d": [4], "Cv": [0.5, 1, 2, 4], "directions": ["forward"]
+  })");
+  const std::string db = dir.file("sweep.db");
+  Finished f = sweep(dir, {"run", study, "--db", db, "--dry-run"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("no finished steady-state runs in " + db), std::string::npos) << f.out;
+  ASSERT_EQ(sweep(dir, {"run", study, "--db", db}).code, 0);
+
+  double factor = 0;
+  {
+    Store store(db, Store::Access::read_only);
+    factor = std::stod(
+        *store.query("SELECT SUM(1.0 * steps * N) / SUM(est_particle_steps) FROM runs").rows[0][0]);
+  }
+  ASSERT_GT(factor, 1) << "some run met the rule after its first chance";
+  f = sweep(dir, {"run", study, "--db", db, "--dry-run"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  char expected[120];
+  std::snprintf(expected, sizeof expected,
+                "the 4 finished steady-state runs of study steady took %.2fx", factor);
+  EXPECT_NE(f.out.find(expected), std::string::npos) << f.out;
 }
 
 TEST(StudyCli, DryRunRunStatusQueryAndRerun) {

@@ -2,6 +2,7 @@
 // What runs cost, in agent-steps (agents x time steps), and the engine's measured speed,
 // for the dry run's estimate and for ETAs.
 
+#include "sweep/engine/particle_state.hpp"
 #include "sweep/orchestrator/run_config.hpp"
 #include "sweep/orchestrator/run_graph.hpp"
 
@@ -17,8 +18,16 @@ struct RunCost {
 };
 RunCost run_cost(const RunConfig& config);
 
-/// Agent-steps per second of one engine thread on `config`'s system, measured by running
-/// it from its initial state for about `seconds` of wall time.
-double measure_throughput(const RunConfig& config, double seconds = 0.3);
+/// Agent-steps per second of one engine thread on `config`'s system while `concurrent`
+/// copies of it run at once, one thread each (a study's --jobs share the memory bus and the
+/// caches), measured for about `seconds` of wall time. A crowd system starts from its initial
+/// positions with every agent moving at the speed scale U = sqrt(beta R) in its random
+/// direction: a running crowd moves at 0.5-1.2 U, and how often the cell bins are rebuilt
+/// (a particle moved skin/2) follows the speed, while the initial v0 is slower.
+double measure_throughput(const RunConfig& config, int concurrent = 1, double seconds = 0.3);
+
+/// The crowd state measure_throughput times: `config`'s initial positions, every agent at
+/// speed U = sqrt(beta R) in its initial direction.
+engine::ParticleState crowd_timing_state(const RunConfig& config);
 
 }  // namespace sweep::orchestrator
