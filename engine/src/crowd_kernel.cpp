@@ -295,18 +295,27 @@ ForceField CrowdParticles::force_field(std::size_t agents, double mass) const {
   return field;
 }
 
-void CrowdParticles::permute(const std::vector<std::uint32_t>& order) {
-  std::vector<double> scratch;
-  for (std::vector<double>* values :
-       {&x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &counts, &mvx, &mvy, &mobile, &vcx, &vcy})
-    reorder(*values, order, scratch);
-  std::vector<int> int_scratch;
-  reorder(neighbours, order, int_scratch);
-  std::vector<std::uint32_t> id_scratch;
-  reorder(id, order, id_scratch);
+void CrowdParticles::permute(const std::vector<std::uint32_t>& order, WorkerTeam& team) {
+  const std::vector<std::vector<double>*> reals = {
+      &x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &counts, &mvx, &mvy, &mobile, &vcx, &vcy};
+  // One task per array: the reals, then the two integer arrays.
+  team.run(reals.size() + 2, [&](int, std::size_t begin, std::size_t end) {
+    std::vector<double> scratch;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (k < reals.size()) {
+        reorder(*reals[k], order, scratch);
+      } else if (k == reals.size()) {
+        std::vector<int> int_scratch;
+        reorder(neighbours, order, int_scratch);
+      } else {
+        std::vector<std::uint32_t> id_scratch;
+        reorder(id, order, id_scratch);
+      }
+    }
+  });
 }
 
-void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
+void CellGrid::build(CrowdParticles& particles, double min_side, double reach, WorkerTeam& team) {
   const std::size_t n = particles.size();
   const auto [xmin, xmax] = std::minmax_element(particles.bx.begin(), particles.bx.end());
   const auto [ymin, ymax] = std::minmax_element(particles.by.begin(), particles.by.end());
@@ -336,13 +345,15 @@ void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
   std::vector<std::uint32_t> order(n);
   std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
   for (std::uint32_t s : slot_of_id) order[next[static_cast<std::size_t>(cell_of[s])]++] = s;
-  for (std::size_t c = 0; c < cells; ++c)
-    std::sort(order.begin() + start[c], order.begin() + start[c + 1],
-              [&](std::uint32_t a, std::uint32_t b) {
-                const double xa = particles.bx[a], xb = particles.bx[b];
-                return xa < xb || (xa == xb && particles.id[a] < particles.id[b]);
-              });
-  particles.permute(order);
+  team.run(cells, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+      std::sort(order.begin() + start[c], order.begin() + start[c + 1],
+                [&](std::uint32_t a, std::uint32_t b) {
+                  const double xa = particles.bx[a], xb = particles.bx[b];
+                  return xa < xb || (xa == xb && particles.id[a] < particles.id[b]);
+                });
+  });
+  particles.permute(order, team);
 
   // Windows: in the own row, the particles after s up to reach in binned x; in a row above,
   // those within the half-width that reach leaves over the gap dy from s to the row's edge.
@@ -360,28 +371,30 @@ void CellGrid::build(CrowdParticles& particles, double min_side, double reach) {
     while (p < last && bx[p] <= key) ++p;
     return p;
   };
-  for (int row = 0; row < ny; ++row) {
-    const std::uint32_t first = row_begin(row), last = row_begin(row + 1);
-    std::uint32_t own = first, lo[2] = {0, 0}, hi[2] = {0, 0};
-    for (int q = 0; q < 2; ++q)
-      if (row + 1 + q < ny) lo[q] = hi[q] = row_begin(row + 1 + q);
-    for (std::uint32_t s = first; s < last; ++s) {
-      std::uint32_t* w = window.data() + kWindows * s;
-      own = upper(std::max(own, s + 1), s + 1, last, bx[s] + reach);
-      w[0] = own;
-      for (int q = 0; q < 2; ++q) {
-        const int above = row + 1 + q;
-        if (above >= ny) continue;
-        const std::uint32_t a = row_begin(above), b = row_begin(above + 1);
-        const double gap = std::max(0.0, y0 + above * side - by[s]);
-        const double half = std::sqrt(std::max(0.0, reach * reach - gap * gap));
-        lo[q] = lower(lo[q], a, b, bx[s] - half);
-        hi[q] = std::max(lo[q], upper(hi[q], a, b, bx[s] + half));
-        w[1 + 2 * q] = lo[q];
-        w[2 + 2 * q] = half > 0 ? hi[q] : lo[q];
+  team.run(static_cast<std::size_t>(ny), [&](int, std::size_t row_first, std::size_t row_end) {
+    for (int row = static_cast<int>(row_first); row < static_cast<int>(row_end); ++row) {
+      const std::uint32_t first = row_begin(row), last = row_begin(row + 1);
+      std::uint32_t own = first, lo[2] = {0, 0}, hi[2] = {0, 0};
+      for (int q = 0; q < 2; ++q)
+        if (row + 1 + q < ny) lo[q] = hi[q] = row_begin(row + 1 + q);
+      for (std::uint32_t s = first; s < last; ++s) {
+        std::uint32_t* w = window.data() + kWindows * s;
+        own = upper(std::max(own, s + 1), s + 1, last, bx[s] + reach);
+        w[0] = own;
+        for (int q = 0; q < 2; ++q) {
+          const int above = row + 1 + q;
+          if (above >= ny) continue;
+          const std::uint32_t a = row_begin(above), b = row_begin(above + 1);
+          const double gap = std::max(0.0, y0 + above * side - by[s]);
+          const double half = std::sqrt(std::max(0.0, reach * reach - gap * gap));
+          lo[q] = lower(lo[q], a, b, bx[s] - half);
+          hi[q] = std::max(lo[q], upper(hi[q], a, b, bx[s] + half));
+          w[1 + 2 * q] = lo[q];
+          w[2 + 2 * q] = half > 0 ? hi[q] : lo[q];
+        }
       }
     }
-  }
+  });
 }
 
 CrowdKernel::CrowdKernel(const ModelParams& model) : law_(model), unit_range_(model.eta <= 1) {}

@@ -14,6 +14,7 @@
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
+#include "worker_team.hpp"
 
 namespace sweep::engine {
 
@@ -40,8 +41,9 @@ struct CrowdParticles {
   /// weight * v of slots [begin, end): call after velocities change, before accumulating.
   void update_momenta(std::size_t begin, std::size_t end);
   ForceField force_field(std::size_t n_agents, double mass) const;
-  /// Reorders every array by `order` (new slot k takes old slot order[k]).
-  void permute(const std::vector<std::uint32_t>& order);
+  /// Reorders every array by `order` (new slot k takes old slot order[k]), the arrays
+  /// shared among the team's threads.
+  void permute(const std::vector<std::uint32_t>& order, WorkerTeam& team);
 };
 
 /// Square cells of side >= (h + skin)/2 over the particles' bounding box; building it sorts
@@ -57,8 +59,10 @@ struct CellGrid {
   static constexpr std::size_t kWindows = 5;
 
   /// Bins by the particles' binning positions (bx, by) and sorts by (cell, bx, id), so the
-  /// order depends on those positions alone; `reach` (<= 2 min_side) sets the windows.
-  void build(CrowdParticles& particles, double min_side, double reach);
+  /// order depends on those positions alone; `reach` (<= 2 min_side) sets the windows. The
+  /// cells' sorts and the rows' windows are shared among the team's threads (each is
+  /// independent of the others, so the grid does not depend on the thread count).
+  void build(CrowdParticles& particles, double min_side, double reach, WorkerTeam& team);
 };
 
 /// One force evaluation is accumulate() for phase 0 and then phase 1, then finish() over

@@ -216,7 +216,7 @@ struct Simulation::Impl {
     check_arena();
     // The margin keeps every pair within h + skin inside two cells despite round-off.
     const double reach = CrowdKernel::reach(model, skin);
-    grid.build(particles, reach / 2, reach);
+    grid.build(particles, reach / 2, reach, *team);
     if (crowd_interval > 1) contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
     share_tiles();
     ++rebuild_count;
