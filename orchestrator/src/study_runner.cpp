@@ -99,8 +99,10 @@ int default_jobs() {
   return cores > 0 ? static_cast<int>(cores) : 1;
 }
 
-void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ostream& out,
-                   const std::string& db_path) {
+// `jobs`: the --jobs of a local run, or the worker slots of an MPI run (remote), which
+// run on other machines' CPUs.
+void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool remote,
+                   std::ostream& out, const std::string& db_path) {
   const StudyDefinition& def = study.definition();
   out << "study " << def.name << " (" << def.kind << "): " << graph.run_count() << " runs in "
       << graph.chain_count() << " chain" << (graph.chain_count() == 1 ? "" : "s")
@@ -259,12 +261,17 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, std::ost
   out << " agent-steps/s per thread, " << concurrent << " run" << (concurrent == 1 ? "" : "s")
       << " at a time (measured now)\n";
   out << "steady state: " << steady_note << "\n";
-  // More jobs than CPUs share them: the runs at once are the CPUs.
-  const double wall = std::max(work / concurrent, critical_path);
-  const double wall_most = std::max(work_most / concurrent, critical_path_most);
-  out << "estimate with --jobs " << jobs << ": " << format_duration(wall) << " (at most "
-      << format_duration(wall_most) << "; the longest chain alone takes "
-      << format_duration(critical_path) << ")\n";
+  // Locally, more jobs than CPUs share them: the runs at once are the CPUs.
+  const int slots = remote ? jobs : concurrent;
+  const double wall = std::max(work / slots, critical_path);
+  const double wall_most = std::max(work_most / slots, critical_path_most);
+  out << "work: " << format_duration(work) << " on one thread (at most "
+      << format_duration(work_most) << ")\n";
+  out << "estimate with "
+      << (remote ? std::to_string(jobs) + " worker slots" : "--jobs " + std::to_string(jobs))
+      << (!remote && jobs > concurrent ? " on " + std::to_string(concurrent) + " CPUs" : "") << ": "
+      << format_duration(wall) << " (at most " << format_duration(wall_most)
+      << "; the longest chain alone takes " << format_duration(critical_path) << ")\n";
   if (std::filesystem::exists(db_path)) {
     try {
       Store store(db_path, Store::Access::read_only);
@@ -324,7 +331,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     if (options.dot)
       out << run_graph_dot(study->definition().name, graph);
     else
-      print_dry_run(*study, graph, jobs, out, options.db_path);
+      print_dry_run(*study, graph, jobs, options.remote != nullptr, out, options.db_path);
     return 0;
   }
   // The command that resumes this one: same file, database and overrides.
