@@ -318,6 +318,24 @@ void Store::set_query_timeout(double seconds) {
   impl_->db->set_deadline(seconds);
 }
 
+Store::SteadyStateLateness Store::steady_state_lateness(const std::string& study) {
+  std::lock_guard lock(impl_->mutex);
+  SqliteStatement q = impl_->db->prepare(R"sql(
+    SELECT COUNT(*), SUM(1.0 * r.steps * r.N) / SUM(r.est_particle_steps)
+    FROM runs r
+    WHERE r.status = 'done' AND r.est_particle_steps > 0
+      AND json_type(r.config_json, '$.run.steady_state') = 'object'
+      AND (?1 = '' OR r.run_id IN (SELECT run_id FROM study_runs WHERE study = ?1))
+  )sql");
+  q.bind(1, study);
+  SteadyStateLateness lateness;
+  if (q.step() && q.column_int(0) > 0) {
+    lateness.runs = static_cast<long>(q.column_int(0));
+    lateness.factor = q.column_double(1);
+  }
+  return lateness;
+}
+
 std::vector<StudyProgress> Store::progress(const std::string& study) {
   std::lock_guard lock(impl_->mutex);
   SqliteStatement q = impl_->db->prepare(R"sql(

@@ -87,13 +87,6 @@ std::string scientific(double x) {
   return text;
 }
 
-// An SQL string literal of `text`.
-std::string sql_quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
-  return quoted + "'";
-}
-
 int default_jobs() {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores > 0 ? static_cast<int>(cores) : 1;
@@ -187,25 +180,16 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool rem
   if (std::filesystem::exists(db_path)) {
     try {
       Store store(db_path, Store::Access::read_only);
-      const std::string rows =
-          "FROM runs WHERE status = 'done' AND est_particle_steps > 0 AND "
-          "json_type(config_json, '$.run.steady_state') = 'object'";
-      for (const bool own_study : {true, false}) {
-        const QueryTable t =
-            store.query("SELECT COUNT(*), SUM(1.0 * steps * N) / SUM(est_particle_steps) " + rows +
-                        (own_study ? " AND study = " + sql_quote(def.name) : std::string()));
-        const long n = t.rows.empty() || !t.rows[0][0] ? 0 : std::stol(*t.rows[0][0]);
-        if (n >= 3 && t.rows[0][1]) {
-          steady_factor = std::max(1.0, std::stod(*t.rows[0][1]));
-          char text[200];
-          std::snprintf(text, sizeof text,
-                        "the %ld finished steady-state runs of %s took %.2fx their "
-                        "first-chance agent-steps; the expected figures use that",
-                        n, own_study ? ("study " + def.name).c_str() : db_path.c_str(),
-                        steady_factor);
-          steady_note = text;
-          break;
-        }
+      Store::SteadyStateLateness late = store.steady_state_lateness(def.name);
+      std::string whose = "study " + def.name;
+      if (late.runs < 3) late = store.steady_state_lateness(), whose = db_path;
+      if (late.runs >= 3) {
+        steady_factor = std::max(1.0, late.factor);
+        char text[64];
+        std::snprintf(text, sizeof text, "%.2fx", steady_factor);
+        steady_note = "the " + std::to_string(late.runs) + " finished steady-state runs of " +
+                      whose + " took " + text +
+                      " their first-chance agent-steps; the expected figures use that";
       }
     } catch (const StoreError&) {
     }

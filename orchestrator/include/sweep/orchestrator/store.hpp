@@ -162,6 +162,14 @@ class Store {
   void set_query_timeout(double seconds);
   /// All studies, or the one named (empty if unknown).
   std::vector<StudyProgress> progress(const std::string& study = "");
+  /// How late the finished steady-state crowd runs met the rule: their agent-steps over
+  /// the first-chance agent-steps estimated when they were recorded, summed over the runs
+  /// of `study` (all studies' runs if empty). For the dry run's estimate.
+  struct SteadyStateLateness {
+    long runs = 0;
+    double factor = 1;  ///< SUM(steps N) / SUM(est_particle_steps); 1 when runs == 0
+  };
+  SteadyStateLateness steady_state_lateness(const std::string& study = "");
   /// "ok" or SQLite's list of problems.
   std::string integrity_check();
   /// The same from PRAGMA quick_check (the pages' structure; seconds on a large file).
