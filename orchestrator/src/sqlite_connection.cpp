@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -308,6 +309,26 @@ std::unique_ptr<SqliteConnection> open_for_reading(const std::string& path, int 
                                               SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | flags);
   }
   return std::make_unique<SqliteConnection>(path, SQLITE_OPEN_READONLY | flags);
+}
+
+// PRAGMA quick_check's findings (every page's structure, not the indexes' contents), or ""
+// when there are none; a page too damaged to be walked is one of them.
+std::string quick_check_problems(SqliteConnection& db) {
+  std::string problems;
+  int count = 0;
+  try {
+    SqliteStatement q = db.prepare("PRAGMA quick_check");
+    while (q.step()) {
+      std::string line = q.column_text(0);
+      if (line == "ok") continue;
+      std::replace(line.begin(), line.end(), '\n', ' ');
+      if (++count <= 3) problems += (problems.empty() ? "" : "; ") + line;
+    }
+  } catch (const StoreError& error) {
+    problems += (problems.empty() ? "" : "; ") + std::string(error.what());
+    ++count;
+  }
+  return count > 3 ? problems + "; ..." : problems;
 }
 
 }  // namespace sweep::orchestrator

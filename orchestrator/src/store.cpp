@@ -42,26 +42,6 @@ RunStatus status_from_name(const std::string& name) {
 
 namespace {
 
-// PRAGMA quick_check's findings (every page's structure, not the indexes' contents), or ""
-// when there are none; a page too damaged to be walked is one of them.
-std::string quick_check_problems(SqliteConnection& db) {
-  std::string problems;
-  int count = 0;
-  try {
-    SqliteStatement q = db.prepare("PRAGMA quick_check");
-    while (q.step()) {
-      std::string line = q.column_text(0);
-      if (line == "ok") continue;
-      std::replace(line.begin(), line.end(), '\n', ' ');
-      if (++count <= 3) problems += (problems.empty() ? "" : "; ") + line;
-    }
-  } catch (const StoreError& error) {
-    problems += (problems.empty() ? "" : "; ") + std::string(error.what());
-    ++count;
-  }
-  return count > 3 ? problems + "; ..." : problems;
-}
-
 // `sweep run` writes into no damaged file.
 void require_intact(SqliteConnection& db) {
   const std::string problems = quick_check_problems(db);

@@ -123,6 +123,10 @@ ResultsDatabase::ResultsDatabase(const std::string& path) : path_(path) {
 
 ResultsDatabase::~ResultsDatabase() = default;
 
+std::string ResultsDatabase::quick_check_problems() const {
+  return orchestrator::quick_check_problems(*db_);
+}
+
 SqlRows ResultsDatabase::query(const std::string& sql,
                                const std::vector<SqlValue>& parameters) const {
   try {

@@ -191,6 +191,12 @@ int plot_studies(const PlotOptions& options, std::ostream& out, std::ostream& er
   }
   try {
     const ResultsDatabase db(options.db_path);
+    // Readers warn about a damaged database and go on (`sweep run` refuses one).
+    if (const std::string problems = db.quick_check_problems(); !problems.empty())
+      err << "warning: " << options.db_path
+          << " is damaged (quick_check: " << problems.substr(0, 300)
+          << "); figures drawn from it may be wrong or incomplete; recover it with `sqlite3 "
+          << options.db_path << " .recover | sqlite3 recovered.db`\n";
     const std::vector<StudyRow> studies = known_studies(db);
     std::string known;
     for (const StudyRow& s : studies) known += (known.empty() ? "" : ", ") + s.name;

@@ -262,6 +262,7 @@ dd if=/dev/urandom of=damaged.sqlite bs=4096 seek=$((page - 1)) count=1 conv=not
 run_case "sweep run refuses a database with damaged data, pointing to .recover" 2 "damaged \(quick_check.*\.recover" "$SWEEP" run tiny.json --db damaged.sqlite
 run_case "sweep status warns about a damaged database" 0 "warning: .*damaged" "$SWEEP" status --db damaged.sqlite
 run_case "sweep query warns about a damaged database" 0 "warning: .*damaged" "$SWEEP" query --db damaged.sqlite "SELECT COUNT(*) FROM studies"
+run_case "sweep plot warns about a damaged database" 0 "warning: .*damaged" "$SWEEP" plot tiny --db damaged.sqlite --out plot-damaged
 cp tiny.sqlite damaged2.sqlite
 dd if=/dev/urandom of=damaged2.sqlite bs=4096 seek=1 count=3 conv=notrunc 2>/dev/null
 run_case "sweep run refuses a database with a damaged schema, pointing to .recover" 2 "\.recover" "$SWEEP" run tiny.json --db damaged2.sqlite

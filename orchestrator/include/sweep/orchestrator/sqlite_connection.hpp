@@ -102,6 +102,10 @@ class SqliteConnection {
 /// immutable: SQLite then needs no WAL index or lock beside it, in either journal mode.
 std::unique_ptr<SqliteConnection> open_for_reading(const std::string& path, int flags = 0);
 
+/// PRAGMA quick_check's findings (every page's structure, not the indexes' contents), at
+/// most three, or "" when there are none; a page too damaged to be walked is one of them.
+std::string quick_check_problems(SqliteConnection& db);
+
 /// BEGIN IMMEDIATE on construction (the write lock up front, so no deadlock on upgrade);
 /// ROLLBACK unless commit() was called.
 class SqliteTransaction {

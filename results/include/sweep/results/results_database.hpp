@@ -74,6 +74,8 @@ class ResultsDatabase {
   /// One statement with parameters bound to ?1, ?2, ...; a string holding a second
   /// statement is refused (ResultsError), not half run.
   SqlRows query(const std::string& sql, const std::vector<SqlValue>& parameters = {}) const;
+  /// PRAGMA quick_check's findings, "" for an intact file.
+  std::string quick_check_problems() const;
 
  private:
   std::string path_;
