@@ -239,6 +239,13 @@ TEST(CommandLine, VersionPrintsTheProvenanceOfThisBuild) {
   if (std::system(git.c_str()) == 0) {
     std::string head = slurp(head_file);
     head.erase(head.find_last_not_of("\n") + 1);
+    // A build older than the checkout (committed since, not rebuilt) names an ancestor.
+    const std::string ancestor = "git -C " + std::string(SWEEP_SOURCE_DIR) +
+                                 " merge-base --is-ancestor " + here.git_revision +
+                                 " HEAD 2>/dev/null";
+    if (here.git_revision != head && std::system(ancestor.c_str()) == 0)
+      GTEST_SKIP() << "this build is of " << here.git_revision << ", older than HEAD " << head
+                   << ": rebuild to check its revision";
     EXPECT_EQ(here.git_revision, head);
     EXPECT_TRUE(here.git_dirty == 0 || here.git_dirty == 1);
   }
