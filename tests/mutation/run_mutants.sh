@@ -21,10 +21,10 @@ while IFS= read -r entry; do
   OLD="$old" NEW="$new" LINE="$line" perl -pi -e \
     'if ($. == $ENV{LINE}) { my $o = quotemeta $ENV{OLD}; s/$o/$ENV{NEW}/ }' "$file"
   rm -f "$quick_db"
-  if ! cmake --build build -j2 >"/tmp/mutant-$id.build.log" 2>&1; then
+  if ! cmake --build build -j2 </dev/null >"/tmp/mutant-$id.build.log" 2>&1; then
     echo "$id: $file:$line: does not compile (killed by the compiler)"
   else
-    ctest --test-dir build -j2 --timeout 600 >"/tmp/mutant-$id.test.log" 2>&1
+    ctest --test-dir build -j2 --timeout 600 </dev/null >"/tmp/mutant-$id.test.log" 2>&1
     killed=$(sed -n '/The following tests FAILED/,$p' "/tmp/mutant-$id.test.log" |
              grep -oE '[0-9]+ - [^ ]+' | cut -d' ' -f3 | sort -u | paste -sd, -)
     if [[ -n "$killed" ]]; then echo "$id: $file:$line: killed by $killed"
