@@ -194,30 +194,34 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool rem
     } catch (const StoreError&) {
     }
   }
-  const auto expected_seconds = [&](const RunConfig& config) {
+  // One run's agent-steps and seconds on one thread, expected and at most.
+  struct Cost {
+    double steps = 0, steps_most = 0, seconds = 0, seconds_most = 0;
+  };
+  const auto cost_of = [&](const RunConfig& config) {
     const RunCost cost = run_cost(config);
     const bool steady = !config.slurry() && config.control().wait_for_steady;
-    return cost.expected_particle_steps() * (steady ? steady_factor : 1.0) *
-           seconds_per_step(config.particle_count());
-  };
-  const auto most_seconds = [&](const RunConfig& config) {
-    return run_cost(config).max_particle_steps() * seconds_per_step(config.particle_count());
+    const double per_step = seconds_per_step(config.particle_count());
+    return Cost{cost.expected_particle_steps(), cost.max_particle_steps(),
+                cost.expected_particle_steps() * (steady ? steady_factor : 1.0) * per_step,
+                cost.max_particle_steps() * per_step};
   };
 
-  double expected = 0, most = 0, work = 0, work_most = 0;
+  Cost total;
+  const auto add = [&](const Cost& c) {
+    total.steps += c.steps, total.steps_most += c.steps_most;
+    total.seconds += c.seconds, total.seconds_most += c.seconds_most;
+  };
   // Time of the chain ending at each node: chained runs cannot overlap.
   std::vector<double> path(graph.size(), 0), path_most(graph.size(), 0);
   double critical_path = 0, critical_path_most = 0;
   for (std::size_t i = 0; i < graph.size(); ++i) {
     const RunNode& node = graph.node(i);
     if (node.external) continue;
-    const RunCost cost = run_cost(node.config);
-    expected += cost.expected_particle_steps();
-    most += cost.max_particle_steps();
-    work += expected_seconds(node.config);
-    work_most += most_seconds(node.config);
-    path[i] = expected_seconds(node.config) + (node.parent ? path[*node.parent] : 0);
-    path_most[i] = most_seconds(node.config) + (node.parent ? path_most[*node.parent] : 0);
+    const Cost c = cost_of(node.config);
+    add(c);
+    path[i] = c.seconds + (node.parent ? path[*node.parent] : 0);
+    path_most[i] = c.seconds_most + (node.parent ? path_most[*node.parent] : 0);
     critical_path = std::max(critical_path, path[i]);
     critical_path_most = std::max(critical_path_most, path_most[i]);
   }
@@ -226,19 +230,18 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool rem
         << dynamic.explanation << "\n";
     double longest_run = 0, longest_run_most = 0;
     for (const RunConfig& probe : dynamic.configs) {
-      expected += run_cost(probe).expected_particle_steps();
-      most += run_cost(probe).max_particle_steps();
-      work += expected_seconds(probe);
-      work_most += most_seconds(probe);
-      longest_run = std::max(longest_run, expected_seconds(probe));
-      longest_run_most = std::max(longest_run_most, most_seconds(probe));
+      const Cost c = cost_of(probe);
+      add(c);
+      longest_run = std::max(longest_run, c.seconds);
+      longest_run_most = std::max(longest_run_most, c.seconds_most);
     }
     // Rounds that wait for one another after a branch's chain lengthen the critical path.
     critical_path += static_cast<double>(dynamic.rounds) * longest_run;
     critical_path_most += static_cast<double>(dynamic.rounds) * longest_run_most;
   }
-  out << "cost: " << scientific(expected) << " agent-steps at the first chance of every "
-      << "steady state (" << scientific(most) << " if no run meets the rule before its cap)\n";
+  out << "cost: " << scientific(total.steps) << " agent-steps at the first chance of every "
+      << "steady state (" << scientific(total.steps_most)
+      << " if no run meets the rule before its cap)\n";
   out << "engine: ";
   for (auto it = rate.begin(); it != rate.end(); ++it)
     out << (it == rate.begin() ? "" : ", ") << scientific(it->second) << " at N = " << it->first;
@@ -247,10 +250,10 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool rem
   out << "steady state: " << steady_note << "\n";
   // Locally, more jobs than CPUs share them: the runs at once are the CPUs.
   const int slots = remote ? jobs : concurrent;
-  const double wall = std::max(work / slots, critical_path);
-  const double wall_most = std::max(work_most / slots, critical_path_most);
-  out << "work: " << format_duration(work) << " on one thread (at most "
-      << format_duration(work_most) << ")\n";
+  const double wall = std::max(total.seconds / slots, critical_path);
+  const double wall_most = std::max(total.seconds_most / slots, critical_path_most);
+  out << "work: " << format_duration(total.seconds) << " on one thread (at most "
+      << format_duration(total.seconds_most) << ")\n";
   out << "estimate with "
       << (remote ? std::to_string(jobs) + " worker slots" : "--jobs " + std::to_string(jobs))
       << (!remote && jobs > concurrent ? " on " + std::to_string(concurrent) + " CPUs" : "") << ": "

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "recorded_runs.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/sqlite_connection.hpp"
 #include "sweep/orchestrator/store.hpp"
@@ -106,18 +107,7 @@ std::string compare_databases(const std::string& a, const std::string& b) {
   return differences;
 }
 
-// run_id -> "finished Vavg" of every recorded run: a run recorded again changes its time.
-std::map<std::string, std::string> done_runs(const std::string& db) {
-  Store store(db, Store::Access::read_only);
-  std::map<std::string, std::string> runs;
-  for (const auto& row :
-       store
-           .query("SELECT r.run_id, r.finished || ' ' || x.Vavg FROM runs r JOIN results x "
-                  "ON x.run_id = r.run_id")
-           .rows)
-    runs[*row[0]] = *row[1];
-  return runs;
-}
+using testing::done_runs;
 
 // Waits until the study in `db` has `results` runs recorded and at least `checkpoints`
 // checkpoints stored, or `pid` has ended.

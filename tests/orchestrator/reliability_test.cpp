@@ -79,13 +79,20 @@ std::unique_ptr<Study> two_runs() {
                      "r.json");
 }
 
+// two_runs() registered in `store`: its run graph.
+RunGraph register_two_runs(Store& store) {
+  const auto study = two_runs();
+  RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  return graph;
+}
+
 TEST(ReadOnlyStore, RefusesEveryWriteAndCreatesNoFile) {
   ScratchDir dir;
   const std::string db = dir.file("s.db");
   {
     Store writer(db, Store::Access::read_write);
-    const auto study = two_runs();
-    writer.register_study(study->definition(), study->expand({}));
+    register_two_runs(writer);
   }
   Store reader(db, Store::Access::read_only);
   for (const std::string& sql :
@@ -103,9 +110,7 @@ TEST(ReadOnlyStore, RefusesEveryWriteAndCreatesNoFile) {
 TEST(StoredCheckpoint, ChangedBytesAreDamageNotAResume) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
-  const auto study = two_runs();
-  const RunGraph graph = study->expand({});
-  store.register_study(study->definition(), graph);
+  const RunGraph graph = register_two_runs(store);
   const std::string id = graph.node(0).run_id;
   store.save_checkpoint(id, {1, 2, 3, 4, 5, 6, 7, 8}, 1.0, 2.0);
   ASSERT_EQ(store.checkpoint(id)->blob, (std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6, 7, 8}));
@@ -127,9 +132,7 @@ TEST(StoredCheckpoint, ChangedBytesAreDamageNotAResume) {
 TEST(StoredCheckpoint, AFailedRunDropsItsCheckpoint) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
-  const auto study = two_runs();
-  const RunGraph graph = study->expand({});
-  store.register_study(study->definition(), graph);
+  const RunGraph graph = register_two_runs(store);
   const std::string id = graph.node(0).run_id;
   store.save_checkpoint(id, {1, 2, 3}, 1.0, 2.0);
   store.record_failed(id, "blow-up", 3.0);
@@ -142,8 +145,7 @@ TEST(DamagedDatabase, IsRefusedForWritingWithAPointerToRecover) {
   const std::string db = dir.file("s.db");
   {
     Store store(db, Store::Access::read_write);
-    const auto study = two_runs();
-    store.register_study(study->definition(), study->expand({}));
+    register_two_runs(store);
     store.finish_writing();
   }
   const auto pages = fs::file_size(db) / 4096;
@@ -163,9 +165,7 @@ TEST(DamagedDatabase, IsRefusedForWritingWithAPointerToRecover) {
 TEST(StoreFault, UnderARunInFlightIsNotTheRunsFailure) {
   ScratchDir dir;
   Store store(dir.file("s.db"), Store::Access::read_write);
-  const auto study = two_runs();
-  const RunGraph graph = study->expand({});
-  store.register_study(study->definition(), graph);
+  const RunGraph graph = register_two_runs(store);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(dir.file("s.db").c_str(), &raw), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(raw, "DROP TABLE checkpoints", nullptr, nullptr, nullptr), SQLITE_OK);

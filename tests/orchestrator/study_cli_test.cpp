@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "recorded_runs.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/store.hpp"
 
@@ -178,17 +179,7 @@ TEST(StudyCli, FailedRunsGiveExitCodeOne) {
             std::string::npos);
 }
 
-std::map<std::string, std::string> done_runs(const std::string& db) {
-  Store store(db, Store::Access::read_only);
-  std::map<std::string, std::string> runs;
-  for (const auto& row :
-       store
-           .query("SELECT r.run_id, r.finished || ' ' || x.Vavg FROM runs r JOIN results x "
-                  "ON x.run_id = r.run_id")
-           .rows)
-    runs[*row[0]] = *row[1];
-  return runs;
-}
+using testing::done_runs;
 
 // kStudy with runs long enough (~0.3 s each on a fast core) that a checkpoint is always
 // caught in flight: with kStudy's own runs a quiet machine ended the study in 0.6 s before
