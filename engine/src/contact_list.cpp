@@ -1,5 +1,6 @@
 #include "contact_list.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace sweep::engine {
@@ -10,34 +11,57 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
   const double reach2 = reach * reach;
   const double* bx = p.bx.data();
   const double* by = p.by.data();
-  // The windows hold each pair once, the later slot in the earlier one's windows, and list
-  // them in ascending slot order; so does the fill below for each particle's list, whose
-  // pairs come thread by thread over ascending runs of slots: the same for any split.
+  const auto row_begin = [&](int row) {
+    return grid.start[static_cast<std::size_t>(row) * grid.nx];
+  };
+  start_.resize(n + 1);
+  start_[0] = 0;
   found_.resize(static_cast<std::size_t>(team.size()));
+  // Each thread finds the pairs of its run of slots [begin, end): those of its own slots'
+  // windows, and those in the windows of earlier slots that reach into the run (the windows
+  // of a slot span its own row and the two above, so these start two rows lower). The
+  // pairs come in ascending first slot, each first slot's partners ascending; so does each
+  // list filled from them: the same for any split.
   team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
-    auto& pairs = found_[static_cast<std::size_t>(thread)];
+    // Local, not found_[thread] itself: the threads' vector headers share a cache line.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs =
+        std::move(found_[static_cast<std::size_t>(thread)]);
     pairs.clear();
-    for (auto s = static_cast<std::uint32_t>(begin); s < end; ++s) {
+    const auto first = static_cast<std::uint32_t>(begin), last = static_cast<std::uint32_t>(end);
+    int row = static_cast<int>(std::upper_bound(grid.start.begin(), grid.start.end(), first) -
+                               grid.start.begin() - 1) /
+              grid.nx;
+    row = std::max(0, row - 2);
+    for (std::uint32_t s = row_begin(row); s < last; ++s) {
       const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
-      const std::uint32_t ranges[3][2] = {{s + 1, w[0]}, {w[1], w[2]}, {w[3], w[4]}};
+      // Partners of an earlier slot that lie in the run; of an own slot, all of them.
+      const std::uint32_t from = s < first ? first : 0;
+      const std::uint32_t ranges[3][2] = {{std::max(s + 1, from), w[0]},
+                                          {std::max(w[1], from), w[2]},
+                                          {std::max(w[3], from), w[4]}};
       for (const auto& range : ranges)
         for (std::uint32_t j = range[0]; j < range[1]; ++j) {
           const double dx = bx[s] - bx[j], dy = by[s] - by[j];
           if (dx * dx + dy * dy < reach2) pairs.emplace_back(s, j);
         }
     }
+    for (std::uint32_t s = first; s < last; ++s) start_[s + 1] = 0;
+    for (const auto& [s, j] : pairs) {
+      if (s >= first) ++start_[s + 1];
+      if (j >= first && j < last) ++start_[j + 1];
+    }
+    found_[static_cast<std::size_t>(thread)] = std::move(pairs);
   });
-  start_.assign(n + 1, 0);
-  for (const auto& pairs : found_)
-    for (const auto& [s, j] : pairs) ++start_[s + 1], ++start_[j + 1];
   for (std::size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
   partner_.resize(start_[n]);
-  std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
-  for (const auto& pairs : found_)
-    for (const auto& [s, j] : pairs) {
-      partner_[next[s]++] = j;
-      partner_[next[j]++] = s;
+  team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
+    const auto first = static_cast<std::uint32_t>(begin), last = static_cast<std::uint32_t>(end);
+    std::vector<std::uint32_t> next(start_.begin() + first, start_.begin() + last);
+    for (const auto& [s, j] : found_[static_cast<std::size_t>(thread)]) {
+      if (s >= first) partner_[next[s - first]++] = j;
+      if (j >= first && j < last) partner_[next[j - first]++] = s;
     }
+  });
 }
 
 namespace {

@@ -1,10 +1,13 @@
 #include "crowd_kernel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "sweep/engine/kernel_variant.hpp"
 #include "sweep/engine/simulation.hpp"
@@ -317,34 +320,61 @@ void CrowdParticles::permute(const std::vector<std::uint32_t>& order, WorkerTeam
 
 void CellGrid::build(CrowdParticles& particles, double min_side, double reach, WorkerTeam& team) {
   const std::size_t n = particles.size();
-  const auto [xmin, xmax] = std::minmax_element(particles.bx.begin(), particles.bx.end());
-  const auto [ymin, ymax] = std::minmax_element(particles.by.begin(), particles.by.end());
+  const auto threads = static_cast<std::size_t>(team.size());
+  // The bounding box, each thread over its run of slots.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<std::array<double, 4>> box(threads);
+  team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
+    std::array<double, 4> b = {kInf, -kInf, kInf, -kInf};
+    for (std::size_t s = begin; s < end; ++s) {
+      b[0] = std::min(b[0], particles.bx[s]), b[1] = std::max(b[1], particles.bx[s]);
+      b[2] = std::min(b[2], particles.by[s]), b[3] = std::max(b[3], particles.by[s]);
+    }
+    box[static_cast<std::size_t>(thread)] = b;
+  });
+  double xmin = kInf, xmax = -kInf, ymin = kInf, ymax = -kInf;
+  for (const auto& b : box)
+    xmin = std::min(xmin, b[0]), xmax = std::max(xmax, b[1]), ymin = std::min(ymin, b[2]),
+    ymax = std::max(ymax, b[3]);
   side = min_side;
-  x0 = (n ? *xmin : 0.0) - 0.5 * side;
-  y0 = (n ? *ymin : 0.0) - 0.5 * side;
-  const double width = (n ? *xmax : 0.0) - x0, height = (n ? *ymax : 0.0) - y0;
+  x0 = (n ? xmin : 0.0) - 0.5 * side;
+  y0 = (n ? ymin : 0.0) - 0.5 * side;
+  const double width = (n ? xmax : 0.0) - x0, height = (n ? ymax : 0.0) - y0;
   if (!(width / side < 1e5 && height / side < 1e5))
     throw BlowUpError("blow-up: particles spread over more than 1e5 cells");
   nx = static_cast<int>(width / side) + 1;
   ny = static_cast<int>(height / side) + 1;
   const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
 
-  std::vector<std::int32_t> cell_of(n);
-  std::vector<std::uint32_t> slot_of_id(n);
-  start.assign(cells + 1, 0);
-  for (std::size_t s = 0; s < n; ++s) {
-    const int cx = std::clamp(static_cast<int>((particles.bx[s] - x0) / side), 0, nx - 1);
-    const int cy = std::clamp(static_cast<int>((particles.by[s] - y0) / side), 0, ny - 1);
-    cell_of[s] = cy * nx + cx;
-    ++start[static_cast<std::size_t>(cell_of[s]) + 1];
-    slot_of_id[particles.id[s]] = static_cast<std::uint32_t>(s);
+  // Counting sort by cell, each thread counting and placing its run of slots, then each
+  // cell by binned x (ties by id): a row of cells is then sorted by x, and each particle's
+  // candidates in a row are one window of it. The order within a cell before its sort does
+  // not matter (no two particles compare equal), so neither does the split.
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::vector<std::uint32_t>> placed(threads);  // per thread: its next slot per cell
+  team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
+    std::vector<std::uint32_t> count(cells, 0);
+    for (std::size_t s = begin; s < end; ++s) {
+      const int cx = std::clamp(static_cast<int>((particles.bx[s] - x0) / side), 0, nx - 1);
+      const int cy = std::clamp(static_cast<int>((particles.by[s] - y0) / side), 0, ny - 1);
+      cell_of[s] = static_cast<std::uint32_t>(cy * nx + cx);
+      ++count[cell_of[s]];
+    }
+    placed[static_cast<std::size_t>(thread)] = std::move(count);
+  });
+  start.resize(cells + 1);
+  std::uint32_t total = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    start[c] = total;
+    for (auto& next : placed) total += std::exchange(next[c], total);
   }
-  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
-  // Counting sort by cell, then each cell by binned x (ties by id): a row of cells is then
-  // sorted by x, and each particle's candidates in a row are one window of it.
+  start[cells] = total;
   std::vector<std::uint32_t> order(n);
-  std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-  for (std::uint32_t s : slot_of_id) order[next[static_cast<std::size_t>(cell_of[s])]++] = s;
+  team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
+    std::vector<std::uint32_t>& next = placed[static_cast<std::size_t>(thread)];
+    for (std::size_t s = begin; s < end; ++s)
+      order[next[cell_of[s]]++] = static_cast<std::uint32_t>(s);
+  });
   team.run(cells, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c)
       std::sort(order.begin() + start[c], order.begin() + start[c + 1],
