@@ -90,10 +90,9 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
 }  // namespace
 
 void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_t end,
-                                const CrowdForceLaw& law_in) const {
+                                const CrowdForceLaw& law_in, const double* __restrict x,
+                                const double* __restrict y) const {
   const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
   const double* __restrict mobile = p.mobile.data();
   double* __restrict sfx = p.sum_fx.data();
   double* __restrict sfy = p.sum_fy.data();
@@ -114,6 +113,16 @@ void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_
     sfx[s] = fx, sfy[s] = fy;
   }
   finish_held(p, begin, end, law);
+}
+
+std::vector<double> ContactList::cumulative_work(const CrowdParticles& p) const {
+  // A slot's kick, drift and force law cost about as much as a few partners' contacts.
+  constexpr double kPerSlot = 3;
+  const std::size_t n = p.size();
+  std::vector<double> work(n + 1, 0.0);
+  for (std::size_t s = 0; s < n; ++s)
+    work[s + 1] = work[s] + kPerSlot + (p.mobile[s] != 0 ? start_[s + 1] - start_[s] : 0.0);
+  return work;
 }
 
 }  // namespace sweep::engine

@@ -27,11 +27,15 @@ class ContactList {
   /// list is the same for any number of threads.
   void build(const CrowdParticles& particles, const CellGrid& grid, double reach, WorkerTeam& team);
 
-  /// Accelerations of slots [begin, end) from the current positions and velocities and the
+  /// Accelerations of slots [begin, end) from the positions (x, y), the velocities and the
   /// crowd velocity of the last refresh (vcx, vcy): the force law of the steps between
   /// refreshes. Walls get a = 0.
   void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
-                     const CrowdForceLaw& law) const;
+                     const CrowdForceLaw& law, const double* x, const double* y) const;
+
+  /// Work of slots [0, s) in accelerations() and the kick and drift after it, for each s
+  /// (a mobile slot's partners and a fixed cost per slot): to share slots among threads.
+  std::vector<double> cumulative_work(const CrowdParticles& particles) const;
 
  private:
   std::vector<std::uint32_t> start_;    ///< partners of slot s: partner_[start_[s], start_[s+1])

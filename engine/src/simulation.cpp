@@ -68,13 +68,12 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) do
 }
 
 // Both half kicks and the drift of slots [begin, end) like integrate(p, ..., true, true),
-// but writing the new positions to (x_out, y_out) instead of in place: a pass that still
+// but from the positions (x, y) to (x_out, y_out) instead of in place: a pass that still
 // reads every particle's position (the contact pass) can then drift its own slots.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) double
 kick_and_drift_into(CrowdParticles& p, std::size_t begin, std::size_t end, double dt,
+                    const double* __restrict x, const double* __restrict y,
                     double* __restrict x_out, double* __restrict y_out) {
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();
   double* __restrict mvx = p.mvx.data();
@@ -105,6 +104,27 @@ kick_and_drift_into(CrowdParticles& p, std::size_t begin, std::size_t end, doubl
   return total == total ? largest : total;
 }
 
+// Moves the cumulative shares `split` (0 .. 1 over the threads) toward equal busy times,
+// share by share as each thread's measured speed (its work over its busy seconds) says,
+// smoothed over evaluations. A split decides only which thread computes which particles,
+// never any particle's numbers.
+void move_toward_equal_times(std::vector<double>& split, const std::vector<double>& work,
+                             const std::vector<double>& busy) {
+  const std::size_t threads = busy.size();
+  std::vector<double> speed(threads);
+  double all = 0;
+  for (std::size_t k = 0; k < threads; ++k) {
+    if (!(busy[k] > 0) || !(work[k] > 0)) return;
+    speed[k] = work[k] / busy[k];
+    all += speed[k];
+  }
+  for (std::size_t k = 0; k < threads; ++k) {
+    const double share = split[k + 1] - split[k];
+    split[k + 1] = split[k] + 0.9 * share + 0.1 * speed[k] / all;
+  }
+  split[threads] = 1.0;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -124,13 +144,16 @@ struct Simulation::Impl {
   CellGrid grid;
   ContactList contacts;                // used between refreshes of v_c (crowd_interval > 1)
   std::vector<double> next_x, next_y;  // positions the contact pass drifts into
+  // held_steps() gives each thread a contiguous run of slots by its share of the work:
+  // cumulative work over the slots, and cumulative shares over the threads (0 .. 1).
+  std::vector<double> held_work, held_split;
   std::unique_ptr<WorkerTeam> team;
   std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
   // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
   // 2t, phase-1 tile t is 2t + 1).
   std::vector<std::atomic<bool>> tile_done;
   std::vector<double> split;  // cumulative share of the pair work per thread, 0 .. 1
-  std::vector<double> busy;   // seconds each thread spent summing pairs, last evaluation
+  std::vector<double> busy;   // seconds each thread worked in the last hand-off
 
   Impl(const ModelParams& model_in, double dt_in, const ParticleState& state, int threads,
        double skin_in, int crowd_interval_in)
@@ -185,29 +208,31 @@ struct Simulation::Impl {
   // A rotating wall moves with the drum: v = omega z x r.
   void set_wall_velocities() {
     for (std::size_t s = 0; s < particles.size(); ++s)
-      if (!particles.is_agent(s)) set_wall_velocity(s);
+      if (!particles.is_agent(s)) set_wall_velocity(s, particles.x.data(), particles.y.data());
   }
 
   // v = omega z x r, and the momentum the crowd average sees.
-  void set_wall_velocity(std::size_t s) {
-    particles.vx[s] = -model.wall_omega * particles.y[s];
-    particles.vy[s] = model.wall_omega * particles.x[s];
+  void set_wall_velocity(std::size_t s, const double* x, const double* y) {
+    particles.vx[s] = -model.wall_omega * y[s];
+    particles.vy[s] = model.wall_omega * x[s];
     particles.update_momenta(s, s + 1);
   }
 
-  // Rotates the walls by wall_omega dt exactly (a rigid rotation, not a drift along the
-  // tangent, which would spiral them outwards); returns their largest squared displacement
-  // since the last rebuild.
-  double rotate_walls() {
-    double largest = 0;
-    for (std::size_t s = 0; s < particles.size(); ++s) {
+  // Rotates the walls among slots [begin, end) by wall_omega dt exactly (a rigid rotation,
+  // not a drift along the tangent, which would spiral them outwards), in the position
+  // buffer (x, y) that the step's drift wrote, after it; returns the larger of `largest`
+  // and their largest squared displacement since the last rebuild. Nothing without
+  // rotating walls.
+  double rotate_walls(std::size_t begin, std::size_t end, double* x, double* y, double largest) {
+    if (model.wall_omega == 0) return largest;
+    for (std::size_t s = begin; s < end; ++s) {
       if (particles.is_agent(s)) continue;
-      const double x = particles.x[s], y = particles.y[s];
-      particles.x[s] = wall_cos * x - wall_sin * y;
-      particles.y[s] = wall_sin * x + wall_cos * y;
-      set_wall_velocity(s);
-      const double dx = particles.x[s] - particles.bx[s], dy = particles.y[s] - particles.by[s];
-      largest = std::max(largest, dx * dx + dy * dy);
+      const double x_before = x[s], y_before = y[s];
+      x[s] = wall_cos * x_before - wall_sin * y_before;
+      y[s] = wall_sin * x_before + wall_cos * y_before;
+      set_wall_velocity(s, x, y);
+      const double dx = x[s] - particles.bx[s], dy = y[s] - particles.by[s];
+      largest = larger_move(largest, dx * dx + dy * dy);
     }
     return largest;
   }
@@ -217,7 +242,10 @@ struct Simulation::Impl {
     // The margin keeps every pair within h + skin inside two cells despite round-off.
     const double reach = CrowdKernel::reach(model, skin);
     grid.build(particles, reach / 2, reach, *team);
-    if (crowd_interval > 1) contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
+    if (crowd_interval > 1) {
+      contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
+      held_work = contacts.cumulative_work(particles);
+    }
     share_tiles();
     ++rebuild_count;
   }
@@ -341,25 +369,14 @@ struct Simulation::Impl {
     if (threads > 1) rebalance(boundary0, boundary1);
   }
 
-  // The cost model misses cache and memory effects: move the split toward equal busy times,
-  // share by share as each thread's measured speed (work per second) says. The split
-  // decides only who sums which tile, never the order of any particle's sums.
+  // The cost model misses cache and memory effects: move the split toward equal busy times.
   template <typename Boundary0, typename Boundary1>
   void rebalance(const Boundary0& boundary0, const Boundary1& boundary1) {
-    const std::size_t threads = busy.size();
-    double all = 0;
-    for (std::size_t k = 0; k < threads; ++k) {
-      const double work = tile_load[0][boundary0(k + 1)] - tile_load[0][boundary0(k)] +
-                          tile_load[1][boundary1(k + 1)] - tile_load[1][boundary1(k)];
-      if (!(busy[k] > 0) || !(work > 0)) return;
-      busy[k] = work / busy[k];  // from here on: the thread's speed
-      all += busy[k];
-    }
-    for (std::size_t k = 0; k < threads; ++k) {
-      const double share = split[k + 1] - split[k];
-      split[k + 1] = split[k] + 0.9 * share + 0.1 * busy[k] / all;
-    }
-    split[threads] = 1.0;
+    std::vector<double> work(busy.size());
+    for (std::size_t k = 0; k < work.size(); ++k)
+      work[k] = tile_load[0][boundary0(k + 1)] - tile_load[0][boundary0(k)] +
+                tile_load[1][boundary1(k + 1)] - tile_load[1][boundary1(k)];
+    move_toward_equal_times(split, work, busy);
   }
 
   void evaluate_forces() {
@@ -376,48 +393,108 @@ struct Simulation::Impl {
     const CrowdKernel kernel(model);
     const CrowdForceLaw law(model);
     const auto drift = [&](int chunk, std::size_t begin, std::size_t end) {
-      largest[static_cast<std::size_t>(chunk)] = integrate(particles, begin, end, dt, false, true);
+      const double moved = integrate(particles, begin, end, dt, false, true);
+      largest[static_cast<std::size_t>(chunk)] =
+          rotate_walls(begin, end, particles.x.data(), particles.y.data(), moved);
     };
     bool drifted = false;  // this step's kick and drift done with the last step's kick
-    for (long k = 0; k < steps; ++k) {
+    for (long k = 0; k < steps;) {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       if (!drifted) team->run(particles.size(), drift);
       double moved = 0;
       for (double chunk : largest) moved = larger_move(moved, chunk);
-      if (model.wall_omega != 0) moved = larger_move(moved, rotate_walls());
       if (!(moved <= trigger)) rebuild();  // also catches NaN
-      // Each particle's forces and second half kick, and within a call the next step's
-      // first half kick and drift, in one pass as its rows' pair sums are complete (the same
-      // operations in the same order per particle, so the same numbers).
       std::fill(largest.begin(), largest.end(), 0.0);
       if ((step_count + 1) % crowd_interval == 0) {
+        // Each particle's forces and second half kick, and within a call the next step's
+        // first half kick and drift, in one pass as its rows' pair sums are complete (the
+        // same operations in the same order per particle, so the same numbers).
         drifted = k + 1 < steps;
         accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
           kernel.finish(particles, begin, end);
           double& most = largest[static_cast<std::size_t>(thread)];
           most = larger_move(most, integrate(particles, begin, end, dt, true, drifted));
+          if (drifted)
+            most = rotate_walls(begin, end, particles.x.data(), particles.y.data(), most);
         });
+        ++step_count, ++k;
       } else {
-        // Between refreshes: contacts on the short list, thrust, drag toward the held v_c,
-        // the second half kick and the next step's kick and drift, in one pass; it reads
-        // every particle's position, so the new ones go to a second buffer.
-        drifted = k + 1 < steps;
-        next_x.resize(particles.size()), next_y.resize(particles.size());
-        team->run(particles.size(), [&](int thread, std::size_t begin, std::size_t end) {
-          contacts.accelerations(particles, begin, end, law);
-          if (!drifted) {
-            integrate(particles, begin, end, dt, true, false);
-            return;
-          }
-          double& most = largest[static_cast<std::size_t>(thread)];
-          most = larger_move(
-              most, kick_and_drift_into(particles, begin, end, dt, next_x.data(), next_y.data()));
-        });
-        if (drifted) particles.x.swap(next_x), particles.y.swap(next_y);
+        const long done = held_steps(steps - k, trigger, law, largest, drifted);
+        step_count += done, k += done;
       }
-      ++step_count;
       time = static_cast<double>(step_count) * dt;
     }
+  }
+
+  // The steps between refreshes from the next one on, in one hand-off, up to the next
+  // refresh, the end of the call (`left` steps) or a step whose drift calls for a rebuild
+  // of the bins: each thread takes its run of slots through the contacts on the short list,
+  // thrust and drag toward the held v_c, the second half kick and the next step's kick and
+  // drift, then waits for the others' largest moves only (every thread decides alike
+  // whether to go on). The pass reads every particle's position, so the new ones go to the
+  // other of two buffers. Returns the steps done; `largest` gets each thread's largest move
+  // of the last drift and `drifted` whether the last step drifted, as in advance().
+  long held_steps(long left, double trigger, const CrowdForceLaw& law, std::vector<double>& largest,
+                  bool& drifted) {
+    const long to_refresh = crowd_interval - 1 - step_count % crowd_interval;
+    const long steps = std::min(left, to_refresh);
+    next_x.resize(particles.size()), next_y.resize(particles.size());
+    const auto threads = static_cast<std::size_t>(team->size());
+    std::vector<std::size_t> runs(threads + 1, particles.size());
+    if (held_split.size() != threads + 1) {
+      held_split.resize(threads + 1);
+      for (std::size_t k = 0; k <= threads; ++k) held_split[k] = static_cast<double>(k) / threads;
+    }
+    runs[0] = 0;
+    for (std::size_t k = 1; k < threads; ++k)
+      runs[k] = static_cast<std::size_t>(
+          std::lower_bound(held_work.begin(), held_work.end(), held_work.back() * held_split[k]) -
+          held_work.begin());
+    std::vector<long> done(threads);
+    busy.assign(threads, 0.0);
+    team->run(threads, [&](int thread, std::size_t, std::size_t) {
+      using clock = std::chrono::steady_clock;
+      const auto t = static_cast<std::size_t>(thread);
+      const std::size_t begin = runs[t], end = runs[t + 1];
+      double seconds = 0;  // working, not waiting for the others
+      auto start = clock::now();
+      double *x = particles.x.data(), *y = particles.y.data();
+      double *x_out = next_x.data(), *y_out = next_y.data();
+      long step = 0;
+      double most = 0;
+      for (;;) {
+        contacts.accelerations(particles, begin, end, law, x, y);
+        ++step;
+        if (step == steps && step == left) {  // the call's last step: no drift
+          integrate(particles, begin, end, dt, true, false);
+          break;
+        }
+        most = kick_and_drift_into(particles, begin, end, dt, x, y, x_out, y_out);
+        most = rotate_walls(begin, end, x_out, y_out, most);
+        std::swap(x, x_out), std::swap(y, y_out);
+        seconds += std::chrono::duration<double>(clock::now() - start).count();
+        const double moved = team->largest_of_all(thread, most);
+        start = clock::now();
+        if (step == steps || !(moved <= trigger)) break;  // also on NaN
+      }
+      // Once: the threads' entries share a cache line.
+      largest[t] = most, done[t] = step;
+      busy[t] = seconds + std::chrono::duration<double>(clock::now() - start).count();
+    });
+    if (threads > 1) share_held_work(runs);
+    const long steps_done = done[0];
+    drifted = !(steps_done == steps && steps_done == left);
+    const long drifts = drifted ? steps_done : steps_done - 1;
+    if (drifts % 2 == 1) particles.x.swap(next_x), particles.y.swap(next_y);
+    return steps_done;
+  }
+
+  // A thread on a slower CPU (a busy host) gets fewer slots.
+  void share_held_work(const std::vector<std::size_t>& runs) {
+    std::vector<double> work(busy.size());
+    for (std::size_t k = 0; k < work.size(); ++k)
+      work[k] = held_work[runs[k + 1]] - held_work[runs[k]];
+    move_toward_equal_times(held_split, work, busy);
   }
 };
 

@@ -1,5 +1,7 @@
 #include "worker_team.hpp"
 
+#include <algorithm>
+
 namespace sweep::engine {
 namespace {
 
@@ -14,7 +16,7 @@ void await_change(const std::atomic<std::uint32_t>& value, std::uint32_t old) {
 
 }  // namespace
 
-WorkerTeam::WorkerTeam(int threads) {
+WorkerTeam::WorkerTeam(int threads) : rounds_(static_cast<std::size_t>(std::max(threads, 1))) {
   for (int k = 1; k < threads; ++k) workers_.emplace_back([this, k] { work(k); });
 }
 
@@ -47,6 +49,25 @@ void WorkerTeam::run(std::size_t n,
   for (std::uint32_t left = pending_.load(std::memory_order_acquire); left > 0;
        left = pending_.load(std::memory_order_acquire))
     await_change(pending_, left);
+}
+
+double WorkerTeam::largest_of_all(int chunk, double value) {
+  Round& own = rounds_[static_cast<std::size_t>(chunk)];
+  const std::uint32_t round = own.passed.load(std::memory_order_relaxed) + 1;
+  own.value[round & 1] = value;
+  own.passed.store(round, std::memory_order_release);
+  own.passed.notify_all();
+  double largest = 0;
+  for (Round& other : rounds_) {
+    // Wrap-around safe: `other` has passed this round when it is not behind it.
+    for (std::uint32_t seen = other.passed.load(std::memory_order_acquire);
+         static_cast<std::int32_t>(seen - round) < 0;
+         seen = other.passed.load(std::memory_order_acquire))
+      await_change(other.passed, seen);
+    const double v = other.value[round & 1];
+    largest = v > largest || v != v ? v : largest;
+  }
+  return largest;
 }
 
 void WorkerTeam::work(int index) {

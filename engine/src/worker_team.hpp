@@ -25,10 +25,23 @@ class WorkerTeam {
   /// Returns when every chunk is done.
   void run(std::size_t n, const std::function<void(int, std::size_t, std::size_t)>& body);
 
+  /// Inside run(), called by every chunk alike: waits until each has passed `value` in this
+  /// round and returns their largest (NaN if any is NaN), the same on every thread. Only the
+  /// threads that need each other's values meet: no hand-off through the caller.
+  double largest_of_all(int chunk, double value);
+
  private:
   void work(int index);
   void run_chunk(int index);
 
+  // One cache line per thread: the rounds of largest_of_all it has passed and its values
+  // (by the round's parity: a thread is at most one round ahead of the slowest).
+  struct alignas(64) Round {
+    std::atomic<std::uint32_t> passed{0};
+    double value[2] = {0, 0};
+  };
+
+  std::vector<Round> rounds_;
   std::vector<std::thread> workers_;
   const std::function<void(int, std::size_t, std::size_t)>* body_ = nullptr;
   std::size_t n_ = 0;

@@ -86,14 +86,18 @@ TEST(BodyForce, LoneGrainReachesTheDragTerminalSpeed) {
   EXPECT_NEAR(sim.state().v[0].y(), m.gy * tau, 1e-9 * m.gy * tau * -1);
 }
 
-TEST(RotatingWalls, RotateRigidlyWithVelocityOmegaCrossR) {
+// With every clock of the crowd velocity: the walls turn in the drift of each kind of
+// step (a refresh's, one between refreshes, a call's first).
+class RotatingWallsClock : public ::testing::TestWithParam<int> {};
+
+TEST_P(RotatingWallsClock, RotateRigidlyWithVelocityOmegaCrossR) {
   ModelParams m = grain();
   m.wall_omega = 0.7;
   const double radius = 0.1 + m.d / 2, dt = 1e-4;
   const ParticleState start = agent_in_ring(Vec2::Zero(), radius, 200);
-  Simulation sim(m, dt, start);
+  Simulation sim(m, dt, start, 1, sweep::engine::SimulationParams{}.skin, GetParam());
   const long steps = 20000;
-  sim.advance(steps);
+  for (long chunk : {3L, 4996L, 15001L}) sim.advance(chunk);
   const ParticleState s = sim.state();
   const double angle = m.wall_omega * dt * static_cast<double>(steps);
   const double c = std::cos(angle), sn = std::sin(angle);
@@ -108,6 +112,8 @@ TEST(RotatingWalls, RotateRigidlyWithVelocityOmegaCrossR) {
   EXPECT_LT(worst_position, 1e-12 * radius);
   EXPECT_LT(worst_velocity, 1e-12 * radius * m.wall_omega);
 }
+
+INSTANTIATE_TEST_SUITE_P(CrowdInterval, RotatingWallsClock, ::testing::Values(1, 7));
 
 // The grain at rest just inside the ring, half a diameter from the wall centres' circle.
 double carried_angle(double omega, double* vtheta_over_wall_speed) {
