@@ -1,6 +1,7 @@
 #include "contact_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace sweep::engine {
@@ -14,6 +15,18 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
   const auto row_begin = [&](int row) {
     return grid.start[static_cast<std::size_t>(row) * grid.nx];
   };
+  // First slot in [lo, hi) of a row whose binned x is >= key (rows are sorted by it).
+  const auto first_at = [bx](std::uint32_t lo, std::uint32_t hi, double key) {
+    while (lo < hi) {
+      const std::uint32_t mid = lo + (hi - lo) / 2;
+      if (bx[mid] < key)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+  const double slack = 1e-9 * reach;  // coordinates carry round-off of ~1e-15 m
   start_.resize(n + 1);
   start_[0] = 0;
   found_.resize(static_cast<std::size_t>(team.size()));
@@ -33,15 +46,24 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
               grid.nx;
     row = std::max(0, row - 2);
     for (std::uint32_t s = row_begin(row); s < last; ++s) {
+      while (s >= row_begin(row + 1)) ++row;  // the row of s
       const std::uint32_t* w = grid.window.data() + CellGrid::kWindows * s;
+      const double xs = bx[s], ys = by[s];
+      // Of each window (an h-cutoff's candidates), the part within reach in x, widened by far
+      // more than round-off: the same pairs as the whole window, at a tenth of the tests.
+      std::uint32_t ranges[3][2] = {{s + 1, first_at(s + 1, w[0], xs + reach + slack)}};
+      for (int q = 0; q < 2; ++q) {
+        const std::uint32_t lo = w[1 + 2 * q], hi = w[2 + 2 * q];
+        const double gap = std::max(0.0, grid.y0 + (row + 1 + q) * grid.side - ys - slack);
+        const double half = gap < reach ? std::sqrt(reach2 - gap * gap) + slack : -1.0;
+        ranges[1 + q][0] = half < 0 ? hi : first_at(lo, hi, xs - half);
+        ranges[1 + q][1] = half < 0 ? hi : first_at(ranges[1 + q][0], hi, xs + half);
+      }
       // Partners of an earlier slot that lie in the run; of an own slot, all of them.
       const std::uint32_t from = s < first ? first : 0;
-      const std::uint32_t ranges[3][2] = {{std::max(s + 1, from), w[0]},
-                                          {std::max(w[1], from), w[2]},
-                                          {std::max(w[3], from), w[4]}};
       for (const auto& range : ranges)
-        for (std::uint32_t j = range[0]; j < range[1]; ++j) {
-          const double dx = bx[s] - bx[j], dy = by[s] - by[j];
+        for (std::uint32_t j = std::max(range[0], from); j < range[1]; ++j) {
+          const double dx = xs - bx[j], dy = ys - by[j];
           if (dx * dx + dy * dy < reach2) pairs.emplace_back(s, j);
         }
     }
