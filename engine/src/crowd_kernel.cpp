@@ -15,6 +15,14 @@
 namespace sweep::engine {
 namespace {
 
+template <typename T>
+void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order,
+             std::vector<T>& scratch) {
+  scratch.resize(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = values[order[k]];
+  values.swap(scratch);
+}
+
 // SIMD lanes of the pair loop, fixed in the source so that every instruction set sums the
 // same partial sums in the same order.
 constexpr std::size_t kLanes = 8;
@@ -293,23 +301,21 @@ ForceField CrowdParticles::force_field(std::size_t agents, double mass) const {
 void CrowdParticles::permute(const std::vector<std::uint32_t>& order, WorkerTeam& team) {
   const std::vector<std::vector<double>*> reals = {
       &x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &counts, &mvx, &mvy, &mobile, &vcx, &vcy};
-  const std::size_t n = order.size();
-  spare_reals_.resize(reals.size());
-  for (std::vector<double>& spare : spare_reals_) spare.resize(n);
-  spare_neighbours_.resize(n), spare_id_.resize(n);
-  // Each thread fills its run of new slots in every array: the threads' runs in the steps
-  // that follow are about the same, so each finds its slots in its own cache.
-  team.run(n, [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t k = 0; k < reals.size(); ++k) {
-      const double* from = reals[k]->data();
-      double* to = spare_reals_[k].data();
-      for (std::size_t s = begin; s < end; ++s) to[s] = from[order[s]];
+  // One task per array: the reals, then the two integer arrays.
+  team.run(reals.size() + 2, [&](int, std::size_t begin, std::size_t end) {
+    std::vector<double> scratch;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (k < reals.size()) {
+        reorder(*reals[k], order, scratch);
+      } else if (k == reals.size()) {
+        std::vector<int> int_scratch;
+        reorder(neighbours, order, int_scratch);
+      } else {
+        std::vector<std::uint32_t> id_scratch;
+        reorder(id, order, id_scratch);
+      }
     }
-    for (std::size_t s = begin; s < end; ++s)
-      spare_neighbours_[s] = neighbours[order[s]], spare_id_[s] = id[order[s]];
   });
-  for (std::size_t k = 0; k < reals.size(); ++k) reals[k]->swap(spare_reals_[k]);
-  neighbours.swap(spare_neighbours_), id.swap(spare_id_);
 }
 
 void CellGrid::build(CrowdParticles& particles, double min_side, double reach, WorkerTeam& team) {

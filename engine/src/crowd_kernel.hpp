@@ -41,15 +41,9 @@ struct CrowdParticles {
   /// weight * v of slots [begin, end): call after velocities change, before accumulating.
   void update_momenta(std::size_t begin, std::size_t end);
   ForceField force_field(std::size_t n_agents, double mass) const;
-  /// Reorders every array by `order` (new slot k takes old slot order[k]), the slots
+  /// Reorders every array by `order` (new slot k takes old slot order[k]), the arrays
   /// shared among the team's threads.
   void permute(const std::vector<std::uint32_t>& order, WorkerTeam& team);
-
- private:
-  // The arrays before the last permute(), kept for the next: no allocation per rebuild.
-  std::vector<std::vector<double>> spare_reals_;
-  std::vector<int> spare_neighbours_;
-  std::vector<std::uint32_t> spare_id_;
 };
 
 /// Square cells of side >= (h + skin)/2 over the particles' bounding box; building it sorts
