@@ -137,14 +137,18 @@ void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_
   finish_held(p, begin, end, law);
 }
 
-std::vector<double> ContactList::cumulative_work(const CrowdParticles& p) const {
-  // A slot's kick, drift and force law cost about as much as a few partners' contacts.
-  constexpr double kPerSlot = 3;
-  const std::size_t n = p.size();
-  std::vector<double> work(n + 1, 0.0);
-  for (std::size_t s = 0; s < n; ++s)
-    work[s + 1] = work[s] + kPerSlot + (p.mobile[s] != 0 ? start_[s + 1] - start_[s] : 0.0);
-  return work;
+std::size_t ContactList::slot_at_share(double share) const {
+  const std::size_t n = start_.size() - 1;
+  const double target = share * work_before(n);
+  std::size_t lo = 0, hi = n;
+  while (lo < hi) {  // work_before is increasing
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (work_before(mid) < target)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
 }
 
 }  // namespace sweep::engine

@@ -33,13 +33,16 @@ class ContactList {
   void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
                      const CrowdForceLaw& law, const double* x, const double* y) const;
 
-  /// Work of slots [0, s) in accelerations() and the kick and drift after it, for each s
-  /// (a mobile slot's partners and a fixed cost per slot): to share slots among threads.
-  std::vector<double> cumulative_work(const CrowdParticles& particles) const;
+  /// Work of slots [0, s) in accelerations() and the kick and drift after it (their
+  /// partners and a fixed cost per slot), to share slots among threads.
+  double work_before(std::size_t s) const { return kPerSlot * static_cast<double>(s) + start_[s]; }
+  /// The first slot s with work_before(s) >= share * work_before(size).
+  std::size_t slot_at_share(double share) const;
 
  private:
-  std::vector<std::uint32_t> start_;    ///< partners of slot s: partner_[start_[s], start_[s+1])
-  std::vector<std::uint32_t> partner_;  ///< slots, ascending within each list
+  static constexpr double kPerSlot = 3;  ///< a slot's kick, drift, force law: ~3 contacts
+  std::vector<std::uint32_t> start_;     ///< partners of slot s: partner_[start_[s], start_[s+1])
+  std::vector<std::uint32_t> partner_;   ///< slots, ascending within each list
   /// Pairs (s, j), s < j, found by each thread in the last build, in ascending s.
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
 };

@@ -144,9 +144,9 @@ struct Simulation::Impl {
   CellGrid grid;
   ContactList contacts;                // used between refreshes of v_c (crowd_interval > 1)
   std::vector<double> next_x, next_y;  // positions the contact pass drifts into
-  // held_steps() gives each thread a contiguous run of slots by its share of the work:
-  // cumulative work over the slots, and cumulative shares over the threads (0 .. 1).
-  std::vector<double> held_work, held_split;
+  // held_steps() gives each thread a contiguous run of slots by its share of the contact
+  // list's work: cumulative shares over the threads (0 .. 1).
+  std::vector<double> held_split;
   std::unique_ptr<WorkerTeam> team;
   std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
   // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
@@ -242,10 +242,7 @@ struct Simulation::Impl {
     // The margin keeps every pair within h + skin inside two cells despite round-off.
     const double reach = CrowdKernel::reach(model, skin);
     grid.build(particles, reach / 2, reach, *team);
-    if (crowd_interval > 1) {
-      contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
-      held_work = contacts.cumulative_work(particles);
-    }
+    if (crowd_interval > 1) contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
     share_tiles();
     ++rebuild_count;
   }
@@ -446,10 +443,7 @@ struct Simulation::Impl {
       for (std::size_t k = 0; k <= threads; ++k) held_split[k] = static_cast<double>(k) / threads;
     }
     runs[0] = 0;
-    for (std::size_t k = 1; k < threads; ++k)
-      runs[k] = static_cast<std::size_t>(
-          std::lower_bound(held_work.begin(), held_work.end(), held_work.back() * held_split[k]) -
-          held_work.begin());
+    for (std::size_t k = 1; k < threads; ++k) runs[k] = contacts.slot_at_share(held_split[k]);
     std::vector<long> done(threads);
     busy.assign(threads, 0.0);
     team->run(threads, [&](int thread, std::size_t, std::size_t) {
@@ -493,7 +487,7 @@ struct Simulation::Impl {
   void share_held_work(const std::vector<std::size_t>& runs) {
     std::vector<double> work(busy.size());
     for (std::size_t k = 0; k < work.size(); ++k)
-      work[k] = held_work[runs[k + 1]] - held_work[runs[k]];
+      work[k] = contacts.work_before(runs[k + 1]) - contacts.work_before(runs[k]);
     move_toward_equal_times(held_split, work, busy);
   }
 };
