@@ -16,6 +16,7 @@ sweep_test_binary(engine_tests
   engine/parameters_test.cpp
   engine/integration_test.cpp
   engine/two_clocks_test.cpp
+  engine/worker_team_test.cpp
   engine/random_stream_test.cpp
   engine/observables_test.cpp
   engine/impulse_test.cpp

@@ -23,8 +23,9 @@ class ContactList {
  public:
   /// Partners of every slot from the grid's candidate windows (which hold every pair within
   /// h + skin >= d + skin in binned distance), by binned distance < reach.
-  /// The distance tests run on the team's threads, each over a contiguous run of slots; the
-  /// list is the same for any number of threads.
+  /// Each of the team's threads fills the lists of a contiguous run of slots, from its own
+  /// slots' windows and those of the two cell rows below that reach into the run; the list
+  /// is the same for any number of threads.
   void build(const CrowdParticles& particles, const CellGrid& grid, double reach, WorkerTeam& team);
 
   /// Accelerations of slots [begin, end) from the positions (x, y), the velocities and the
@@ -33,8 +34,9 @@ class ContactList {
   void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
                      const CrowdForceLaw& law, const double* x, const double* y) const;
 
-  /// Work of slots [0, s) in accelerations() and the kick and drift after it (their
-  /// partners and a fixed cost per slot), to share slots among threads.
+  /// Work of slots [0, s) in accelerations() and the kick and drift after it, to share
+  /// slots among threads: their partners (walls' too, which accelerations() skips; the
+  /// measured speeds correct for it) and a fixed cost per slot.
   double work_before(std::size_t s) const { return kPerSlot * static_cast<double>(s) + start_[s]; }
   /// The first slot s with work_before(s) >= share * work_before(size).
   std::size_t slot_at_share(double share) const;
@@ -43,7 +45,8 @@ class ContactList {
   static constexpr double kPerSlot = 3;  ///< a slot's kick, drift, force law: ~3 contacts
   std::vector<std::uint32_t> start_;     ///< partners of slot s: partner_[start_[s], start_[s+1])
   std::vector<std::uint32_t> partner_;   ///< slots, ascending within each list
-  /// Pairs (s, j), s < j, found by each thread in the last build, in ascending s.
+  /// Pairs (s, j), s < j, found by each thread in the last build, in ascending s: those
+  /// with s or j in its run (a pair across two runs is in both threads' vectors).
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
 };
 

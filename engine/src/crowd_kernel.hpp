@@ -60,8 +60,8 @@ struct CellGrid {
 
   /// Bins by the particles' binning positions (bx, by) and sorts by (cell, bx, id), so the
   /// order depends on those positions alone; `reach` (<= 2 min_side) sets the windows. The
-  /// cells' sorts and the rows' windows are shared among the team's threads (each is
-  /// independent of the others, so the grid does not depend on the thread count).
+  /// bounding box, the counting sort by cell, the cells' sorts, the permute and the rows'
+  /// windows are shared among the team's threads (the grid does not depend on their count).
   void build(CrowdParticles& particles, double min_side, double reach, WorkerTeam& team);
 };
 

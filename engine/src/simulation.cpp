@@ -106,7 +106,7 @@ kick_and_drift_into(CrowdParticles& p, std::size_t begin, std::size_t end, doubl
 
 // Moves the cumulative shares `split` (0 .. 1 over the threads) toward equal busy times,
 // share by share as each thread's measured speed (its work over its busy seconds) says,
-// smoothed over evaluations. A split decides only which thread computes which particles,
+// smoothed over hand-offs. A split decides only which thread computes which particles,
 // never any particle's numbers.
 void move_toward_equal_times(std::vector<double>& split, const std::vector<double>& work,
                              const std::vector<double>& busy) {
@@ -423,17 +423,18 @@ struct Simulation::Impl {
     }
   }
 
-  // The steps between refreshes from the next one on, in one hand-off, up to the next
-  // refresh, the end of the call (`left` steps) or a step whose drift calls for a rebuild
-  // of the bins: each thread takes its run of slots through the contacts on the short list,
-  // thrust and drag toward the held v_c, the second half kick and the next step's kick and
-  // drift, then waits for the others' largest moves only (every thread decides alike
-  // whether to go on). The pass reads every particle's position, so the new ones go to the
-  // other of two buffers. Returns the steps done; `largest` gets each thread's largest move
-  // of the last drift and `drifted` whether the last step drifted, as in advance().
+  // The steps between refreshes from this one (step_count + 1) on, in one hand-off, up to
+  // the next refresh, the end of the call (`left` steps) or a step whose drift calls for a
+  // rebuild of the bins: each thread takes its run of slots through the contacts on the
+  // short list, thrust and drag toward the held v_c, the second half kick and the next
+  // step's kick and drift, then waits for the others' largest moves only (every thread
+  // decides alike whether to go on). The pass reads every particle's position, so the new
+  // ones go to the other of two buffers. Returns the steps done; `largest` gets each thread's
+  // largest move of the last drift and `drifted` whether the last step drifted, as in advance().
   long held_steps(long left, double trigger, const CrowdForceLaw& law, std::vector<double>& largest,
                   bool& drifted) {
-    const long to_refresh = crowd_interval - 1 - step_count % crowd_interval;
+    const long phase = (step_count % crowd_interval + crowd_interval) % crowd_interval;
+    const long to_refresh = crowd_interval - 1 - phase;  // held steps before the next refresh
     const long steps = std::min(left, to_refresh);
     next_x.resize(particles.size()), next_y.resize(particles.size());
     const auto threads = static_cast<std::size_t>(team->size());

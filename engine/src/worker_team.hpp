@@ -1,8 +1,9 @@
 #pragma once
-// A fixed team of threads that runs one function over [0, n) in equal contiguous chunks.
-// Used inside one simulation step, so hand-off must be cheap: threads spin briefly on an
-// atomic counter, then sleep on it (futex), so that an idle team costs no CPU on a busy
-// machine.
+// A fixed team of threads that runs one function over [0, n) in equal contiguous chunks,
+// and lets the chunks of one run agree on a value (largest_of_all) without returning to
+// the caller. A run lasts one force evaluation or a stretch of steps between refreshes, so
+// hand-off must be cheap: threads spin briefly on an atomic counter, then sleep on it
+// (futex), so that an idle team costs no CPU on a busy machine.
 
 #include <atomic>
 #include <cstdint>
@@ -26,8 +27,8 @@ class WorkerTeam {
   void run(std::size_t n, const std::function<void(int, std::size_t, std::size_t)>& body);
 
   /// Inside run(), called by every chunk alike: waits until each has passed `value` in this
-  /// round and returns their largest (NaN if any is NaN), the same on every thread. Only the
-  /// threads that need each other's values meet: no hand-off through the caller.
+  /// round and returns the largest of them and 0 (NaN if any is NaN), the same on every
+  /// thread. Only the threads meet: no hand-off through the caller.
   double largest_of_all(int chunk, double value);
 
  private:

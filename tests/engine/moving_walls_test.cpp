@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "sweep/engine/simulation.hpp"
 
@@ -86,18 +88,24 @@ TEST(BodyForce, LoneGrainReachesTheDragTerminalSpeed) {
   EXPECT_NEAR(sim.state().v[0].y(), m.gy * tau, 1e-9 * m.gy * tau * -1);
 }
 
-// With every clock of the crowd velocity: the walls turn in the drift of each kind of
-// step (a refresh's, one between refreshes, a call's first).
-class RotatingWallsClock : public ::testing::TestWithParam<int> {};
+// With every clock of the crowd velocity (crowd_interval, threads): the walls turn in the
+// drift of each kind of step (a refresh's, one between refreshes, a call's first), and on
+// two threads each thread turns those among its slots. Two threads take >= 2000 particles:
+// a ring of 2500 walls one diameter apart.
+class RotatingWallsClock : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
 TEST_P(RotatingWallsClock, RotateRigidlyWithVelocityOmegaCrossR) {
+  const auto [crowd_interval, threads] = GetParam();
   ModelParams m = grain();
   m.wall_omega = 0.7;
-  const double radius = 0.1 + m.d / 2, dt = 1e-4;
-  const ParticleState start = agent_in_ring(Vec2::Zero(), radius, 200);
-  Simulation sim(m, dt, start, 1, sweep::engine::SimulationParams{}.skin, GetParam());
-  const long steps = 20000;
-  for (long chunk : {3L, 4996L, 15001L}) sim.advance(chunk);
+  const int walls = threads > 1 ? 2500 : 200;
+  const double radius = std::max(0.1 + m.d / 2, walls * m.d / (2 * std::numbers::pi));
+  const double dt = 1e-4;
+  const ParticleState start = agent_in_ring(Vec2::Zero(), radius, walls);
+  Simulation sim(m, dt, start, threads, sweep::engine::SimulationParams{}.skin, crowd_interval);
+  ASSERT_EQ(sim.threads(), threads);
+  const long steps = 6000;
+  for (long chunk : {3L, 1996L, 4001L}) sim.advance(chunk);
   const ParticleState s = sim.state();
   const double angle = m.wall_omega * dt * static_cast<double>(steps);
   const double c = std::cos(angle), sn = std::sin(angle);
@@ -113,7 +121,8 @@ TEST_P(RotatingWallsClock, RotateRigidlyWithVelocityOmegaCrossR) {
   EXPECT_LT(worst_velocity, 1e-12 * radius * m.wall_omega);
 }
 
-INSTANTIATE_TEST_SUITE_P(CrowdInterval, RotatingWallsClock, ::testing::Values(1, 7));
+INSTANTIATE_TEST_SUITE_P(CrowdInterval, RotatingWallsClock,
+                         ::testing::Values(std::tuple{1, 1}, std::tuple{7, 1}, std::tuple{7, 2}));
 
 // The grain at rest just inside the ring, half a diameter from the wall centres' circle.
 double carried_angle(double omega, double* vtheta_over_wall_speed) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "reference_forces.hpp"
 #include "sweep/engine/circular_arena.hpp"
@@ -141,6 +142,88 @@ TEST(TwoClocks, ThreadCountDoesNotChangeTheResult) {
   for (Simulation* sim : {&one, &two, &three}) sim->advance(100);
   EXPECT_EQ(one.state(), two.state());
   EXPECT_EQ(one.state(), three.state());
+}
+
+// The steps between refreshes on two threads, through calls that end inside a stretch,
+// rebuilds inside stretches, a change of thread count and a resume between refreshes:
+// numbers printed with %a from the engine before stretches ran in one hand-off (commit
+// bb8f576, where each step was its own hand-off), at 1, 2 and 3 threads alike.
+void expect_pinned_stretches(const ParticleState& s) {
+  ASSERT_EQ(s.n_agents, 2121u);
+  double sx = 0, sy = 0, svx = 0, svy = 0;
+  for (std::size_t i = 0; i < s.n_agents; ++i)
+    sx += s.r[i].x(), sy += s.r[i].y(), svx += s.v[i].x(), svy += s.v[i].y();
+  EXPECT_EQ(sx, -0x1.23d1eddffb418p+1);
+  EXPECT_EQ(sy, 0x1.5a99a0bf31148p+4);
+  EXPECT_EQ(svx, 0x1.1372277ec5a5p+5);
+  EXPECT_EQ(svy, 0x1.302503b87df93p+6);
+  EXPECT_EQ(s.r[1000], Vec2(0x1.7cd1e7d7ac661p+3, 0x1.7ea1991c11144p+1));
+  EXPECT_EQ(s.v[1000], Vec2(0x1.51adf8ed20552p-1, -0x1.a484e00577e73p+0));
+  EXPECT_EQ(s.vc[1000], Vec2(0x1.dd0b79507dfbcp-4, -0x1.02f3878003969p-3));
+  EXPECT_EQ(s.r[2120], Vec2(-0x1.415c28255ae76p+3, 0x1.fcc367a91a3b3p+0));
+  EXPECT_EQ(s.v[2120], Vec2(-0x1.3e81a13d17ddap+0, 0x1.51402a6f7d671p+0));
+  EXPECT_EQ(s.vc[2120], Vec2(-0x1.13f59a3a6d1a8p-5, 0x1.db53e84e46315p-3));
+}
+
+TEST(TwoClocks, StretchesOnTwoThreadsReproduceTheEngineBitForBit) {
+  SimulationParams p = crowd(30, 1);
+  p.arena.density = 3.0;
+  p.arena.v0 = 2.0;  // fast enough for rebuilds inside stretches
+  const int k = 7;
+  const std::vector<long> chunks = {1, 6, 13, 80, 200};  // calls end at steps 1, 7, 20, 100
+  Simulation two = start(p, k, 2);
+  ASSERT_EQ(two.threads(), 2);
+  for (long chunk : chunks) two.advance(chunk);
+  EXPECT_GE(two.rebuilds(), 10);
+  expect_pinned_stretches(two.state());
+
+  Simulation switched = start(p, k, 2);  // two threads, then one, then three
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    if (c == 2) switched.set_threads(1);
+    if (c == 3) switched.set_threads(3);
+    switched.advance(chunks[c]);
+  }
+  expect_pinned_stretches(switched.state());
+
+  Simulation first = start(p, k, 2);
+  first.advance(20);  // stopped inside a stretch (the next refresh is step 21)
+  const ParticleState saved =
+      sweep::engine::decode_checkpoint(sweep::engine::encode_checkpoint(first.state()));
+  Simulation resumed(p.model, p.time_step(), saved, 2, p.skin, k);
+  resumed.advance(280);
+  expect_pinned_stretches(resumed.state());
+}
+
+// A NaN that appears in a step between refreshes (here from a held v_c) reaches the
+// positions in that stretch's drift and must stop the run there, on every thread.
+TEST(TwoClocks, ANonFiniteHeldCrowdVelocityStopsTheRunInItsStretch) {
+  SimulationParams p = crowd(30, 1);
+  p.arena.density = 3.0;
+  const int k = 7;
+  Simulation sim = start(p, k, 2);
+  sim.advance(15);  // steps 16 .. 20 hold the v_c of step 14
+  ParticleState s = sim.state();
+  s.vc[0] = Vec2(std::nan(""), 0.0);
+  Simulation poisoned(p.model, p.time_step(), s, 2, p.skin, k);
+  ASSERT_EQ(poisoned.threads(), 2);
+  EXPECT_THROW(poisoned.advance(3), sweep::engine::BlowUpError);
+}
+
+// Refreshes fall on the steps that are multiples of k, below zero too (a state's step is
+// whatever its file says).
+TEST(TwoClocks, RefreshesFallOnMultiplesOfTheIntervalBelowZeroToo) {
+  const SimulationParams p = crowd(8, 3);
+  const int k = 7;
+  Simulation sim = start(p, k);
+  sim.advance(10);
+  ParticleState s = sim.state();
+  s.step = -3;
+  Simulation held(p.model, p.time_step(), s, 1, p.skin, k);
+  held.advance(2);  // steps -2 and -1 hold v_c
+  EXPECT_EQ(held.state().vc, s.vc);
+  Simulation refreshed(p.model, p.time_step(), s, 1, p.skin, k);
+  refreshed.advance(3);  // and step 0, in the same call, refreshes it
+  EXPECT_NE(refreshed.state().vc, s.vc);
 }
 
 // Stopped between two refreshes, written to a checkpoint and resumed: the same run.
