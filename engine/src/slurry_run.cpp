@@ -28,7 +28,8 @@ double gravity(const ModelParams& model) {
   return std::hypot(model.gx, model.gy);
 }
 
-// The force law as the scenario runs it: the drum's walls turn, the incline tilts g.
+}  // namespace
+
 ModelParams scenario_model(const ModelParams& model, const SlurryScenario& scenario) {
   ModelParams m = model;
   if (const auto* drum = std::get_if<DrumParams>(&scenario)) {
@@ -40,6 +41,13 @@ ModelParams scenario_model(const ModelParams& model, const SlurryScenario& scena
   }
   return m;
 }
+
+ParticleState scenario_state(const ModelParams& model, const SlurryScenario& scenario) {
+  if (const auto* drum = std::get_if<DrumParams>(&scenario)) return drum_state(model, *drum);
+  return incline_dam_state(model, std::get<InclineDamParams>(scenario));
+}
+
+namespace {
 
 double drum_radius(const SlurryScenario& scenario) {
   const auto* drum = std::get_if<DrumParams>(&scenario);
@@ -89,8 +97,6 @@ struct SlurryRun::Impl {
   DepthProfileSums depth;
   FreeSurfaceSums surface;
 
-  // The cell-list skin is one grain diameter: bins then rebuild every d/2 of travel,
-  // instead of the crowd default (0.1 m = 20 d) that would sweep ~8x the candidates.
   Impl(const ModelParams& m, const SlurryScenario& s, const SlurryControl& c, ParticleState initial,
        int threads)
       : model(m),
@@ -99,7 +105,7 @@ struct SlurryRun::Impl {
         R(drum_radius(s)),
         omega(m.wall_omega),
         steps_per_sample(std::max(1L, std::lround(c.sample_interval / time_step(c, m)))),
-        simulation(m, time_step(c, m), std::move(initial), threads, m.d) {
+        simulation(m, time_step(c, m), std::move(initial), threads, scenario_skin(m)) {
     if (control.equilibration_time <= 0) stage = Stage::measuring;
   }
 
@@ -254,11 +260,6 @@ struct SlurryRun::Impl {
 };
 
 namespace {
-
-ParticleState scenario_state(const ModelParams& model, const SlurryScenario& scenario) {
-  if (const auto* drum = std::get_if<DrumParams>(&scenario)) return drum_state(model, *drum);
-  return incline_dam_state(model, std::get<InclineDamParams>(scenario));
-}
 
 // Validates everything at the door and returns the model the scenario runs.
 ModelParams checked_model(const ModelParams& model, const SlurryScenario& scenario,

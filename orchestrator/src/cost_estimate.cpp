@@ -70,17 +70,9 @@ double measure_throughput(const RunConfig& config, int concurrent, double second
   engine::ParticleState initial;
   double skin = config.sim.skin;
   if (const SlurryConfig* slurry = config.slurry()) {
-    // The scenario's own initial state and moving walls or tilted gravity, as SlurryRun
-    // sets them; the skin scales with the grains.
-    skin = model.d;
-    if (const auto* drum = std::get_if<engine::DrumParams>(&slurry->scenario)) {
-      model.wall_omega = drum->omega(model);
-      initial = engine::drum_state(model, *drum);
-    } else {
-      const auto& dam = std::get<engine::InclineDamParams>(slurry->scenario);
-      engine::set_incline_gravity(model, dam.angle_deg);
-      initial = engine::incline_dam_state(model, dam);
-    }
+    model = engine::scenario_model(model, slurry->scenario);  // as SlurryRun runs it
+    initial = engine::scenario_state(model, slurry->scenario);
+    skin = engine::scenario_skin(model);
   } else {
     initial = crowd_timing_state(config);
   }

@@ -215,6 +215,17 @@ FreeSurfaceProfile free_surface_profile(const FreeSurfaceSums& sums, const Model
 using SlurryScenario = std::variant<DrumParams, InclineDamParams>;
 std::string scenario_name(const SlurryScenario& scenario);  ///< "drum" or "incline_dam"
 
+/// What a run of `scenario` starts from, as SlurryRun sets it up (and a cost estimate
+/// times): the force law as the scenario runs it (the drum's walls turning, the incline's
+/// g tilted, of the model's magnitude or 9.81), the scenario's initial state for that law,
+/// and the cell-list skin, one grain diameter (bins then rebuild every d/2 of travel,
+/// instead of the crowd default 0.1 m = 20 d that would sweep ~8x the candidates).
+ModelParams scenario_model(const ModelParams& model, const SlurryScenario& scenario);
+ParticleState scenario_state(const ModelParams& scenario_model, const SlurryScenario& scenario);
+inline double scenario_skin(const ModelParams& model) {
+  return model.d;
+}
+
 struct SlurryControl {
   double dt = 0;  ///< [s]; 0 = contact_time / dt_per_contact
   double dt_per_contact = 20;
