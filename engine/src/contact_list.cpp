@@ -2,9 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ranges>
 #include <utility>
 
 namespace sweep::engine {
+namespace {
+
+// The first index in [lo, hi) where `before` turns false (it is true, then false).
+template <typename Index, typename Before>
+Index first_slot(Index lo, Index hi, const Before& before) {
+  const auto slots = std::views::iota(lo, hi);
+  return lo + static_cast<Index>(std::ranges::partition_point(slots, before) - slots.begin());
+}
+
+}  // namespace
 
 void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double reach,
                         WorkerTeam& team) {
@@ -17,14 +28,7 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
   };
   // First slot in [lo, hi) of a row whose binned x is >= key (rows are sorted by it).
   const auto first_at = [bx](std::uint32_t lo, std::uint32_t hi, double key) {
-    while (lo < hi) {
-      const std::uint32_t mid = lo + (hi - lo) / 2;
-      if (bx[mid] < key)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    return lo;
+    return first_slot(lo, hi, [&](std::uint32_t j) { return bx[j] < key; });
   };
   const double slack = 1e-9 * reach;  // coordinates carry round-off of ~1e-15 m
   start_.resize(n + 1);
@@ -140,15 +144,7 @@ void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_
 std::size_t ContactList::slot_at_share(double share) const {
   const std::size_t n = start_.size() - 1;
   const double target = share * work_before(n);
-  std::size_t lo = 0, hi = n;
-  while (lo < hi) {  // work_before is increasing
-    const std::size_t mid = lo + (hi - lo) / 2;
-    if (work_before(mid) < target)
-      lo = mid + 1;
-    else
-      hi = mid;
-  }
-  return lo;
+  return first_slot(std::size_t{0}, n, [&](std::size_t s) { return work_before(s) < target; });
 }
 
 }  // namespace sweep::engine

@@ -16,11 +16,6 @@
 namespace sweep::engine {
 namespace {
 
-// The larger of two squared moves, or NaN if either is: a NaN must reach the rebuild test.
-double larger_move(double a, double b) {
-  return b > a || b != b ? b : a;
-}
-
 // Velocity Verlet on slots [begin, end): if `second_kick`, the second half kick of the step
 // just evaluated; if `drift`, the next step's first half kick and drift (walls, mobile 0,
 // move only by rotation) and the momenta m v. Returns the largest squared distance from the
@@ -102,6 +97,14 @@ kick_and_drift_into(CrowdParticles& p, std::size_t begin, std::size_t end, doubl
     total += moved;  // NaN if any is
   }
   return total == total ? largest : total;
+}
+
+// Equal cumulative shares of `threads` threads in `split`, unless it has them already (a
+// split kept from earlier evaluations, moved toward equal times).
+void even_split_unless_sized(std::vector<double>& split, std::size_t threads) {
+  if (split.size() == threads + 1) return;
+  split.resize(threads + 1);
+  for (std::size_t k = 0; k <= threads; ++k) split[k] = static_cast<double>(k) / threads;
 }
 
 // Moves the cumulative shares `split` (0 .. 1 over the threads) toward equal busy times,
@@ -232,7 +235,7 @@ struct Simulation::Impl {
       y[s] = wall_sin * x_before + wall_cos * y_before;
       set_wall_velocity(s, x, y);
       const double dx = x[s] - particles.bx[s], dy = y[s] - particles.by[s];
-      largest = larger_move(largest, dx * dx + dy * dy);
+      largest = max_or_nan(largest, dx * dx + dy * dy);
     }
     return largest;
   }
@@ -295,10 +298,7 @@ struct Simulation::Impl {
   void accumulate_pairs(const CrowdKernel& kernel, const RowsDone& rows_done) {
     using clock = std::chrono::steady_clock;
     const auto threads = static_cast<std::size_t>(team->size());
-    if (split.size() != threads + 1) {
-      split.resize(threads + 1);
-      for (std::size_t k = 0; k <= threads; ++k) split[k] = static_cast<double>(k) / threads;
-    }
+    even_split_unless_sized(split, threads);
     const std::vector<double>&load0 = tile_load[0], &load1 = tile_load[1];
     const std::size_t tiles0 = load0.size() - 1, tiles1 = load1.size() - 1;
     for (std::atomic<bool>& done : tile_done) done.store(false, std::memory_order_relaxed);
@@ -399,7 +399,7 @@ struct Simulation::Impl {
       // Walls have a = 0: fixed walls keep v = 0; rotating ones get v = omega z x r.
       if (!drifted) team->run(particles.size(), drift);
       double moved = 0;
-      for (double chunk : largest) moved = larger_move(moved, chunk);
+      for (double chunk : largest) moved = max_or_nan(moved, chunk);
       if (!(moved <= trigger)) rebuild();  // also catches NaN
       std::fill(largest.begin(), largest.end(), 0.0);
       if ((step_count + 1) % crowd_interval == 0) {
@@ -410,7 +410,7 @@ struct Simulation::Impl {
         accumulate_pairs(kernel, [&](int thread, std::size_t begin, std::size_t end) {
           kernel.finish(particles, begin, end);
           double& most = largest[static_cast<std::size_t>(thread)];
-          most = larger_move(most, integrate(particles, begin, end, dt, true, drifted));
+          most = max_or_nan(most, integrate(particles, begin, end, dt, true, drifted));
           if (drifted)
             most = rotate_walls(begin, end, particles.x.data(), particles.y.data(), most);
         });
@@ -439,13 +439,10 @@ struct Simulation::Impl {
     next_x.resize(particles.size()), next_y.resize(particles.size());
     const auto threads = static_cast<std::size_t>(team->size());
     std::vector<std::size_t> runs(threads + 1, particles.size());
-    if (held_split.size() != threads + 1) {
-      held_split.resize(threads + 1);
-      for (std::size_t k = 0; k <= threads; ++k) held_split[k] = static_cast<double>(k) / threads;
-    }
+    even_split_unless_sized(held_split, threads);
     runs[0] = 0;
     for (std::size_t k = 1; k < threads; ++k) runs[k] = contacts.slot_at_share(held_split[k]);
-    std::vector<long> done(threads);
+    long steps_done = 0;  // the same on every thread
     busy.assign(threads, 0.0);
     team->run(threads, [&](int thread, std::size_t, std::size_t) {
       using clock = std::chrono::steady_clock;
@@ -473,11 +470,11 @@ struct Simulation::Impl {
         if (step == steps || !(moved <= trigger)) break;  // also on NaN
       }
       // Once: the threads' entries share a cache line.
-      largest[t] = most, done[t] = step;
+      largest[t] = most;
+      if (thread == 0) steps_done = step;
       busy[t] = seconds + std::chrono::duration<double>(clock::now() - start).count();
     });
     if (threads > 1) share_held_work(runs);
-    const long steps_done = done[0];
     drifted = !(steps_done == steps && steps_done == left);
     const long drifts = drifted ? steps_done : steps_done - 1;
     if (drifts % 2 == 1) particles.x.swap(next_x), particles.y.swap(next_y);

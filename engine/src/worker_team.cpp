@@ -65,7 +65,7 @@ double WorkerTeam::largest_of_all(int chunk, double value) {
          seen = other.passed.load(std::memory_order_acquire))
       await_change(other.passed, seen);
     const double v = other.value[round & 1];
-    largest = v > largest || v != v ? v : largest;
+    largest = max_or_nan(largest, v);
   }
   return largest;
 }

@@ -13,6 +13,12 @@
 
 namespace sweep::engine {
 
+/// The larger of a and b, or NaN if either is: the reduction of largest_of_all (a NaN must
+/// reach the caller's checks).
+inline double max_or_nan(double a, double b) {
+  return b > a || b != b ? b : a;
+}
+
 class WorkerTeam {
  public:
   explicit WorkerTeam(int threads);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -29,6 +30,14 @@ SimulationParams crowd(double R_over_d, double Cv) {
   return p;
 }
 
+// Sums over the agents of x, y, vx, vy, in agent order: four numbers that pin a state.
+std::array<double, 4> agent_sums(const ParticleState& s) {
+  std::array<double, 4> sum = {0, 0, 0, 0};
+  for (std::size_t i = 0; i < s.n_agents; ++i)
+    sum[0] += s.r[i].x(), sum[1] += s.r[i].y(), sum[2] += s.v[i].x(), sum[3] += s.v[i].y();
+  return sum;
+}
+
 Simulation start(const SimulationParams& p, int k, int threads = 1) {
   return Simulation(p.model, p.time_step(), sweep::engine::initial_state(p), threads, p.skin, k);
 }
@@ -42,9 +51,7 @@ TEST(TwoClocks, IntervalOneIsTheExactEngineBitForBit) {
   sim.advance(3000);
   const ParticleState s = sim.state();
   ASSERT_EQ(s.n_agents, 113u);
-  double sx = 0, sy = 0, svx = 0, svy = 0;
-  for (std::size_t i = 0; i < s.n_agents; ++i)
-    sx += s.r[i].x(), sy += s.r[i].y(), svx += s.v[i].x(), svy += s.v[i].y();
+  const auto [sx, sy, svx, svy] = agent_sums(s);
   EXPECT_EQ(sx, 0x1.5d521ad6a73e6p-1);
   EXPECT_EQ(sy, -0x1.899fe92405bap-5);
   EXPECT_EQ(svx, -0x1.07fd3a960f72p+1);
@@ -150,9 +157,7 @@ TEST(TwoClocks, ThreadCountDoesNotChangeTheResult) {
 // bb8f576, where each step was its own hand-off), at 1, 2 and 3 threads alike.
 void expect_pinned_stretches(const ParticleState& s) {
   ASSERT_EQ(s.n_agents, 2121u);
-  double sx = 0, sy = 0, svx = 0, svy = 0;
-  for (std::size_t i = 0; i < s.n_agents; ++i)
-    sx += s.r[i].x(), sy += s.r[i].y(), svx += s.v[i].x(), svy += s.v[i].y();
+  const auto [sx, sy, svx, svy] = agent_sums(s);
   EXPECT_EQ(sx, -0x1.23d1eddffb418p+1);
   EXPECT_EQ(sy, 0x1.5a99a0bf31148p+4);
   EXPECT_EQ(svx, 0x1.1372277ec5a5p+5);
