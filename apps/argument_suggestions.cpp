@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 
 namespace sweep::apps {
 namespace {

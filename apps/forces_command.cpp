@@ -6,7 +6,7 @@
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/state_io.hpp"
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 
 namespace sweep::apps {
 

@@ -5,7 +5,7 @@
 
 #include "argument_suggestions.hpp"
 #include "commands.hpp"
-#include "sweep/orchestrator/provenance.hpp"
+#include "sweep/orchestrator/store/provenance.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"sweep: phase-transition studies of dense active crowds (2-D DEM)"};

@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "sweep/orchestrator/database_path.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 #include "sweep/results/study_plot.hpp"
 
 namespace sweep::apps {

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "sweep/orchestrator/json_schema.hpp"
+#include "sweep/orchestrator/studies/json_schema.hpp"
 
 namespace sweep::apps {
 

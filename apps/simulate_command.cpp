@@ -17,8 +17,8 @@
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/slurry.hpp"
 #include "sweep/engine/state_io.hpp"
-#include "sweep/orchestrator/config_overrides.hpp"
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/config_overrides.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 
 namespace sweep::apps {
 namespace {

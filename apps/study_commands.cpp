@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "sweep/orchestrator/mpi_dispatcher.hpp"
-#include "sweep/orchestrator/study_runner.hpp"
+#include "sweep/orchestrator/mpi/mpi_dispatcher.hpp"
+#include "sweep/orchestrator/commands/study_runner.hpp"
 
 namespace sweep::apps {
 namespace {

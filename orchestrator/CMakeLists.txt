@@ -1,47 +1,48 @@
 add_library(sweep_orchestrator
-  src/run_config.cpp
-  src/parameter_table.cpp
-  src/content_hash.cpp
-  src/value_list.cpp
-  src/run_graph.cpp
-  src/study.cpp
-  src/hysteresis_study.cpp
-  src/branch_refinement.cpp
-  src/grid_study.cpp
-  src/fraction_bisection.cpp
-  src/impulse_bisection_study.cpp
-  src/study_file.cpp
-  src/sqlite_connection.cpp
-  src/store.cpp
-  src/store_schema.cpp
-  src/store_views.cpp
-  src/store_runs.cpp
-  src/store_crowd_records.cpp
-  src/store_slurry_records.cpp
-  src/store_frames.cpp
-  src/scheduler.cpp
-  src/run_result.cpp
-  src/thread_pool_dispatcher.cpp
-  src/engine_run_executor.cpp
-  src/cost_estimate.cpp
-  src/progress_display.cpp
-  src/stop_signal.cpp
-  src/study_runner.cpp
-  src/provenance.cpp
-  src/json_schema.cpp
-  src/config_overrides.cpp
-  src/run_graph_dot.cpp
-  src/database_path.cpp
-  src/mpi_launch.cpp
+  src/config/run_config.cpp
+  src/config/parameter_table.cpp
+  src/config/content_hash.cpp
+  src/config/value_list.cpp
+  src/config/text_format.cpp
+  src/graph/run_graph.cpp
+  src/studies/study.cpp
+  src/studies/hysteresis_study.cpp
+  src/studies/branch_refinement.cpp
+  src/studies/grid_study.cpp
+  src/studies/fraction_bisection.cpp
+  src/studies/impulse_bisection_study.cpp
+  src/studies/study_file.cpp
+  src/store/sqlite_connection.cpp
+  src/store/store.cpp
+  src/store/store_schema.cpp
+  src/store/store_views.cpp
+  src/store/store_runs.cpp
+  src/store/store_crowd_records.cpp
+  src/store/store_slurry_records.cpp
+  src/store/store_frames.cpp
+  src/execution/scheduler.cpp
+  src/graph/run_result.cpp
+  src/execution/thread_pool_dispatcher.cpp
+  src/execution/engine_run_executor.cpp
+  src/graph/cost_estimate.cpp
+  src/execution/progress_display.cpp
+  src/execution/stop_signal.cpp
+  src/commands/study_runner.cpp
+  src/store/provenance.cpp
+  src/studies/json_schema.cpp
+  src/config/config_overrides.cpp
+  src/graph/run_graph_dot.cpp
+  src/store/database_path.cpp
+  src/mpi/mpi_launch.cpp
 )
 # The MPI dispatcher and worker ranks (mpi_dispatcher.hpp), or the message saying how to get
 # them.
 if(MPI_CXX_FOUND)
   target_sources(sweep_orchestrator PRIVATE
-    src/mpi_wire.cpp src/mpi_dispatcher.cpp src/mpi_worker.cpp src/mpi_study.cpp)
+    src/mpi/mpi_wire.cpp src/mpi/mpi_dispatcher.cpp src/mpi/mpi_worker.cpp src/mpi/mpi_study.cpp)
   target_link_libraries(sweep_orchestrator PRIVATE MPI::MPI_CXX)
 else()
-  target_sources(sweep_orchestrator PRIVATE src/mpi_unavailable.cpp)
+  target_sources(sweep_orchestrator PRIVATE src/mpi/mpi_unavailable.cpp)
 endif()
 target_include_directories(sweep_orchestrator PUBLIC include)
 target_link_libraries(sweep_orchestrator

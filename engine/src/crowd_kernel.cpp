@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "sweep/engine/kernel_variant.hpp"
-#include "sweep/engine/simulation.hpp"
+#include "sweep/engine/errors.hpp"
 
 namespace sweep::engine {
 namespace {

@@ -5,12 +5,12 @@
 #include <sstream>
 #include <string>
 
-#include "sweep/engine/parameters.hpp"
+#include "sweep/engine/errors.hpp"
 
 namespace sweep::engine {
 
 /// A value as messages print it (6 significant digits).
-inline std::string format_value(double value) {
+inline std::string format_parameter_value(double value) {
   std::ostringstream out;
   out.precision(6);
   out << value;

@@ -9,7 +9,7 @@ namespace sweep::engine {
 
 ParameterError::ParameterError(const std::string& parameter, double value,
                                const std::string& allowed)
-    : std::invalid_argument(parameter + " = " + format_value(value) + ": " + allowed),
+    : std::invalid_argument(parameter + " = " + format_parameter_value(value) + ": " + allowed),
       parameter_(parameter) {}
 
 double ModelParams::contact_time() const {
@@ -37,7 +37,7 @@ void validate(const ModelParams& m) {
   require(m.beta >= 0, "beta", m.beta, "must be >= 0 m/s^2");
   require(m.Cv >= 0, "Cv", m.Cv, "must be >= 0 Pa s");
   require(m.eta >= 0 && m.eta <= 700, "eta", m.eta, "must be in [0, 700]");
-  require(m.h >= m.d, "h", m.h, "must be >= d = " + format_value(m.d) + " m");
+  require(m.h >= m.d, "h", m.h, "must be >= d = " + format_parameter_value(m.d) + " m");
   require(std::isfinite(m.gx), "g", m.gx, "must be finite");
   require(std::isfinite(m.gy), "g", m.gy, "must be finite");
   require(std::isfinite(m.wall_omega), "wall_omega", m.wall_omega, "must be finite rad/s");
@@ -47,7 +47,7 @@ void validate(const SimulationParams& p) {
   validate(p.model);
   const ArenaParams& a = p.arena;
   require(a.R > 0, "R", a.R, "must be > 0 m");
-  require(a.R >= p.model.d, "R", a.R, "must be >= d = " + format_value(p.model.d) + " m");
+  require(a.R >= p.model.d, "R", a.R, "must be >= d = " + format_parameter_value(p.model.d) + " m");
   require(a.N >= 0, "N", a.N, "must be >= 1 (or 0 to derive it from density)");
   if (a.N == 0) require(a.density > 0, "density", a.density, "must be > 0 agents/m^2");
   {
@@ -57,14 +57,14 @@ void validate(const SimulationParams& p) {
     const double walls = 2 * std::numbers::pi * (a.R + p.model.d / 2) / spacing;
     const double gigabytes = (agents + walls) * kBytesPerParticle / 1e9;
     require(agents + walls <= kMaxParticles, a.N > 0 ? "N" : "R", a.N > 0 ? a.N : a.R,
-            "gives " + format_value(agents) + " agents and " + format_value(walls) +
-                " wall particles, which would need about " + format_value(gigabytes) +
-                " GB of memory; at most " + format_value(kMaxParticles) + " particles are allowed");
+            "gives " + format_parameter_value(agents) + " agents and " + format_parameter_value(walls) +
+                " wall particles, which would need about " + format_parameter_value(gigabytes) +
+                " GB of memory; at most " + format_parameter_value(kMaxParticles) + " particles are allowed");
   }
   require(a.agent_count() >= 1, "N", a.agent_count(), "must be >= 1 agent");
   const double phi = a.area_fraction(p.model.d);
   require(phi <= 0.9, a.N > 0 ? "N" : "density", a.N > 0 ? a.N : a.density,
-          "area fraction " + format_value(phi) +
+          "area fraction " + format_parameter_value(phi) +
               " exceeds 0.9 (at most ~0.9 R^2/(d/2)^2 agents fit, ~0.9 densest packing)");
   require(a.wall_spacing >= 0 && a.wall_spacing <= p.model.d, "wall_spacing", a.wall_spacing,
           "must be in (0, d] m, or 0 for d/2");
@@ -73,8 +73,8 @@ void validate(const SimulationParams& p) {
   require(p.dt_per_contact >= 10, "dt_per_contact", p.dt_per_contact, "must be >= 10");
   const double t_contact = p.model.contact_time();
   require(p.time_step() <= t_contact / 10, "dt", p.time_step(),
-          "must be <= t_contact/10 = " + format_value(t_contact / 10) +
-              " s (t_contact = pi sqrt(m/(2 kn)) = " + format_value(t_contact) + " s)");
+          "must be <= t_contact/10 = " + format_parameter_value(t_contact / 10) +
+              " s (t_contact = pi sqrt(m/(2 kn)) = " + format_parameter_value(t_contact) + " s)");
   require(p.skin > 0 && p.skin <= p.model.h, "skin", p.skin, "must be in (0, h] m");
   require(p.crowd_interval >= 1 && p.crowd_interval <= kMaxCrowdInterval, "crowd_interval",
           p.crowd_interval,

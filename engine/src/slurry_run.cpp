@@ -66,13 +66,13 @@ void validate(const SlurryControl& c, const ModelParams& model) {
   require(c.dt_per_contact >= 10, "dt_per_contact", c.dt_per_contact, "must be >= 10");
   const double t_contact = model.contact_time();
   require(time_step(c, model) <= t_contact / 10, "dt", time_step(c, model),
-          "must be <= t_contact/10 = " + format_value(t_contact / 10) +
-              " s (t_contact = pi sqrt(m/(2 kn)) = " + format_value(t_contact) + " s)");
+          "must be <= t_contact/10 = " + format_parameter_value(t_contact / 10) +
+              " s (t_contact = pi sqrt(m/(2 kn)) = " + format_parameter_value(t_contact) + " s)");
   require(c.equilibration_time >= 0, "equilibration_time", c.equilibration_time, "must be >= 0 s");
   require(c.sample_interval >= time_step(c, model), "sample_interval", c.sample_interval,
-          "must be >= dt = " + format_value(time_step(c, model)) + " s");
+          "must be >= dt = " + format_parameter_value(time_step(c, model)) + " s");
   require(c.measurement_time >= c.sample_interval, "measurement_time", c.measurement_time,
-          "must be >= sample_interval = " + format_value(c.sample_interval) + " s");
+          "must be >= sample_interval = " + format_parameter_value(c.sample_interval) + " s");
   require(c.depth_bins >= 2 && c.depth_bins <= 10000, "depth_bins", c.depth_bins,
           "must be in [2, 10000]");
   require(c.surface_bins >= 2 && c.surface_bins <= 10000, "surface_bins", c.surface_bins,

@@ -100,33 +100,33 @@ int DrumParams::grain_count(const ModelParams& model) const {
 
 void validate(const DrumParams& drum, const ModelParams& model) {
   const double d = model.d;
-  require(drum.D >= 10 * d, "D", drum.D, "must be >= 10 d = " + format_value(10 * d) + " m");
+  require(drum.D >= 10 * d, "D", drum.D, "must be >= 10 d = " + format_parameter_value(10 * d) + " m");
   // Before grain_count() rounds it into an int: the grains and the wall ring it implies.
   const double particles =
       (drum.N > 0 ? drum.N : drum.fill * drum.packing * drum.D * drum.D / (d * d)) +
       std::numbers::pi * drum.D / (d / 2);
   require(particles <= kMaxParticles, "D", drum.D,
-          "gives " + format_value(particles) +
+          "gives " + format_parameter_value(particles) +
               " grains and wall particles, which would need about " +
-              format_value(particles * kBytesPerParticle / 1e9) + " GB of memory; at most " +
-              format_value(kMaxParticles) + " particles are allowed");
+              format_parameter_value(particles * kBytesPerParticle / 1e9) + " GB of memory; at most " +
+              format_parameter_value(kMaxParticles) + " particles are allowed");
   require(drum.fill > 0 && drum.fill <= 0.9, "fill", drum.fill, "must be in (0, 0.9]");
   require(drum.packing > 0 && drum.packing <= kHexagonalPacking, "packing", drum.packing,
-          "must be in (0, " + format_value(kHexagonalPacking) + "] (hexagonal packing)");
+          "must be in (0, " + format_parameter_value(kHexagonalPacking) + "] (hexagonal packing)");
   require(drum.N >= 0, "N", drum.N, "must be >= 1 (or 0 to derive it from fill)");
   const double fraction = drum.grain_count(model) * d * d / (drum.D * drum.D);
   require(drum.grain_count(model) >= 1 && fraction <= 0.9 * 0.8, drum.N > 0 ? "N" : "fill",
           drum.N > 0 ? drum.N : drum.fill,
           "gives " + std::to_string(drum.grain_count(model)) +
               " grains; must be >= 1 and fill at most 90% of the drum at packing 0.8 (<= " +
-              format_value(0.72 * drum.D * drum.D / (d * d)) + " grains)");
+              format_parameter_value(0.72 * drum.D * drum.D / (d * d)) + " grains)");
   require(drum.rpm >= 0 && drum.rpm <= 600, "rpm", drum.rpm, "must be in [0, 600] rev/min");
   require(drum.Fr >= 0 && drum.Fr <= 50, "Fr", drum.Fr, "must be in [0, 50]");
   require(!(drum.rpm > 0 && drum.Fr > 0), "Fr", drum.Fr,
-          "give rpm (" + format_value(drum.rpm) + ") or Fr, not both");
+          "give rpm (" + format_parameter_value(drum.rpm) + ") or Fr, not both");
   require(drum.Fr == 0 || gravity(model) > 0, "Fr", drum.Fr, "needs gravity |g| > 0");
   require(drum.wall_spacing >= 0 && drum.wall_spacing <= d, "wall_spacing", drum.wall_spacing,
-          "must be in (0, d = " + format_value(d) + "] m, or 0 for d/2");
+          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d/2");
 }
 
 ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
@@ -153,7 +153,7 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
   if (sites.size() < n)
     throw ParameterError(drum.N > 0 ? "N" : "fill", drum.N > 0 ? drum.N : drum.fill,
                          "the " + std::to_string(n) + " grains do not fit in D = " +
-                             format_value(drum.D) + " m at packing " + format_value(drum.packing));
+                             format_parameter_value(drum.D) + " m at packing " + format_parameter_value(drum.packing));
   // The lowest sites first: a bed with a level surface, as after settling.
   std::stable_sort(sites.begin(), sites.end(), [](const Vec2& p, const Vec2& q) {
     return p.y() < q.y() || (p.y() == q.y() && p.x() < q.x());
@@ -182,17 +182,17 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
 
 void validate(const InclineDamParams& dam, const ModelParams& model) {
   const double d = model.d;
-  const std::string d4 = format_value(4 * d) + " m";
+  const std::string d4 = format_parameter_value(4 * d) + " m";
   require(dam.angle_deg >= 0 && dam.angle_deg < 90, "angle_deg", dam.angle_deg,
           "must be in [0, 90) deg");
   require(dam.flow_height >= 2 * d, "flow_height", dam.flow_height,
-          "must be >= 2 d = " + format_value(2 * d) + " m");
+          "must be >= 2 d = " + format_parameter_value(2 * d) + " m");
   require(dam.release_length >= 4 * d, "release_length", dam.release_length,
           "must be >= 4 d = " + d4);
   require(dam.run_length >= 4 * d, "run_length", dam.run_length, "must be >= 4 d = " + d4);
   require(dam.H_over_h > 0 && dam.H_over_h <= 10, "H_over_h", dam.H_over_h, "must be in (0, 10]");
   require(dam.dam_height() >= d, "H_over_h", dam.H_over_h,
-          "makes the dam lower than d = " + format_value(d) + " m");
+          "makes the dam lower than d = " + format_parameter_value(d) + " m");
   require(dam.runout_length >= 4 * d, "runout_length", dam.runout_length, "must be >= 4 d = " + d4);
   {
     // The layer's grains and the floor, box and dam's wall particles, before any is placed.
@@ -202,13 +202,13 @@ void validate(const InclineDamParams& dam, const ModelParams& model) {
         1.5 * (dam.flow_height + std::tan(dam.angle_deg * std::numbers::pi / 180) * length);
     const double walls = (2 * length + 2 * box_height + dam.dam_height()) / (d / 2);
     require(grains + walls <= kMaxParticles, "release_length", dam.release_length,
-            "with flow_height and the lengths gives about " + format_value(grains + walls) +
+            "with flow_height and the lengths gives about " + format_parameter_value(grains + walls) +
                 " particles, which would need about " +
-                format_value((grains + walls) * kBytesPerParticle / 1e9) +
-                " GB of memory; at most " + format_value(kMaxParticles) + " are allowed");
+                format_parameter_value((grains + walls) * kBytesPerParticle / 1e9) +
+                " GB of memory; at most " + format_parameter_value(kMaxParticles) + " are allowed");
   }
   require(dam.wall_spacing >= 0 && dam.wall_spacing <= d, "wall_spacing", dam.wall_spacing,
-          "must be in (0, d = " + format_value(d) + "] m, or 0 for d/2");
+          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d/2");
 }
 
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam) {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <sstream>
 
-#include "sweep/orchestrator/critical_point_rule.hpp"
+#include "sweep/orchestrator/studies/critical_point_rule.hpp"
 
 namespace sweep::results {
 

@@ -9,9 +9,9 @@
 #include <memory>
 #include <sstream>
 
-#include "sweep/orchestrator/sqlite_connection.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/store_schema.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/store/store_schema.hpp"
 
 namespace sweep::results {
 namespace {

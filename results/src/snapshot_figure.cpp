@@ -5,7 +5,7 @@
 
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/state_io.hpp"
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/results/run_figures.hpp"
 
 namespace sweep::results {

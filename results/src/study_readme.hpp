@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/results/figure.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep/results/run_figures.hpp"

@@ -7,7 +7,7 @@
 
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/state_io.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::results {
 namespace {

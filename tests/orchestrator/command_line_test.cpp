@@ -17,8 +17,8 @@
 #include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/engine/kernel_variant.hpp"
-#include "sweep/orchestrator/provenance.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/provenance.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -2,7 +2,7 @@
 // agents x simulated time / dt, the simulated time being the steady-state rule's earliest
 // pass (or its cap) plus the measurement window.
 
-#include "sweep/orchestrator/cost_estimate.hpp"
+#include "sweep/orchestrator/graph/cost_estimate.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "sweep/engine/circular_arena.hpp"
-#include "sweep/orchestrator/scheduler.hpp"
+#include "sweep/orchestrator/execution/scheduler.hpp"
 
 namespace sweep::orchestrator::testing {
 

@@ -1,6 +1,6 @@
 // The critical-fraction search against a test double with a known threshold.
 
-#include "sweep/orchestrator/fraction_bisection.hpp"
+#include "sweep/orchestrator/studies/fraction_bisection.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,17 +2,17 @@
 // parameter tables today (a new parameter or study key regenerates them), and they name
 // every key of the tables.
 
-#include "sweep/orchestrator/json_schema.hpp"
+#include "sweep/orchestrator/studies/json_schema.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "sweep/orchestrator/grid_study.hpp"
-#include "sweep/orchestrator/hysteresis_study.hpp"
-#include "sweep/orchestrator/parameter_table.hpp"
-#include "sweep/orchestrator/run_config.hpp"
-#include "sweep/orchestrator/study.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/studies/hysteresis_study.hpp"
+#include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/studies/study.hpp"
 
 namespace sweep::orchestrator {
 namespace {

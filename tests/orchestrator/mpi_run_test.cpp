@@ -21,8 +21,8 @@
 #include "child_process.hpp"
 #include "recorded_runs.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/sqlite_connection.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -3,7 +3,7 @@
 // canonical JSON (the run id's input) of existing configs is unchanged, crowd and slurry;
 // crowd_interval in the model block and as a grid axis.
 
-#include "sweep/orchestrator/parameter_table.hpp"
+#include "sweep/orchestrator/config/parameter_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <set>
 
 #include "expect_message.hpp"
-#include "sweep/orchestrator/content_hash.hpp"
-#include "sweep/orchestrator/grid_study.hpp"
-#include "sweep/orchestrator/run_config.hpp"
-#include "sweep/orchestrator/run_graph.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/config/content_hash.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/graph/run_graph.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator::testing {
 

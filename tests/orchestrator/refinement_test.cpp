@@ -13,10 +13,11 @@
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
 #include "study_session.hpp"
-#include "sweep/orchestrator/hysteresis_study.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/study_file.hpp"
-#include "sweep/orchestrator/value_list.hpp"
+#include "sweep/orchestrator/config/text_format.hpp"
+#include "sweep/orchestrator/studies/hysteresis_study.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/config/value_list.hpp"
 
 namespace sweep::orchestrator {
 namespace {

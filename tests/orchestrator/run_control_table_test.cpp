@@ -10,9 +10,9 @@
 #include <set>
 
 #include "expect_message.hpp"
-#include "sweep/orchestrator/parameter_table.hpp"
-#include "sweep/orchestrator/run_config.hpp"
-#include "sweep/orchestrator/run_graph.hpp"
+#include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/graph/run_graph.hpp"
 
 namespace sweep::orchestrator {
 namespace {

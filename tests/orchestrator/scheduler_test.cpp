@@ -14,8 +14,8 @@
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
 #include "study_session.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

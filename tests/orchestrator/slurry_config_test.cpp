@@ -8,9 +8,9 @@
 
 #include "expect_message.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/content_hash.hpp"
-#include "sweep/orchestrator/grid_study.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/config/content_hash.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "scratch_dir.hpp"
 #include "stop_and_resume.hpp"
-#include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/execution/engine_run_executor.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -8,8 +8,8 @@
 #include <stop_token>
 #include <thread>
 
-#include "sweep/orchestrator/engine_run_executor.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/execution/engine_run_executor.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator::testing {
 

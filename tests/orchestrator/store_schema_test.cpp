@@ -3,15 +3,15 @@
 // gets; newer layouts are refused, readers need the current one; one SQL statement per
 // string; parameters by name.
 
-#include "sweep/orchestrator/store_schema.hpp"
+#include "sweep/orchestrator/store/store_schema.hpp"
 
 #include <gtest/gtest.h>
 
 #include "expect_message.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/parameter_table.hpp"
-#include "sweep/orchestrator/sqlite_connection.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -1,7 +1,7 @@
 // The SQLite store: schema and views, one transaction per run, read-only access, bad files,
 // and a reader running while a writer writes.
 
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -13,7 +13,7 @@
 
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

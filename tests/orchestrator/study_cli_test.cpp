@@ -18,7 +18,7 @@
 #include "child_process.hpp"
 #include "recorded_runs.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <set>
 
-#include "sweep/orchestrator/grid_study.hpp"
-#include "sweep/orchestrator/impulse_bisection_study.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/studies/impulse_bisection_study.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <stop_token>
 
-#include "sweep/orchestrator/scheduler.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/execution/scheduler.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator::testing {
 

@@ -1,10 +1,10 @@
 // Swept values as study files give them: numbers, lists, ranges by step or count.
 
-#include "sweep/orchestrator/value_list.hpp"
+#include "sweep/orchestrator/config/value_list.hpp"
 
 #include <gtest/gtest.h>
 
-#include "sweep/orchestrator/run_config.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 
 namespace sweep::orchestrator {
 namespace {

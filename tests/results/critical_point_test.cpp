@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "sweep/orchestrator/sqlite_connection.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep_process.hpp"
 

@@ -11,7 +11,7 @@
 
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/state_io.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 #include "sweep/results/trajectory_export.hpp"
 #include "sweep_process.hpp"
 

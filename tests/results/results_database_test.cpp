@@ -9,8 +9,8 @@
 #include <filesystem>
 
 #include "../orchestrator/scratch_dir.hpp"
-#include "sweep/orchestrator/sqlite_connection.hpp"
-#include "sweep/orchestrator/store.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
+#include "sweep/orchestrator/store/store.hpp"
 
 namespace sweep::results {
 namespace {

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "sweep/engine/circular_arena.hpp"
-#include "sweep/orchestrator/store.hpp"
-#include "sweep/orchestrator/study_file.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::results::testing {
 

@@ -6,18 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "sweep/engine/errors.hpp"
+
 namespace sweep::engine {
-
-/// A parameter outside what the model allows. what() names the parameter, its value and
-/// the allowed range, e.g. "dt = 0.01: must be <= t_contact/10 = 0.00103 s".
-class ParameterError : public std::invalid_argument {
- public:
-  ParameterError(const std::string& parameter, double value, const std::string& allowed);
-  const std::string& parameter() const { return parameter_; }
-
- private:
-  std::string parameter_;
-};
 
 /// Force law of docs/model.md "Force law": m dv/dt = F_contact + F_thrust + F_drag + m g.
 struct ModelParams {

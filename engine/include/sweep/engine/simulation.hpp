@@ -6,16 +6,11 @@
 #include <stdexcept>
 
 #include "sweep/engine/crowd_force.hpp"
+#include "sweep/engine/errors.hpp"
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
 
 namespace sweep::engine {
-
-/// The state became unphysical: non-finite values, or an agent outside the wall ring.
-class BlowUpError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Velocity Verlet with velocity-dependent forces (docs/model.md "Integration"):
 ///   v(t+dt/2) = v(t) + a(t) dt/2;   r(t+dt) = r(t) + v(t+dt/2) dt

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "sweep/orchestrator/database_path.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
 #include "sweep/results/figure.hpp"
 
 namespace sweep::results {

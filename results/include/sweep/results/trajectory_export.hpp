@@ -20,7 +20,7 @@
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/particle_state.hpp"
-#include "sweep/orchestrator/database_path.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
 
 namespace sweep::results {
 
