@@ -1,5 +1,5 @@
 // `sweep run`, `sweep status`, `sweep query`: parse the options, call the orchestrator
-// (orchestrator/src/study_runner.cpp does the work).
+// (orchestrator/src/commands/ does the work).
 
 #include <unistd.h>
 
@@ -7,8 +7,10 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "sweep/orchestrator/commands/query_command.hpp"
+#include "sweep/orchestrator/commands/run_command.hpp"
+#include "sweep/orchestrator/commands/status_command.hpp"
 #include "sweep/orchestrator/mpi/mpi_dispatcher.hpp"
-#include "sweep/orchestrator/commands/study_runner.hpp"
 
 namespace sweep::apps {
 namespace {

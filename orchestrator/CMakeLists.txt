@@ -1,4 +1,5 @@
 add_library(sweep_orchestrator
+  src/config/json_input.cpp
   src/config/run_config.cpp
   src/config/parameter_table.cpp
   src/config/content_hash.cpp
@@ -11,7 +12,7 @@ add_library(sweep_orchestrator
   src/studies/grid_study.cpp
   src/studies/fraction_bisection.cpp
   src/studies/impulse_bisection_study.cpp
-  src/studies/study_file.cpp
+  src/studies/study_kinds.cpp
   src/store/sqlite_connection.cpp
   src/store/store.cpp
   src/store/store_schema.cpp
@@ -27,7 +28,12 @@ add_library(sweep_orchestrator
   src/graph/cost_estimate.cpp
   src/execution/progress_display.cpp
   src/execution/stop_signal.cpp
-  src/commands/study_runner.cpp
+  src/commands/run_command.cpp
+  src/commands/dry_run.cpp
+  src/commands/status_command.cpp
+  src/commands/query_command.cpp
+  src/commands/writer_lock.cpp
+  src/commands/damage_warning.cpp
   src/store/provenance.cpp
   src/studies/json_schema.cpp
   src/config/config_overrides.cpp

@@ -157,7 +157,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
     phases.name = std::string("phase_map_Cv_") + axis->file_name;
     phases.title = study + ": phases over " + axes_text;
     phases.caption = "Phase label of each run over " + axes_text +
-                     " (the engine's labels; their thresholds are in the README); thesis fig. "
+                     " (the engine's labels; their thresholds are in docs/model.md); thesis fig. "
                      "5.26-5.28.";
     phases.sql = kPhaseMapSql;
     phases.sql_parameters = {study};

@@ -124,7 +124,7 @@ std::optional<Figure> drum_regime_map_figure(const ResultsDatabase& db, const st
       "Regime of each drum run over the coordination (viscosity-like) coefficient Cv and the "
       "Froude number Fr = omega^2 (D/2) / |g|, coloured and labelled by regime (thesis fig. "
       "4.1). The regime is classified from the window's mean wall_follow, airborne fraction "
-      "and wall coverage (thresholds in the README: centrifuging, then cataracting, then "
+      "and wall coverage (thresholds in docs/model.md: centrifuging, then cataracting, then "
       "slipping, else rolling).";
   figure.sql = kDrumRegimeSql;
   figure.sql_parameters = {study};

@@ -11,7 +11,7 @@
 #include "stop_and_resume.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -42,7 +42,7 @@ TEST(EngineRuns, StopAndResumeFromTheCheckpointIsExact) {
       executor.execute({graph.node(0), ""}, uninterrupted_activity, {});
   ASSERT_EQ(uninterrupted.kind, RunOutcome::Kind::done) << uninterrupted.error;
   EXPECT_TRUE(store.checkpoint(graph.node(0).run_id)) << "checkpoints are written while it runs";
-  store.record(graph.node(0), uninterrupted.result, 1, 1, OutputOptions{}, true);
+  store.record(FinishedRun{graph.node(0), 1, 1, OutputOptions{}, true}, uninterrupted.result);
 
   // The same run again under another id: stop it half way, then resume it.
   RunNode copy = graph.node(0);

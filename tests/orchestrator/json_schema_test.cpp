@@ -8,10 +8,10 @@
 
 #include <fstream>
 
-#include "sweep/orchestrator/studies/grid_study.hpp"
-#include "sweep/orchestrator/studies/hysteresis_study.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/studies/hysteresis_study.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
 
 namespace sweep::orchestrator {

@@ -12,10 +12,10 @@
 
 #include "expect_message.hpp"
 #include "sweep/orchestrator/config/content_hash.hpp"
-#include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/graph/run_graph.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

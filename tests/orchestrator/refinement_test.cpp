@@ -14,10 +14,10 @@
 #include "scratch_dir.hpp"
 #include "study_session.hpp"
 #include "sweep/orchestrator/config/text_format.hpp"
-#include "sweep/orchestrator/studies/hysteresis_study.hpp"
-#include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
 #include "sweep/orchestrator/config/value_list.hpp"
+#include "sweep/orchestrator/store/store.hpp"
+#include "sweep/orchestrator/studies/hysteresis_study.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -9,11 +9,11 @@
 #include <fstream>
 
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/store/database_path.hpp"
-#include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/execution/engine_run_executor.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -15,7 +15,7 @@
 #include "scratch_dir.hpp"
 #include "study_session.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -212,8 +212,7 @@ class FailingLedger : public StoreLedger {
     ++started;
     StoreLedger::mark_running(run_id, threads);
   }
-  void record(const RunNode&, const AnyRunResult&, double, int, const OutputOptions&, bool,
-              const std::optional<ProbeOutcome>&) override {
+  void record(const FinishedRun&, const AnyRunResult&) override {
     throw StoreError(name() + ": cannot record run results: disk I/O error");
   }
   int started = 0;

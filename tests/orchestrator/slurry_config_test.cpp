@@ -10,7 +10,7 @@
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/config/content_hash.hpp"
 #include "sweep/orchestrator/studies/grid_study.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

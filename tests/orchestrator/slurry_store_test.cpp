@@ -11,7 +11,7 @@
 #include "stop_and_resume.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -103,8 +103,8 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
 
   store.mark_running(id, 2);
   store.save_checkpoint(id, {1, 2}, 0.5, 0.1);
-  store.record(graph.node(1), fake_drum(engine::DrumRegime::centrifuging, 1), 3.5, 2,
-               OutputOptions{}, true);
+  store.record(FinishedRun{graph.node(1), 3.5, 2, OutputOptions{}, true},
+               fake_drum(engine::DrumRegime::centrifuging, 1));
   EXPECT_EQ(store.status(id), RunStatus::done);
   EXPECT_FALSE(store.checkpoint(id));
   EXPECT_EQ(store.summary(id)->phase, "centrifuging") << "a resumed study sees it done";
@@ -126,12 +126,13 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
   EXPECT_EQ(*view.rows[0][3], id);
 
   // Twice is refused, not duplicated; without profiles and samples only the results.
-  EXPECT_THROW(store.record(graph.node(1), fake_drum(engine::DrumRegime::rolling, 1), 1, 1,
-                            OutputOptions{}, true),
+  EXPECT_THROW(store.record(FinishedRun{graph.node(1), 1, 1, OutputOptions{}, true},
+                            fake_drum(engine::DrumRegime::rolling, 1)),
                StoreError);
   OutputOptions lean;
   lean.profiles = lean.samples = false;
-  store.record(graph.node(0), fake_drum(engine::DrumRegime::rolling, 0.01), 1, 1, lean, false);
+  store.record(FinishedRun{graph.node(0), 1, 1, lean, false},
+               fake_drum(engine::DrumRegime::rolling, 0.01));
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM depth_profiles"), "3");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "1");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM drum_regimes"), "2");
@@ -160,8 +161,8 @@ TEST(SlurryStore, DamRunsFillTheFroudeViewAndFreeSurfaces) {
                    "slurry_runs WHERE run_id = '" +
                        id + "'"),
             "0.75 0.015 0.6");
-  store.record(graph.node(0), fake_dam(2.5, false), 1, 1, OutputOptions{}, true);
-  store.record(graph.node(1), fake_dam(0.8, true), 1, 1, OutputOptions{}, true);
+  store.record(FinishedRun{graph.node(0), 1, 1, OutputOptions{}, true}, fake_dam(2.5, false));
+  store.record(FinishedRun{graph.node(1), 1, 1, OutputOptions{}, true}, fake_dam(0.8, true));
   EXPECT_EQ(store.summary(id)->phase, "incline_dam");
   const QueryTable view =
       store.query("SELECT Cv, H_over_h, Fr, dead_zone FROM dam_froude ORDER BY H_over_h");

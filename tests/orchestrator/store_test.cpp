@@ -13,7 +13,7 @@
 
 #include "fake_runs.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -59,7 +59,7 @@ TEST(Store, RegistersRunsAndRecordsEachInOneTransaction) {
     store.mark_running(graph.node(i).run_id, 2);
     store.save_checkpoint(graph.node(i).run_id, {1, 2, 3}, 1.5, 0.1);
     EXPECT_EQ(store.checkpoint(graph.node(i).run_id)->blob, (std::vector<std::uint8_t>{1, 2, 3}));
-    store.record(graph.node(i), fake_result(V[i]), 0.2, 2, OutputOptions{}, true, std::nullopt);
+    store.record(FinishedRun{graph.node(i), 0.2, 2, OutputOptions{}, true}, fake_result(V[i]));
   }
   EXPECT_EQ(store.status(graph.node(0).run_id), RunStatus::done);
   EXPECT_FALSE(store.checkpoint(graph.node(0).run_id)) << "a done run keeps no checkpoint";
@@ -72,7 +72,7 @@ TEST(Store, RegistersRunsAndRecordsEachInOneTransaction) {
 
   // Recording a run twice is refused, not duplicated.
   EXPECT_THROW(
-      store.record(graph.node(0), fake_result(0.1), 0.2, 1, OutputOptions{}, true, std::nullopt),
+      store.record(FinishedRun{graph.node(0), 0.2, 1, OutputOptions{}, true}, fake_result(0.1)),
       StoreError);
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM samples"), "30");
 
@@ -97,7 +97,7 @@ TEST(Store, OutputOptionsLeaveSeriesOut) {
   const RunGraph graph = study->expand({});
   store.register_study(study->definition(), graph);
   OutputOptions none{false, false, false, false, false};
-  store.record(graph.node(5), fake_result(0.1), 0.2, 1, none, false, std::nullopt);
+  store.record(FinishedRun{graph.node(5), 0.2, 1, none, false}, fake_result(0.1));
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM samples"), "0");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "0");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM results"), "1");
@@ -184,7 +184,7 @@ TEST(Store, ConcurrentReaderSeesWholeRunsOnly) {
   });
   while (reads == 0) std::this_thread::yield();
   for (std::size_t i = 0; i < graph.size(); ++i)
-    writer.record(graph.node(i), fake_result(0.1), 0.1, 1, OutputOptions{}, true, std::nullopt);
+    writer.record(FinishedRun{graph.node(i), 0.1, 1, OutputOptions{}, true}, fake_result(0.1));
   const int reads_while_writing = reads;
   writing = false;
   reader.join();

@@ -5,7 +5,7 @@
 
 #include "expect_message.hpp"
 #include "scratch_dir.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/studies/impulse_bisection_study.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "sweep/orchestrator/execution/scheduler.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator::testing {
 

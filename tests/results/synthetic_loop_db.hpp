@@ -9,7 +9,7 @@
 
 #include "sweep/engine/circular_arena.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::results::testing {
 

@@ -11,6 +11,12 @@ std::string format_value(double x) {
   return text;
 }
 
+std::string format_scientific(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g", x);
+  return text;
+}
+
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);

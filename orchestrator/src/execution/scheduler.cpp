@@ -241,7 +241,13 @@ std::string Scheduler::on_done(std::size_t i, const RunOutcome& outcome, int thr
   const std::optional<ProbeOutcome> probe = study_.probe_outcome(graph_, i, summary);
   // A run others start from keeps its final state whatever the output options say.
   const bool keep = def.output.final_states || node.state_needed || !graph_.children(i).empty();
-  ledger_.record(node, outcome.result, outcome.wall_s, threads, def.output, keep, probe);
+  ledger_.record(FinishedRun{.node = node,
+                             .wall_s = outcome.wall_s,
+                             .threads = threads,
+                             .output = def.output,
+                             .keep_final_state = keep,
+                             .probe = probe},
+                 outcome.result);
   state_[i] = NodeState::done;
   ++report_.executed;
   work_done_ += cost_[i];

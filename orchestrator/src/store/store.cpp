@@ -178,22 +178,18 @@ std::optional<InFlightCheckpoint> Store::checkpoint(const std::string& run_id) {
   return saved;
 }
 
-void Store::record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
-                   const OutputOptions& output, bool keep_final_state,
-                   const std::optional<ProbeOutcome>& probe) {
+void Store::record(const FinishedRun& run, const AnyRunResult& result) {
   std::lock_guard lock(impl_->mutex);
   SqliteConnection& db = *impl_->db;
   SqliteTransaction transaction(db);
   if (const auto* crowd = std::get_if<engine::RunResult>(&result)) {
-    store_detail::record_crowd(db, node, *crowd, wall_s, threads, output, keep_final_state, probe);
+    store_detail::record_crowd(db, run, *crowd);
   } else if (const auto* drum = std::get_if<DrumResult>(&result)) {
-    store_detail::record_slurry(db, node, drum->slurry, true, wall_s, threads, output,
-                                keep_final_state);
+    store_detail::record_slurry(db, run, drum->slurry, true);
   } else {
-    store_detail::record_slurry(db, node, std::get<InclineDamResult>(result).slurry, false, wall_s,
-                                threads, output, keep_final_state);
+    store_detail::record_slurry(db, run, std::get<InclineDamResult>(result).slurry, false);
   }
-  store_detail::insert_provenance(db, node.run_id);
+  store_detail::insert_provenance(db, run.node.run_id);
   transaction.commit();
 }
 

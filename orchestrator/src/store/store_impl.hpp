@@ -39,13 +39,10 @@ void insert_provenance(SqliteConnection& db, const std::string& run_id);
 void delete_checkpoint(SqliteConnection& db, const std::string& run_id);
 
 /// A finished crowd run's rows (inside the caller's transaction).
-void record_crowd(SqliteConnection& db, const RunNode& node, const engine::RunResult& result,
-                  double wall_s, int threads, const OutputOptions& output, bool keep_final_state,
-                  const std::optional<ProbeOutcome>& probe);
+void record_crowd(SqliteConnection& db, const FinishedRun& run, const engine::RunResult& result);
 /// A finished slurry run's rows; `drum` tells its scenario.
-void record_slurry(SqliteConnection& db, const RunNode& node, const engine::SlurryResult& result,
-                   bool drum, double wall_s, int threads, const OutputOptions& output,
-                   bool keep_final_state);
+void record_slurry(SqliteConnection& db, const FinishedRun& run, const engine::SlurryResult& result,
+                   bool drum);
 
 /// A slurry run's row of slurry_runs (at registration).
 void insert_slurry_run(SqliteConnection& db, const RunNode& node);

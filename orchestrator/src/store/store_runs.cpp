@@ -2,8 +2,8 @@
 // names), study membership, impulse probes; a slurry run's scenario row too.
 
 #include "store_impl.hpp"
-#include "sweep/orchestrator/graph/cost_estimate.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/graph/cost_estimate.hpp"
 
 namespace sweep::orchestrator {
 namespace {

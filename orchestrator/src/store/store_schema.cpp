@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "store_views.hpp"
-#include "sweep/orchestrator/store/sqlite_connection.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/store/sqlite_connection.hpp"
 
 namespace sweep::orchestrator {
 namespace {

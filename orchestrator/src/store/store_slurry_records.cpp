@@ -61,10 +61,13 @@ void insert_slurry_run(SqliteConnection& db, const RunNode& node) {
   q.run();
 }
 
-void record_slurry(SqliteConnection& db, const RunNode& node, const engine::SlurryResult& result,
-                   bool drum, double wall_s, int threads, const OutputOptions& output,
-                   bool keep_final_state) {
-  const std::string& id = node.run_id;
+void record_slurry(SqliteConnection& db, const FinishedRun& run, const engine::SlurryResult& result,
+                   bool drum) {
+  const std::string& id = run.node.run_id;
+  const double wall_s = run.wall_s;
+  const int threads = run.threads;
+  const OutputOptions& output = run.output;
+  const bool keep_final_state = run.keep_final_state;
   {
     // N: the grains the scenario really built (the incline's is estimated at registration).
     SqliteStatement q = db.prepare(std::string(R"sql(

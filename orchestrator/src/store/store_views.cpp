@@ -3,10 +3,11 @@
 // thresholds. They hold no data, so every read-write open drops and creates them: a database always
 // has today's definitions.
 
+#include "store_views.hpp"
+
 #include <sstream>
 
 #include "store_impl.hpp"
-#include "store_views.hpp"
 #include "sweep/orchestrator/studies/critical_point_rule.hpp"
 
 namespace sweep::orchestrator::store_detail {

@@ -1,12 +1,12 @@
-#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/studies/branch_refinement.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "sweep/orchestrator/studies/critical_point_rule.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/config/value_list.hpp"
+#include "sweep/orchestrator/studies/critical_point_rule.hpp"
 
 namespace sweep::orchestrator {
 

@@ -1,11 +1,11 @@
-#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/studies/grid_study.hpp"
 
 #include <algorithm>
 
 #include "sweep/orchestrator/config/parameter_table.hpp"
-#include "sweep/orchestrator/studies/study_size.hpp"
+#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/config/value_list.hpp"
+#include "sweep/orchestrator/studies/study_size.hpp"
 
 namespace sweep::orchestrator {
 namespace {

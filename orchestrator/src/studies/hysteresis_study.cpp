@@ -1,8 +1,8 @@
-#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/studies/hysteresis_study.hpp"
 
-#include "sweep/orchestrator/studies/study_size.hpp"
+#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/config/value_list.hpp"
+#include "sweep/orchestrator/studies/study_size.hpp"
 
 namespace sweep::orchestrator {
 

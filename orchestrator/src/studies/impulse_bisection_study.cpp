@@ -1,4 +1,3 @@
-#include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/studies/impulse_bisection_study.hpp"
 
 #include <algorithm>
@@ -6,9 +5,10 @@
 #include <cstdio>
 #include <set>
 
+#include "sweep/orchestrator/config/text_format.hpp"
+#include "sweep/orchestrator/config/value_list.hpp"
 #include "sweep/orchestrator/studies/hysteresis_study.hpp"
 #include "sweep/orchestrator/studies/study_size.hpp"
-#include "sweep/orchestrator/config/value_list.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -118,86 +118,86 @@ RunConfig ImpulseBisectionStudy::base_config_at(double Cv, std::size_t seed_inde
   return derive_config(def, overrides);
 }
 
-std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& document,
-                                                                    const std::string& file) {
-  std::unique_ptr<ImpulseBisectionStudy> study(
-      new ImpulseBisectionStudy(parse_study_definition(document, file, keys())));
-  ImpulseBisectionStudy& s = *study;
-  s.Cv_forward_ = s.Cv_backward_ = s.definition().base_config.sim.model.Cv;
-  if (document.contains("Cv")) {
-    const json& Cv = document.at("Cv");
-    if (Cv.is_object()) {
-      reject_unknown_keys(Cv, {"forward", "backward"}, file, "/Cv");
-      s.Cv_forward_ = number_in(Cv, "forward", s.Cv_forward_, file, "/Cv");
-      s.Cv_backward_ = number_in(Cv, "backward", s.Cv_backward_, file, "/Cv");
-    } else if (Cv.is_number()) {
-      s.Cv_forward_ = s.Cv_backward_ = Cv.get<double>();
-    } else {
-      fail(file, "/Cv",
-           "expected one number (the Cv inside the hysteresis loop) or {\"forward\": Cv, "
-           "\"backward\": Cv}, got " +
-               Cv.dump());
-    }
+void ImpulseBisectionStudy::parse_Cv(const json& document, const std::string& file) {
+  Cv_forward_ = Cv_backward_ = definition().base_config.sim.model.Cv;
+  if (!document.contains("Cv")) return;
+  const json& Cv = document.at("Cv");
+  if (Cv.is_object()) {
+    reject_unknown_keys(Cv, {"forward", "backward"}, file, "/Cv");
+    Cv_forward_ = number_in(Cv, "forward", Cv_forward_, file, "/Cv");
+    Cv_backward_ = number_in(Cv, "backward", Cv_backward_, file, "/Cv");
+  } else if (Cv.is_number()) {
+    Cv_forward_ = Cv_backward_ = Cv.get<double>();
+  } else {
+    fail(file, "/Cv",
+         "expected one number (the Cv inside the hysteresis loop) or {\"forward\": Cv, "
+         "\"backward\": Cv}, got " +
+             Cv.dump());
   }
-  parse_directions(document, file, s.forward_, s.backward_);
+}
 
+void ImpulseBisectionStudy::parse_base(const json& document, const std::string& file) {
   if (document.contains("base")) {
     const json& base = object_at(document, "base", file);
     reject_unknown_keys(base, {"forward_run", "backward_run", "backward_from_Cv"}, file, "/base");
-    s.forward_run_ = run_id_at(base, "forward_run", file);
-    s.backward_run_ = run_id_at(base, "backward_run", file);
-    s.backward_from_Cv_ = number_in(base, "backward_from_Cv", 0, file, "/base");
-    if (base.contains("backward_from_Cv") && !s.backward_run_.empty())
+    forward_run_ = run_id_at(base, "forward_run", file);
+    backward_run_ = run_id_at(base, "backward_run", file);
+    backward_from_Cv_ = number_in(base, "backward_from_Cv", 0, file, "/base");
+    if (base.contains("backward_from_Cv") && !backward_run_.empty())
       fail(file, "/base/backward_from_Cv", "give either 'backward_run' or 'backward_from_Cv'");
   }
-  if (s.backward_ && s.backward_run_.empty()) {
-    if (s.backward_from_Cv_ == 0)
-      fail(file, "/base/backward_from_Cv",
-           "missing: the backward direction starts from a rotary state, prepared at this "
-           "Cv and brought to Cv from there (or give 'backward_run')");
-    if (s.backward_from_Cv_ == s.Cv_backward_)
-      fail(file, "/base/backward_from_Cv",
-           "= " + format_value(s.backward_from_Cv_) +
-               ": must differ from the backward Cv (it "
-               "is a Cv where the crowd rotates, brought to Cv = " +
-               format_value(s.Cv_backward_) + " from there)");
-  }
+  if (!backward_ || !backward_run_.empty()) return;
+  if (backward_from_Cv_ == 0)
+    fail(file, "/base/backward_from_Cv",
+         "missing: the backward direction starts from a rotary state, prepared at this "
+         "Cv and brought to Cv from there (or give 'backward_run')");
+  if (backward_from_Cv_ == Cv_backward_)
+    fail(file, "/base/backward_from_Cv",
+         "= " + format_value(backward_from_Cv_) +
+             ": must differ from the backward Cv (it "
+             "is a Cv where the crowd rotates, brought to Cv = " +
+             format_value(Cv_backward_) + " from there)");
+}
 
-  if (document.contains("modes")) {
-    const json& modes = document.at("modes");
-    if (!modes.is_array() || modes.empty())
-      fail(file, "/modes",
-           "expected a non-empty list of modes (dispersed, stripe, centre, "
-           "offcentre), got " +
-               modes.dump());
-    std::set<std::string> seen;
-    for (std::size_t i = 0; i < modes.size(); ++i) {
-      const std::string path = "/modes/" + std::to_string(i);
-      Mode mode = parse_mode(modes[i], file, path);
-      if (!seen.insert(mode.label).second)
-        fail(file, path, "mode " + mode.label + " appears twice");
-      s.modes_.push_back(mode);
-    }
-  } else {
+void ImpulseBisectionStudy::parse_modes(const json& document, const std::string& file) {
+  if (!document.contains("modes")) {
     for (const char* name : {"dispersed", "stripe", "centre", "offcentre"})
-      s.modes_.push_back(parse_mode(json(name), file, "/modes"));
+      modes_.push_back(parse_mode(json(name), file, "/modes"));
+    return;
   }
+  const json& modes = document.at("modes");
+  if (!modes.is_array() || modes.empty())
+    fail(file, "/modes",
+         "expected a non-empty list of modes (dispersed, stripe, centre, "
+         "offcentre), got " +
+             modes.dump());
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const std::string path = "/modes/" + std::to_string(i);
+    Mode mode = parse_mode(modes[i], file, path);
+    if (!seen.insert(mode.label).second) fail(file, path, "mode " + mode.label + " appears twice");
+    modes_.push_back(mode);
+  }
+}
 
-  s.u_ = document.contains("u") ? parse_value_list(document.at("u"), file, "/u")
-                                : std::vector<double>{1.0};
-  for (std::size_t i = 0; i < s.u_.size(); ++i)
-    if (s.u_[i] <= 0)
-      fail(file, "/u",
-           "u = " + format_value(s.u_[i]) +
-               ": impulse magnitudes (in units of sqrt(beta R)) must be > 0");
-
+void ImpulseBisectionStudy::parse_u(const json& document, const std::string& file) {
+  u_ = document.contains("u") ? parse_value_list(document.at("u"), file, "/u")
+                              : std::vector<double>{1.0};
+  for (double u : u_)
+    if (u <= 0)
+      fail(
+          file, "/u",
+          "u = " + format_value(u) + ": impulse magnitudes (in units of sqrt(beta R)) must be > 0");
   // Each search takes a handful of probes; their number is bounded by the searches'.
-  check_study_runs(static_cast<double>(s.definition().seeds.size()) * 2.0 *
-                       static_cast<double>(s.modes_.size()) * static_cast<double>(s.u_.size()),
-                   std::to_string(s.definition().seeds.size()) + " seeds x 2 directions x " +
-                       std::to_string(s.modes_.size()) + " modes x " + std::to_string(s.u_.size()) +
+  check_study_runs(static_cast<double>(definition().seeds.size()) * 2.0 *
+                       static_cast<double>(modes_.size()) * static_cast<double>(u_.size()),
+                   std::to_string(definition().seeds.size()) + " seeds x 2 directions x " +
+                       std::to_string(modes_.size()) + " modes x " + std::to_string(u_.size()) +
                        " u, counting one probe per search",
                    file, "/u");
+}
+
+void ImpulseBisectionStudy::parse_probe(const json& document, const std::string& file) {
   if (!document.contains("probe"))
     fail(file, "/probe",
          "missing: {\"duration\": seconds each probe runs after the impulse, "
@@ -205,86 +205,103 @@ std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& 
   const json& probe = object_at(document, "probe", file);
   reject_unknown_keys(probe, {"duration", "measure", "ordered_V"}, file, "/probe");
   if (!probe.contains("duration")) fail(file, "/probe/duration", "missing: seconds per probe");
-  s.probe_duration_ = number_in(probe, "duration", 0, file, "/probe");
-  if (s.probe_duration_ <= 0)
-    fail(file, "/probe/duration", "= " + format_value(s.probe_duration_) + ": must be > 0 s");
-  s.probe_measure_ = number_in(probe, "measure", s.probe_duration_ / 4, file, "/probe");
-  if (s.probe_measure_ <= 0 || s.probe_measure_ > s.probe_duration_)
+  probe_duration_ = number_in(probe, "duration", 0, file, "/probe");
+  if (probe_duration_ <= 0)
+    fail(file, "/probe/duration", "= " + format_value(probe_duration_) + ": must be > 0 s");
+  probe_measure_ = number_in(probe, "measure", probe_duration_ / 4, file, "/probe");
+  if (probe_measure_ <= 0 || probe_measure_ > probe_duration_)
     fail(file, "/probe/measure",
-         "= " + format_value(s.probe_measure_) +
-             ": must be in (0, duration = " + format_value(s.probe_duration_) + "] s");
-  s.ordered_V_ = number_in(probe, "ordered_V", s.ordered_V_, file, "/probe");
-  if (s.ordered_V_ <= 0 || s.ordered_V_ >= 1)
-    fail(file, "/probe/ordered_V", "= " + format_value(s.ordered_V_) + ": must be in (0, 1)");
+         "= " + format_value(probe_measure_) +
+             ": must be in (0, duration = " + format_value(probe_duration_) + "] s");
+  ordered_V_ = number_in(probe, "ordered_V", ordered_V_, file, "/probe");
+  if (ordered_V_ <= 0 || ordered_V_ >= 1)
+    fail(file, "/probe/ordered_V", "= " + format_value(ordered_V_) + ": must be in (0, 1)");
+}
 
+void ImpulseBisectionStudy::parse_fraction(const json& document, const std::string& file) {
   if (document.contains("fraction")) {
     const json& fraction = object_at(document, "fraction", file);
     reject_unknown_keys(fraction, {"low", "high", "tolerance"}, file, "/fraction");
-    s.low_ = number_in(fraction, "low", s.low_, file, "/fraction");
-    s.high_ = number_in(fraction, "high", s.high_, file, "/fraction");
-    s.tolerance_ = number_in(fraction, "tolerance", s.tolerance_, file, "/fraction");
+    low_ = number_in(fraction, "low", low_, file, "/fraction");
+    high_ = number_in(fraction, "high", high_, file, "/fraction");
+    tolerance_ = number_in(fraction, "tolerance", tolerance_, file, "/fraction");
   }
-  if (s.low_ < 0 || s.high_ > 1 || s.low_ >= s.high_)
+  if (low_ < 0 || high_ > 1 || low_ >= high_)
     fail(file, "/fraction",
-         "the bracket [low, high] = [" + format_value(s.low_) + ", " + format_value(s.high_) +
+         "the bracket [low, high] = [" + format_value(low_) + ", " + format_value(high_) +
              "] must satisfy 0 <= low < high <= 1");
-  if (s.tolerance_ <= 0 || s.tolerance_ >= s.high_ - s.low_)
+  if (tolerance_ <= 0 || tolerance_ >= high_ - low_)
     fail(file, "/fraction/tolerance",
-         "= " + format_value(s.tolerance_) +
-             ": must be in (0, high - low = " + format_value(s.high_ - s.low_) + ")");
+         "= " + format_value(tolerance_) +
+             ": must be in (0, high - low = " + format_value(high_ - low_) + ")");
   if (document.contains("verify_bracket")) {
     if (!document.at("verify_bracket").is_boolean())
       fail(file, "/verify_bracket", "expected true or false");
-    s.verify_bracket_ = document.at("verify_bracket").get<bool>();
+    verify_bracket_ = document.at("verify_bracket").get<bool>();
   }
+}
 
-  // Probes run a fixed time after the kick: no steady-state wait.
-  s.probe_control_ = s.definition().base_config.control();
-  s.probe_control_.wait_for_steady = false;
-  s.probe_control_.equilibration_time = s.probe_duration_ - s.probe_measure_;
-  s.probe_control_.measurement_time = s.probe_measure_;
+// Probes run a fixed time after the kick: no steady-state wait.
+void ImpulseBisectionStudy::set_probe_control(const std::string& file) {
+  probe_control_ = definition().base_config.control();
+  probe_control_.wait_for_steady = false;
+  probe_control_.equilibration_time = probe_duration_ - probe_measure_;
+  probe_control_.measurement_time = probe_measure_;
   try {
-    engine::validate(s.probe_control_);
+    engine::validate(probe_control_);
   } catch (const engine::ParameterError& error) {
     fail(file, "/probe", error.what());
   }
+}
 
-  // Expanding now validates every base run, and fixes the base run_ids the searches use.
-  const RunConfig placeholder = s.definition().base_config;
-  const RunGraph graph = s.expand([&](const std::string&) { return placeholder; });
-  for (std::size_t seed = 0; seed < s.definition().seeds.size(); ++seed) {
+// Expanding validates every base run and fixes the base run_ids the searches use.
+void ImpulseBisectionStudy::plan_searches() {
+  const RunConfig placeholder = definition().base_config;
+  const RunGraph graph = expand([&](const std::string&) { return placeholder; });
+  for (std::size_t seed = 0; seed < definition().seeds.size(); ++seed) {
+    const std::uint64_t seed_value = definition().seeds[seed];
     for (const std::string direction : {"forward", "backward"}) {
-      if ((direction == "forward" && !s.forward_) || (direction == "backward" && !s.backward_))
+      if ((direction == "forward" && !forward_) || (direction == "backward" && !backward_))
         continue;
-      const std::string& external = direction == "forward" ? s.forward_run_ : s.backward_run_;
-      std::string base_id = external;
+      std::string base_id = direction == "forward" ? forward_run_ : backward_run_;
       if (base_id.empty()) {
-        const std::string branch =
-            "base " + direction + " seed=" + std::to_string(s.definition().seeds[seed]);
+        const std::string branch = "base " + direction + " seed=" + std::to_string(seed_value);
         for (const RunNode& node : graph.nodes())
-          if (node.branch == branch && node.config.sim.model.Cv == s.Cv(direction))
+          if (node.branch == branch && node.config.sim.model.Cv == Cv(direction))
             base_id = node.run_id;
       }
-      s.base_run_ids_[direction].push_back(base_id);
-      for (const Mode& mode : s.modes_) {
-        for (double u : s.u_) {
-          const std::uint64_t seed_value = s.definition().seeds[seed];
-          Search search{direction + " " + mode.label + " u=" + format_value(u) +
-                            " seed=" + std::to_string(seed_value),
-                        direction,
-                        mode,
-                        u,
-                        seed_value,
-                        base_id,
-                        FractionBisection(s.low_, s.high_, s.tolerance_, s.verify_bracket_),
-                        Search::State::waiting_for_base,
-                        "",
-                        0};
-          s.searches_.push_back(std::move(search));
-        }
-      }
+      base_run_ids_[direction].push_back(base_id);
+      for (const Mode& mode : modes_)
+        for (double u : u_)
+          searches_.push_back(Search{
+              .key = direction + " " + mode.label + " u=" + format_value(u) +
+                     " seed=" + std::to_string(seed_value),
+              .direction = direction,
+              .mode = mode,
+              .u = u,
+              .seed = seed_value,
+              .base_run_id = base_id,
+              .bisection = FractionBisection(low_, high_, tolerance_, verify_bracket_),
+              .state = Search::State::waiting_for_base,
+              .why = "",
+          });
     }
   }
+}
+
+std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& document,
+                                                                    const std::string& file) {
+  std::unique_ptr<ImpulseBisectionStudy> study(
+      new ImpulseBisectionStudy(parse_study_definition(document, file, keys())));
+  study->parse_Cv(document, file);
+  parse_directions(document, file, study->forward_, study->backward_);
+  study->parse_base(document, file);
+  study->parse_modes(document, file);
+  study->parse_u(document, file);
+  study->parse_probe(document, file);
+  study->parse_fraction(document, file);
+  study->set_probe_control(file);
+  study->plan_searches();
   return study;
 }
 

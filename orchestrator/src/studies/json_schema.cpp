@@ -5,13 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "sweep/orchestrator/studies/grid_study.hpp"
-#include "sweep/orchestrator/studies/hysteresis_study.hpp"
-#include "sweep/orchestrator/studies/impulse_bisection_study.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
-#include "sweep/orchestrator/studies/study_file.hpp"
+#include "sweep/orchestrator/studies/study_kinds.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -58,7 +56,7 @@ json model_schema() {
       properties[p.per_d] = typed(p.type, p.min_whole, p.max_whole, "the same in units of d");
   }
   json s = closed_object(std::move(properties));
-  s["description"] = "The model's parameters (README, \"Parameters\").";
+  s["description"] = "The model's parameters (docs/model.md, \"Notation and units\").";
   return s;
 }
 
@@ -185,26 +183,19 @@ json study_key_schema(const std::string& key) {
   return json::object();  // Cv: a value list (hysteresis) or one per direction (impulse)
 }
 
-const std::vector<std::string>& kind_keys(const std::string& kind) {
-  if (kind == "hysteresis") return HysteresisStudy::keys();
-  if (kind == "grid") return GridStudy::keys();
-  if (kind == "impulse_bisection") return ImpulseBisectionStudy::keys();
-  throw std::logic_error("json_schema.cpp: no key list for study kind '" + kind + "'");
-}
-
 }  // namespace
 
 json study_file_schema() {
   json properties = json::object();
   std::vector<json> per_kind;
   for (const std::string& key : common_study_keys()) properties[key] = study_key_schema(key);
-  for (const std::string& kind : study_kinds()) {
+  for (const StudyKind& kind : study_kind_registry()) {
     std::vector<std::string> names = common_study_keys();
-    for (const std::string& key : kind_keys(kind)) {
+    for (const std::string& key : kind.keys()) {
       names.push_back(key);
       if (!properties.contains(key)) properties[key] = study_key_schema(key);
     }
-    per_kind.push_back({{"if", {{"properties", {{"kind", {{"const", kind}}}}}}},
+    per_kind.push_back({{"if", {{"properties", {{"kind", {{"const", kind.name}}}}}}},
                         {"then", {{"propertyNames", {{"enum", names}}}}}});
   }
   properties["Cv"] = {

@@ -61,9 +61,9 @@ struct MsdCurve {
 enum class Phase { thermal_like, jammed, rotary, rotary_core, oscillating };
 std::string phase_name(Phase phase);
 
-/// Thresholds of the phase label, documented in the README. Order is judged relative to
-/// the mean speed, not to U: a disordered crowd of N agents moving at speed s has
-/// V ~ s / (U sqrt(N)), which exceeds any fixed threshold in U when the crowd runs fast.
+/// Thresholds of the phase label, documented in docs/model.md, "Observables". Order is judged
+/// relative to the mean speed, not to U: a disordered crowd of N agents moving at speed s has V ~ s
+/// / (U sqrt(N)), which exceeds any fixed threshold in U when the crowd runs fast.
 struct PhaseThresholds {
   double ordered = 0.5;        ///< Vavg / speed at or above: rotary
   double core_density = 0.5;   ///< central density (r < 0.15 R) below this x mean: with core

@@ -63,7 +63,8 @@ struct SimulationParams {
   /// Steps between refreshes of the crowd velocity v_c (docs/model.md "Two clocks"): contacts,
   /// thrust and drag act every step, the drag toward the v_c of the last refresh. 1: every
   /// step, the exact model. The default 20 is the largest interval whose observables agreed
-  /// with the exact model's in the README's measurement (sweep bench --accuracy).
+  /// with the exact model's in docs/results.md, "The crowd velocity's own clock" (sweep bench
+  /// --accuracy).
   int crowd_interval = 20;
 
   /// The time step in force, after the default is applied.

@@ -18,8 +18,8 @@
 
 namespace sweep::engine {
 
-/// Grain defaults (our choice, documented in the README): 5 mm grains of density
-/// 2500 kg/m^3 counted as spheres (m = 1.636e-4 kg), kn = 1000 N/m (a 0.1 m deep bed
+/// Grain defaults (our choice, documented in docs/model.md, "Passive slurry"): 5 mm grains of
+/// density 2500 kg/m^3 counted as spheres (m = 1.636e-4 kg), kn = 1000 N/m (a 0.1 m deep bed
 /// compresses a contact by < 1% of d), beta = alpha = 0, Cv = 0.02 Pa s (20 mPa s),
 /// eta = 1, h = 5 d, g = (0, -9.81) m/s^2.
 ModelParams slurry_model();
@@ -59,7 +59,7 @@ enum class DrumRegime { slipping, rolling, cataracting, centrifuging };
 std::string regime_name(DrumRegime regime);  ///< "slipping", "rolling", ...
 
 /// Instantaneous (or time-averaged) indicators of the drum's regime. The criteria that
-/// turn them into a regime are in DrumRegimeThresholds and the README.
+/// turn them into a regime are in DrumRegimeThresholds and docs/model.md.
 struct DrumMetrics {
   double wall_follow = 0;    ///< grains within 2 d of the wall: mean v_theta / (omega R)
   double airborne = 0;       ///< fraction of grains with no centre within 1.2 d (free flight)

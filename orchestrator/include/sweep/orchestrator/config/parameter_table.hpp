@@ -65,7 +65,7 @@ struct Parameter {
   std::function<ColumnValue(const RunConfig&)> column;
 };
 
-/// Every parameter of a crowd run's "model" block, in the order of the README's table.
+/// Every parameter of a crowd run's "model" block, in the order of docs/model.md's table.
 const std::vector<Parameter>& parameter_table();
 /// The entry named `key` (or whose per_d is `key`), nullptr if none.
 const Parameter* find_parameter(const std::string& key);
@@ -102,7 +102,7 @@ struct RunControlParameter {
   std::function<nlohmann::json(const engine::RunControl&)> canonical;
 };
 
-/// Every key of a crowd run's "run" block, in the order of the README.
+/// Every key of a crowd run's "run" block, in the order of docs/studies.md.
 const std::vector<RunControlParameter>& run_control_table();
 /// Keys of the objects in "run": group "" gives the run object's own (a nested group once,
 /// by its name), group "steady_state" the rule's.
@@ -129,7 +129,7 @@ struct SlurryControlParameter {
   std::function<nlohmann::json(const RunConfig&)> canonical;
 };
 
-/// Every key of a slurry run's "run" block, in the order of the README.
+/// Every key of a slurry run's "run" block, in the order of docs/studies.md.
 const std::vector<SlurryControlParameter>& slurry_control_table();
 
 /// A key of a slurry run's "scenario" block (engine::DrumParams or InclineDamParams); its

@@ -5,7 +5,7 @@
 // or, for a passive slurry (thesis ch. 4), with a "scenario" that names its geometry:
 //   {"model": {...}, "scenario": {"kind": "drum" | "incline_dam", ...}, "run": {...}}
 // Parsed into the engine's typed parameters, with errors that name the file, the JSON path
-// of the field and what is allowed.
+// of the field and what is allowed (json_input.hpp).
 
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -17,14 +17,9 @@
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/slurry.hpp"
+#include "sweep/orchestrator/config/json_input.hpp"
 
 namespace sweep::orchestrator {
-
-/// Bad user input; what() reads "FILE: /json/path: what is wrong; what is allowed".
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// A slurry run's scenario and run control (SlurryRun's inputs besides the model).
 struct SlurryConfig {
@@ -70,7 +65,7 @@ struct RunConfig {
   std::uint64_t seed() const;
 };
 
-/// Keys accepted in "model" and "run" (for the README and for suggestions).
+/// Keys accepted in "model" and "run" (for the docs and for suggestions).
 const std::vector<std::string>& model_keys();
 const std::vector<std::string>& run_keys();
 /// The same for slurry runs: the force law's keys, SlurryControl's fields, and per
@@ -90,21 +85,10 @@ RunConfig parse_run_config(const nlohmann::json& config, const std::string& file
                            const std::string& json_path = "");
 /// Reads and parses a run config file.
 RunConfig load_run_config(const std::string& file);
-/// Reads a JSON file; a parse error becomes a ConfigError with line and column.
-nlohmann::json read_json_file(const std::string& file);
 
 /// Fully resolved parameters (defaults applied, R and N derived), keys sorted: the identity
 /// of a run's physics, to be hashed. A slurry config adds "scenario" (resolved: grain
 /// count, wall spacing) and its own "run"; it parses back to the same config.
 nlohmann::json canonical_json(const RunConfig& config);
-
-/// The known key nearest to `key` by edit distance ("" if none is close).
-std::string closest_key(const std::string& key, const std::vector<std::string>& known);
-/// Throws ConfigError for the first key of `object` not in `known`, suggesting the closest.
-void reject_unknown_keys(const nlohmann::json& object, const std::vector<std::string>& known,
-                         const std::string& file, const std::string& json_path);
-/// "FILE: PATH: message".
-[[noreturn]] void fail(const std::string& file, const std::string& json_path,
-                       const std::string& message);
 
 }  // namespace sweep::orchestrator

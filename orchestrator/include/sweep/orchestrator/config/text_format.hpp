@@ -9,6 +9,9 @@ namespace sweep::orchestrator {
 /// `x` printed with up to 12 significant digits, as a user would write it ("0.31").
 std::string format_value(double x);
 
+/// `x` with 2 significant digits, for costs and rates ("1.1e+11").
+std::string format_scientific(double x);
+
 /// "45s", "3m05s", "2h10m".
 std::string format_duration(double seconds);
 

@@ -24,9 +24,7 @@ class RunLedger {
                           const std::string& reason = "") = 0;
   virtual void mark_running(const std::string& run_id, int threads) = 0;
   /// A finished run of any kind, with its probe outcome when it is a bisection probe.
-  virtual void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
-                      const OutputOptions& output, bool keep_final_state,
-                      const std::optional<ProbeOutcome>& probe) = 0;
+  virtual void record(const FinishedRun& run, const AnyRunResult& result) = 0;
   virtual void record_failed(const std::string& run_id, const std::string& reason,
                              double wall_s) = 0;
 };
@@ -53,10 +51,8 @@ class StoreLedger : public RunLedger {
   void mark_running(const std::string& run_id, int threads) override {
     store_.mark_running(run_id, threads);
   }
-  void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
-              const OutputOptions& output, bool keep_final_state,
-              const std::optional<ProbeOutcome>& probe) override {
-    store_.record(node, result, wall_s, threads, output, keep_final_state, probe);
+  void record(const FinishedRun& run, const AnyRunResult& result) override {
+    store_.record(run, result);
   }
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s) override {
     store_.record_failed(run_id, reason, wall_s);

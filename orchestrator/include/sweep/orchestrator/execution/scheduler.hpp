@@ -24,8 +24,8 @@
 
 #include "sweep/orchestrator/execution/dispatcher.hpp"
 #include "sweep/orchestrator/execution/progress_display.hpp"
-#include "sweep/orchestrator/graph/run_graph.hpp"
 #include "sweep/orchestrator/execution/run_ledger.hpp"
+#include "sweep/orchestrator/graph/run_graph.hpp"
 #include "sweep/orchestrator/store/store.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
 

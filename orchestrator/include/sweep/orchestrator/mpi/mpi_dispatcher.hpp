@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/commands/run_command.hpp"
 #include "sweep/orchestrator/execution/dispatcher.hpp"
 #include "sweep/orchestrator/store/store.hpp"
-#include "sweep/orchestrator/commands/study_runner.hpp"
 
 namespace sweep::orchestrator {
 

@@ -3,8 +3,8 @@
 // run's results, time series, profiles, histograms, MSD, final states, in-flight
 // checkpoints and bisection probes, slurry runs and their profiles; views for hysteresis
 // loops, critical points, phase maps, impulse thresholds, drum regimes and dam Froude numbers. The
-// schema and its migrations are in store_schema.cpp, the views in store_views.cpp, and the
-// README.
+// schema and its migrations are in store_schema.cpp, the views in store_views.cpp, the tables'
+// columns in orchestrator/README.md.
 //
 // One connection, one writer: every method takes the store's mutex, and each finished run
 // is written in one transaction (all of it, or none of it after a crash).
@@ -21,9 +21,9 @@
 #include "sweep/engine/particle_state.hpp"
 #include "sweep/engine/run_protocol.hpp"
 #include "sweep/engine/slurry.hpp"
-#include "sweep/orchestrator/store/provenance.hpp"
 #include "sweep/orchestrator/graph/run_graph.hpp"
 #include "sweep/orchestrator/graph/run_result.hpp"
+#include "sweep/orchestrator/store/provenance.hpp"
 #include "sweep/orchestrator/store/store_error.hpp"
 #include "sweep/orchestrator/store/store_schema.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
@@ -61,6 +61,16 @@ struct StudyProgress {
   double done_particle_steps = 0;       ///< measured, over done runs
   double done_wall_s = 0;               ///< summed wall time of done runs
   double done_thread_s = 0;             ///< wall time x threads of done runs
+};
+
+/// How a run finished, besides its results: what the store records with them.
+struct FinishedRun {
+  const RunNode& node;
+  double wall_s = 0;  ///< wall time over all sessions of the run
+  int threads = 1;
+  OutputOptions output;          ///< the series and profiles to keep
+  bool keep_final_state = true;  ///< false: the study keeps no state of this run
+  std::optional<ProbeOutcome> probe = std::nullopt;  ///< set for a bisection probe
 };
 
 class Store {
@@ -104,9 +114,7 @@ class Store {
   /// (crowd: results; slurry: slurry_results), the series and profiles the output options
   /// ask for, the final state when kept, the probe outcome (bisection probes); drops the
   /// checkpoint.
-  void record(const RunNode& node, const AnyRunResult& result, double wall_s, int threads,
-              const OutputOptions& output, bool keep_final_state,
-              const std::optional<ProbeOutcome>& probe = std::nullopt);
+  void record(const FinishedRun& run, const AnyRunResult& result);
   /// Marks a run failed and drops its checkpoint (a retry starts afresh).
   void record_failed(const std::string& run_id, const std::string& reason, double wall_s);
 

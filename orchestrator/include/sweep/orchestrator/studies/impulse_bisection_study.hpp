@@ -64,6 +64,16 @@ class ImpulseBisectionStudy : public Study {
 
  private:
   using Study::Study;
+  // The parser's steps, one per block of the study file, then the plan of searches.
+  void parse_Cv(const nlohmann::json& document, const std::string& file);
+  void parse_base(const nlohmann::json& document, const std::string& file);
+  void parse_modes(const nlohmann::json& document, const std::string& file);
+  void parse_u(const nlohmann::json& document, const std::string& file);
+  void parse_probe(const nlohmann::json& document, const std::string& file);
+  void parse_fraction(const nlohmann::json& document, const std::string& file);
+  void set_probe_control(const std::string& file);
+  void plan_searches();
+
   ProbeOutcome outcome(const Search& search, const RunSummary& summary) const;
   RunNode probe_node(const RunGraph& graph, const Search& search, double fraction) const;
   RunConfig base_config_at(double Cv, std::size_t seed_index, const std::string& path) const;

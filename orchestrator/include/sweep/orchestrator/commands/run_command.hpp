@@ -1,11 +1,12 @@
 #pragma once
-// What `sweep run`, `sweep status` and `sweep query` do, behind their command lines (apps/
-// only parses arguments and calls these).
+// What `sweep run` does, behind its command line (apps/ only parses the arguments and calls
+// this). One invocation of `sweep run` is called a session in the code: it runs what is
+// left of a study and ends; the next one resumes from the database.
 //
 // Exit codes: 0 everything done; 1 some runs failed or were blocked; 2 bad input or an
-// unusable database (nothing written); 3 the database failed during the run (a store or
+// unusable database (nothing written), or the database failed during the run (a store or
 // I/O fault, e.g. SQLite's "disk I/O error" while recording a run: the message names the
-// database and SQLite's error); 130 stopped by SIGINT/SIGTERM (runs checkpointed).
+// database and SQLite's error); 130 stopped by SIGINT/SIGTERM/SIGHUP (runs checkpointed).
 
 #include <functional>
 #include <iosfwd>
@@ -50,15 +51,5 @@ struct RunStudyOptions {
 };
 
 int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& err, bool terminal);
-
-/// Runs by status, progress and ETA of every study in the database, or of one.
-int show_status(const std::string& db_path, const std::string& study, std::ostream& out,
-                std::ostream& err);
-
-/// One SQL statement on the database opened read-only (a connection that reads only,
-/// whatever the SQL); an aligned table or CSV, rows printed as they come. A statement still
-/// running after `timeout_s` seconds (0: no limit) is stopped with exit code 2.
-int run_query(const std::string& db_path, const std::string& sql, bool csv, std::ostream& out,
-              std::ostream& err, double timeout_s = 0);
 
 }  // namespace sweep::orchestrator
