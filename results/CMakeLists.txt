@@ -1,4 +1,4 @@
-# sweep_results: figures and reports regenerated from the database (issue 4). Reads the
+# sweep_results: figures and reports regenerated from the database. Reads the
 # database through its own read-only connection; draws with gnuplot at run time.
 add_library(sweep_results
   src/results_database.cpp

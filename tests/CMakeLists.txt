@@ -68,3 +68,8 @@ add_test(NAME kernel_variants_and_run_ids
           ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-hysteresis.json)
 set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(reliability)
+
+# The include order of the layers and of the orchestrator's parts, and the file-size bound.
+add_test(NAME includes_point_one_way
+  COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layers.py
+          ${PROJECT_SOURCE_DIR})

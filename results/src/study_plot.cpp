@@ -88,7 +88,9 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   readme.study = study.name;
   readme.kind = study.kind;
   readme.description = study.description;
-  readme.db_path = options.db_path;
+  // An absolute path names the machine that drew the figures: the README gives the file name.
+  const std::filesystem::path db(options.db_path);
+  readme.db_path = db.is_absolute() ? db.filename().string() : options.db_path;
   readme.runs_by_status = runs_by_status(db, study.name);
 
   StudyPlotReport report;

@@ -1,4 +1,4 @@
-// Checks on what the engine reads (issue 16): the checksum seal of stored blobs, input
+// Checks on what the engine reads: the checksum seal of stored blobs, input
 // files that are folders, devices or too large, and state files no arena run can start from.
 
 #include "sweep/engine/file_checks.hpp"

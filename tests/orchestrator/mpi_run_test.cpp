@@ -44,7 +44,7 @@ const std::string kMpiexec = SWEEP_MPIEXEC;  // "" when built without MPI
 // Hysteresis loops at two sizes, runs chained along Cv (each starts from the previous
 // one's final state), the default crowd_interval (the state carries v_c). Runs long enough
 // (the study ~1.7 s on two cores) that a kill or SIGTERM after a few runs catches it in
-// flight: with 8 s windows the faster engine of session 7 ended it first (0.5 s).
+// flight: with 8 s windows a faster engine ended it first (0.5 s).
 const char* kStudy = R"({
   "name": "mpi", "kind": "hysteresis",
   "model": {"R_over_d": 4},

@@ -1,4 +1,4 @@
-// The store and the file readers under hostile input and damage (issue 16): database
+// The store and the file readers under hostile input and damage: database
 // paths, JSON out of range or nested too deep, a connection that only reads, checkpoints
 // whose bytes changed, a damaged file refused for writing, failed runs' checkpoints.
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -143,6 +145,33 @@ TEST(Scheduler, FewReadyRunsGetSeveralThreads) {
   const std::vector<int> seen = wide.threads_seen();
   ASSERT_EQ(seen.size(), 8u);
   EXPECT_EQ(seen[0], 1);  // 8 ready runs on 4 workers: one thread each
+}
+
+// Watches the threads a run is given while it runs: the second grid run (Cv = 1) lasts
+// until it is lent the thread the first one (Cv = 0.5) freed, or 10 s.
+class ThreadWatchingExecutor : public RunExecutor {
+ public:
+  RunOutcome execute(const RunTask& task, RunActivity& activity, std::stop_token) override {
+    if (task.node.config.sim.model.Cv > 0.75) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (activity.threads.load() < 2 && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      most_threads_long_run = activity.threads.load();
+    }
+    return done_with(0.1);
+  }
+  std::atomic<int> most_threads_long_run{0};
+};
+
+TEST(Scheduler, IdleThreadsAreLentToTheRunsInFlight) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  ThreadWatchingExecutor executor;
+  session(json::parse(R"({"name": "g", "kind": "grid", "model": {"R_over_d": 4},
+                          "axes": {"Cv": [0.5, 1]}})"),
+          store, executor, 2);
+  // Both start with one thread each; when the short one ends, the long one gets its thread.
+  EXPECT_EQ(executor.most_threads_long_run.load(), 2);
 }
 
 // What an MPI worker rank needs: every run gets exactly threads_per_run threads, so at most

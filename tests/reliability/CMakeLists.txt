@@ -1,4 +1,4 @@
-# Fault injection (issue 16) through the built `sweep`: hostile inputs, database paths,
+# Fault injection through the built `sweep`: hostile inputs, database paths,
 # read-only query, damaged files, signals, a full disk; and the random-kill loop.
 add_test(NAME reliability.fault_injection
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.sh $<TARGET_FILE:sweep>)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fault injection for `sweep` (issue 16): hostile inputs, database paths, read-only query,
+# Fault injection for `sweep`: hostile inputs, database paths, read-only query,
 # damaged files, signals and a full disk, through the built binary. Each case prints
 # "ok" or "FAIL"; the script exits 1 if any failed. Parts that need to mount a file system
 # (read-only storage) skip with a message where mounting is not possible.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The random-kill loop (issue 16): a small study is killed with SIGKILL at random moments
+# The random-kill loop: a small study is killed with SIGKILL at random moments
 # at least KILLS times (default 10), resumed each time, then finished; its results and
 # final states must equal an uninterrupted run's bit for bit, with no run lost, run twice
 # or left running, and the database intact.

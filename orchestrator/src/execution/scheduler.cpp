@@ -207,6 +207,22 @@ void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
   }
 }
 
+// Threads no ready run waits for are lent to the runs in flight, one at a time to the run
+// with the fewest (the earliest started first among equals), so that the last chains of a
+// study do not run on one core while the others idle; reclaim_threads takes them back when
+// runs become ready. A run's numbers do not depend on its thread count.
+void Scheduler::lend_idle_threads(int& free_slots) {
+  while (free_slots > 0 && !slots_.empty()) {
+    auto narrowest = slots_.begin();
+    for (auto it = slots_.begin(); it != slots_.end(); ++it)
+      if (it->second < narrowest->second) narrowest = it;
+    ++narrowest->second;
+    in_flight_.at(narrowest->first)->threads = narrowest->second;
+    ++used_slots_;
+    --free_slots;
+  }
+}
+
 void Scheduler::dispatch() {
   const int per_run = options_.threads_per_run;
   // Runs that can be in flight at once: one per thread, or one per `per_run` threads.
@@ -228,7 +244,8 @@ void Scheduler::dispatch() {
     return;
   }
   reclaim_threads(ready.size(), free);
-  if (ready.empty() || free <= 0) return;
+  if (ready.empty()) return lend_idle_threads(free);
+  if (free <= 0) return;
   // The free threads shared out among the ready runs, the first ones getting the remainder.
   const int n = std::min<int>(static_cast<int>(ready.size()), free);
   for (int k = 0; k < n; ++k) start(ready[k], free / n + (k < free % n ? 1 : 0));

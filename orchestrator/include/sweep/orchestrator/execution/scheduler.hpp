@@ -83,6 +83,7 @@ class Scheduler {
   std::vector<std::size_t> take_ready() const;  ///< longest remaining chain first
   bool add_generated_runs(int free_slots);      ///< asks the study for more (bisection rounds)
   void reclaim_threads(std::size_t waiting, int& free_slots);
+  void lend_idle_threads(int& free_slots);
   void dispatch();
   void start(std::size_t i, int threads);
   void on_finished(RunCompletion& completion);
