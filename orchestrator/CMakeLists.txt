@@ -16,6 +16,7 @@ add_library(sweep_orchestrator
   src/store/store.cpp
   src/store/store_schema.cpp
   src/store/store_views.cpp
+  src/store/store_units.cpp
   src/store/store_runs.cpp
   src/store/store_crowd_records.cpp
   src/store/store_slurry_records.cpp

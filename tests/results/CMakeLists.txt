@@ -11,6 +11,7 @@ sweep_test_binary(results_tests
   slurry_figures_test.cpp
   hysteresis_figures_test.cpp
   export_test.cpp
+  units_table_test.cpp
   html_report_test.cpp
 )
 target_link_libraries(results_tests PRIVATE sweep_results sweep_orchestrator)

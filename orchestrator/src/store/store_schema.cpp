@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "store_units.hpp"
 #include "store_views.hpp"
 #include "sweep/orchestrator/store/sqlite_connection.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
@@ -351,6 +352,7 @@ void create_or_migrate(SqliteConnection& db) {
       version = step.to;
     }
   store_detail::create_views(db);
+  store_detail::create_units(db);
   db.execute("PRAGMA user_version = " + std::to_string(kSchemaVersion));
   db.execute("INSERT OR REPLACE INTO meta (key, value) VALUES ('schema_version', '" +
              std::to_string(kSchemaVersion) + "')");
