@@ -1,4 +1,4 @@
-// `sweep export RUN_ID [--frames] --format xyz|csv --out FILE`: parse the options, call
+// `sweep export RUN_ID [--frames] --format xyz|csv|gsd --out FILE`: parse the options, call
 // sweep_results (trajectory_export.cpp does the work).
 
 #include <iostream>
@@ -15,23 +15,26 @@ void add_export_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "export",
       "Write a run's final state, or the frames its \"frame_interval\" kept, as extended XYZ "
-      "(OVITO, ParaView, ASE) or CSV");
+      "(OVITO, ParaView, ASE), CSV or GSD (HOOMD-blue's format)");
   cmd->add_option("run", options->run, "Run id, or its start (`sweep query` lists them)")
       ->required();
   cmd->add_flag("--frames", options->frames,
                 "The frames of the run (its config's run.frame_interval) instead of its final "
                 "state");
   cmd->add_option("--format", *format,
-                  "xyz: extended XYZ, one frame after the other, columns type, pos, velo, "
-                  "radius, vc, panic; csv: a final state as `sweep simulate --initial` reads it, "
-                  "frames as one table")
-      ->check(CLI::IsMember({"xyz", "csv"}))
+                  "xyz: extended XYZ, one frame after the other, a box (Lattice), columns "
+                  "species, pos, velo, radius, type, masses, momenta, vc, panic; csv: a final "
+                  "state as `sweep simulate --initial` reads it, frames as one table; gsd: "
+                  "HOOMD's schema, a 2-D box, types agent (grain) and wall, log/particles/vc "
+                  "and panic")
+      ->check(CLI::IsMember({"xyz", "csv", "gsd"}))
       ->capture_default_str();
   cmd->add_option("--out", options->out, "File to write")->required();
   cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
   cmd->callback([options, format] {
-    options->format =
-        *format == "csv" ? results::TrajectoryFormat::csv : results::TrajectoryFormat::xyz;
+    options->format = *format == "csv"   ? results::TrajectoryFormat::csv
+                      : *format == "gsd" ? results::TrajectoryFormat::gsd
+                                         : results::TrajectoryFormat::xyz;
     const int code = results::export_run(*options, std::cout, std::cerr);
     if (code != 0) throw CLI::RuntimeError(code);
   });

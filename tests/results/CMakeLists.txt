@@ -11,10 +11,12 @@ sweep_test_binary(results_tests
   slurry_figures_test.cpp
   hysteresis_figures_test.cpp
   export_test.cpp
+  gsd_file_test.cpp
   units_table_test.cpp
   html_report_test.cpp
 )
 target_link_libraries(results_tests PRIVATE sweep_results sweep_orchestrator)
+target_include_directories(results_tests PRIVATE ${PROJECT_SOURCE_DIR}/results/src)
 target_compile_definitions(results_tests PRIVATE
   SWEEP_RESULTS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SWEEP_QUICK_DB_CACHE="${CMAKE_CURRENT_BINARY_DIR}/quick-studies.db")

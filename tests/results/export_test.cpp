@@ -1,6 +1,7 @@
 // `sweep export` end to end: a tiny study whose runs keep a frame every second
 // (tiny-frames.json), exported as extended XYZ and read back with ASE (an independent
-// reader), and as CSV read back by the engine and by `sweep simulate --initial`.
+// reader), as GSD read back with python3-gsd (HOOMD's reader), and as CSV read back by the
+// engine and by `sweep simulate --initial`.
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,17 @@ std::string debian_python() {
 
 bool ase_available() {
   return std::system((debian_python() + " -c 'import ase.io' 2>/dev/null").c_str()) == 0;
+}
+
+bool gsd_available() {
+  return std::system((debian_python() + " -c 'import gsd.hoomd' 2>/dev/null").c_str()) == 0;
+}
+
+std::string number(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
 }
 
 class Export : public ::testing::Test {
@@ -78,6 +90,18 @@ class Export : public ::testing::Test {
     return dir_->write(name, out.str());
   }
 
+  // The command that checks `file` against `reference` with a check_*.py of this folder.
+  static std::string check(const std::string& script, const std::string& file,
+                           const std::string& reference) {
+    const engine::ModelParams m = model();
+    std::string command = debian_python();
+    for (const std::string& part :
+         {std::string(SWEEP_RESULTS_TEST_DIR) + "/" + script, file, reference, number(m.d)})
+      command.append(" ").append(part);
+    if (script == "check_gsd.py") command.append(" ").append(number(m.m));
+    return command;
+  }
+
   static std::unique_ptr<ScratchDir> dir_;
   static std::string db_, run_;
 };
@@ -113,9 +137,7 @@ TEST_F(Export, FramesAsExtendedXyzReadBackWithAse) {
   ASSERT_EQ(f.code, 0) << f.err;
   EXPECT_NE(f.out.find("5 frames"), std::string::npos) << f.out;
   const std::string reference = reference_table(stored_frames(), "frames-reference.csv");
-  const std::string check =
-      debian_python() + " " + SWEEP_RESULTS_TEST_DIR + "/check_extxyz.py " + xyz + " " + reference;
-  EXPECT_EQ(std::system(check.c_str()), 0) << check;
+  EXPECT_EQ(std::system(check("check_extxyz.py", xyz, reference).c_str()), 0);
 }
 
 TEST_F(Export, TheFinalStateAsExtendedXyzReadsBackWithAse) {
@@ -127,9 +149,32 @@ TEST_F(Export, TheFinalStateAsExtendedXyzReadsBackWithAse) {
   orchestrator::Store store(db_, orchestrator::Store::Access::read_only);
   const std::string reference =
       reference_table({{-1, *store.final_state(run_)}}, "final-reference.csv");
-  const std::string check =
-      debian_python() + " " + SWEEP_RESULTS_TEST_DIR + "/check_extxyz.py " + xyz + " " + reference;
-  EXPECT_EQ(std::system(check.c_str()), 0) << check;
+  EXPECT_EQ(std::system(check("check_extxyz.py", xyz, reference).c_str()), 0);
+}
+
+TEST_F(Export, FramesAsGsdReadBackWithPythonGsd) {
+  if (!gsd_available())
+    GTEST_SKIP() << "python3-gsd is not installed (apt-get install python3-gsd)";
+  const std::string gsd = dir_->file("frames.gsd");
+  const Finished f =
+      run_sweep(*dir_, {"export", run_, "--frames", "--format", "gsd", "--out", gsd, "--db", db_});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("5 frames"), std::string::npos) << f.out;
+  const std::string reference = reference_table(stored_frames(), "gsd-frames-reference.csv");
+  EXPECT_EQ(std::system(check("check_gsd.py", gsd, reference).c_str()), 0);
+}
+
+TEST_F(Export, TheFinalStateAsGsdReadsBackWithPythonGsd) {
+  if (!gsd_available())
+    GTEST_SKIP() << "python3-gsd is not installed (apt-get install python3-gsd)";
+  const std::string gsd = dir_->file("final.gsd");
+  const Finished f =
+      run_sweep(*dir_, {"export", run_, "--format", "gsd", "--out", gsd, "--db", db_});
+  ASSERT_EQ(f.code, 0) << f.err;
+  orchestrator::Store store(db_, orchestrator::Store::Access::read_only);
+  const std::string reference =
+      reference_table({{-1, *store.final_state(run_)}}, "gsd-final-reference.csv");
+  EXPECT_EQ(std::system(check("check_gsd.py", gsd, reference).c_str()), 0);
 }
 
 TEST_F(Export, TheFinalStateAsCsvIsAStateFileThatSimulateStartsFrom) {
@@ -210,12 +255,25 @@ TEST(ExtendedXyz, ASlurryFrameHasGrainsAndNoCrowdColumns) {
   s.n_agents = 1;
   const std::string text = extended_xyz_frame(s, engine::ModelParams{}, false, "abc", 3);
   EXPECT_EQ(text.substr(0, 2), "2\n");
-  EXPECT_NE(text.find("Properties=type:S:1:pos:R:3:velo:R:3:radius:R:1 "), std::string::npos);
-  EXPECT_NE(text.find(" Frame=3 run_id=abc"), std::string::npos);
-  EXPECT_NE(text.find("\ngrain 0.10000000000000001 0.20000000000000001 0 1 2 0 "),
+  EXPECT_NE(text.find(" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:type:S:1:masses:R:1:"
+                      "momenta:R:3 "),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("\nwall "), std::string::npos);
+  EXPECT_NE(text.find(" Frame=3 run_id=abc"), std::string::npos);
+  // The box: 2 (max |x| + d) by 2 (max |y| + d) by d, its corner at -half of it.
+  const engine::ModelParams m;
+  const std::string lattice = "Lattice=\"" + number(2 * (0.3 + m.d)) + " 0 0 0 " +
+                              number(2 * (0.4 + m.d)) + " 0 0 0 " + number(m.d) + "\" Origin=\"" +
+                              number(-(0.3 + m.d)) + " " + number(-(0.4 + m.d)) + " " +
+                              number(-m.d / 2) + "\" ";
+  EXPECT_EQ(text.substr(2, lattice.size()), lattice) << text;
+  EXPECT_NE(text.find("\nSi 0.10000000000000001 0.20000000000000001 0 1 2 0 " + number(m.d / 2) +
+                      " grain " + number(m.m) + " " + number(m.m) + " " + number(2 * m.m) + " 0\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\nFe 0.29999999999999999 0.40000000000000002 0 0 0 0 "), std::string::npos)
+      << text;
+  EXPECT_EQ(species_symbol("agent"), std::string("H"));
 }
 
 }  // namespace
