@@ -5,7 +5,24 @@
 
 #include "argument_suggestions.hpp"
 #include "commands.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
 #include "sweep/orchestrator/store/provenance.hpp"
+
+namespace {
+
+// SWEEP_DB, when set and not empty, is the default of every --db (CLI11 reads it when the
+// command line gives none; the help shows it).
+void default_databases_from_environment(CLI::App& app) {
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (CLI::Option* db = command->get_option_no_throw("--db"))
+      db->envname("SWEEP_DB")
+          ->description(db->get_description() + " (default: $SWEEP_DB when set, else " +
+                        sweep::orchestrator::kDefaultDatabasePath + ")");
+    default_databases_from_environment(*command);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sweep: phase-transition studies of dense active crowds (2-D DEM)"};
@@ -23,6 +40,7 @@ int main(int argc, char** argv) {
   sweep::apps::add_plot_command(app);
   sweep::apps::add_export_command(app);
   sweep::apps::add_schema_command(app);
+  default_databases_from_environment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& error) {

@@ -1,7 +1,7 @@
 // `sweep export` end to end: a tiny study whose runs keep a frame every second
 // (tiny-frames.json), exported as extended XYZ and read back with ASE (an independent
 // reader), as GSD read back with python3-gsd (HOOMD's reader), and as CSV read back by the
-// engine and by `sweep simulate --initial`.
+// engine and by `sweep simulate --initial`; SWEEP_DB as the default --db.
 
 #include <gtest/gtest.h>
 
@@ -175,6 +175,30 @@ TEST_F(Export, TheFinalStateAsGsdReadsBackWithPythonGsd) {
   const std::string reference =
       reference_table({{-1, *store.final_state(run_)}}, "gsd-final-reference.csv");
   EXPECT_EQ(std::system(check("check_gsd.py", gsd, reference).c_str()), 0);
+}
+
+TEST_F(Export, SweepDbIsTheDefaultDatabase) {
+  // The help says so, and a command without --db reads $SWEEP_DB.
+  const Finished help = run_sweep(*dir_, {"export", "--help"});
+  EXPECT_NE(help.out.find("SWEEP_DB"), std::string::npos) << help.out;
+  const Finished query_help = run_sweep(*dir_, {"query", "--help"});
+  EXPECT_NE(query_help.out.find("SWEEP_DB"), std::string::npos) << query_help.out;
+  const std::string csv = dir_->file("from-env.csv"), out = dir_->file("env-query.txt");
+  const std::string env = "cd " + dir_->file("") + " && SWEEP_DB='" + db_ + "' " + SWEEP_BINARY;
+  EXPECT_EQ(std::system((env + " export " + run_ + " --format csv --out " + csv).c_str()), 0);
+  EXPECT_EQ(engine::read_state_csv(csv).r,
+            orchestrator::Store(db_, orchestrator::Store::Access::read_only).final_state(run_)->r);
+  EXPECT_EQ(std::system((env + " query 'SELECT COUNT(*) AS n FROM runs' > " + out).c_str()), 0);
+  EXPECT_NE(testing::slurp(out).find("\n2\n"), std::string::npos) << testing::slurp(out);
+  // --db wins over SWEEP_DB.
+  const std::string wrong = "cd " + dir_->file("") + " && SWEEP_DB='" + dir_->file("none.db") +
+                            "' " + SWEEP_BINARY + " query --db '" + db_ + "' 'SELECT 1' > " + out;
+  EXPECT_EQ(std::system(wrong.c_str()), 0) << testing::slurp(out);
+  // An empty SWEEP_DB is as if unset: the default, results/sweep.db, which is not here.
+  const std::string empty = "cd " + dir_->file("") + " && SWEEP_DB= " + SWEEP_BINARY + " export " +
+                            run_ + " --out x.csv 2> " + out;
+  EXPECT_NE(std::system(empty.c_str()), 0);
+  EXPECT_NE(testing::slurp(out).find("results/sweep.db"), std::string::npos) << testing::slurp(out);
 }
 
 TEST_F(Export, TheFinalStateAsCsvIsAStateFileThatSimulateStartsFrom) {
