@@ -68,3 +68,4 @@ add_test(NAME kernel_variants_and_run_ids
           ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-hysteresis.json)
 set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(reliability)
+add_subdirectory(python)
