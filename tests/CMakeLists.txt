@@ -68,6 +68,7 @@ add_test(NAME kernel_variants_and_run_ids
           ${CMAKE_CURRENT_SOURCE_DIR}/results/tiny-hysteresis.json)
 set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(reliability)
+add_subdirectory(python)
 
 # The include order of the layers and of the orchestrator's parts, and the file-size bound.
 add_test(NAME includes_point_one_way
