@@ -17,8 +17,10 @@ add_library(sweep_orchestrator
   src/store/store.cpp
   src/store/store_schema.cpp
   src/store/store_views.cpp
+  src/store/store_ensemble_views.cpp
   src/store/store_runs.cpp
   src/store/store_crowd_records.cpp
+  src/store/store_result_statistics.cpp
   src/store/store_slurry_records.cpp
   src/store/store_frames.cpp
   src/execution/scheduler.cpp

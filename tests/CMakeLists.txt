@@ -19,6 +19,7 @@ sweep_test_binary(engine_tests
   engine/worker_team_test.cpp
   engine/random_stream_test.cpp
   engine/observables_test.cpp
+  engine/series_statistics_test.cpp
   engine/impulse_test.cpp
   engine/state_io_test.cpp
   engine/file_checks_test.cpp

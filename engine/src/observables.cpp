@@ -1,5 +1,6 @@
 #include "sweep/engine/observables.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -69,6 +70,109 @@ double binder_cumulant(const std::vector<double>& V) {
   m4 /= static_cast<double>(V.size());
   if (m2 <= 0) return 0;
   return 1.0 - m4 / (3.0 * m2 * m2);
+}
+
+Autocorrelation integrated_autocorrelation(const std::vector<double>& x) {
+  Autocorrelation out;
+  const std::size_t n = x.size();
+  if (n < 2) return out;
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  const auto autocovariance = [&](std::size_t lag) {
+    double sum = 0;
+    for (std::size_t i = 0; i + lag < n; ++i) sum += (x[i] - mean) * (x[i + lag] - mean);
+    return sum / static_cast<double>(n);
+  };
+  const double c0 = autocovariance(0);
+  if (!(c0 > 0)) return out;
+  // Sokal's automatic window: the smallest M with M >= 5 tau(M).
+  constexpr double kWindowFactor = 5;
+  double tau = 0.5;
+  for (std::size_t lag = 1; lag <= n / 2; ++lag) {
+    tau += autocovariance(lag) / c0;
+    if (static_cast<double>(lag) >= kWindowFactor * tau) {
+      out.tau = tau;
+      out.window = lag;
+      return out;
+    }
+  }
+  out.tau = std::max(tau, 0.5);
+  out.window = n / 2;
+  out.window_found = false;
+  return out;
+}
+
+CorrelatedMean correlated_mean(const std::vector<double>& x) {
+  CorrelatedMean out;
+  const std::size_t n = x.size();
+  if (n == 0) return out;
+  for (double v : x) out.mean += v;
+  out.mean /= static_cast<double>(n);
+  if (n < 2) return out;
+  double var = 0;
+  for (double v : x) var += (v - out.mean) * (v - out.mean);
+  var /= static_cast<double>(n - 1);
+  out.autocorrelation = integrated_autocorrelation(x);
+  out.error = std::sqrt(2 * out.autocorrelation.tau * var / static_cast<double>(n));
+  return out;
+}
+
+BinderWithError binder_with_error(const std::vector<double>& V) {
+  BinderWithError out;
+  out.G = binder_cumulant(V);
+  if (V.size() < 2) return out;
+  double m2 = 0, m4 = 0;
+  for (double v : V) {
+    m2 += v * v;
+    m4 += v * v * v * v;
+  }
+  m2 /= static_cast<double>(V.size());
+  m4 /= static_cast<double>(V.size());
+  if (!(m2 > 0)) return out;
+  std::vector<double> g;
+  g.reserve(V.size());
+  for (double v : V)
+    g.push_back(2 * m4 * v * v / (3 * m2 * m2 * m2) - v * v * v * v / (3 * m2 * m2));
+  out.error = correlated_mean(g).error;
+  return out;
+}
+
+std::optional<StateChange> state_change(const std::vector<double>& t, const std::vector<double>& V,
+                                        double Vavg, double Vavg_err, double min_change, double z,
+                                        double smoothing_s) {
+  const std::size_t n = std::min(t.size(), V.size());
+  if (n < 2 || !std::isfinite(Vavg)) return std::nullopt;
+  // Centred mean of V over [t_i - smoothing/2, t_i + smoothing/2], for the samples whose
+  // window lies within the series (prefix sums; two pointers over the sorted times).
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + V[i];
+  const double half = 0.5 * smoothing_s;
+  std::vector<double> times, smooth;
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t[i] - half < t.front() - 1e-9 || t[i] + half > t[n - 1] + 1e-9) continue;
+    while (t[lo] < t[i] - half - 1e-9) ++lo;
+    while (hi < n && t[hi] <= t[i] + half + 1e-9) ++hi;
+    times.push_back(t[i]);
+    smooth.push_back((prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo));
+  }
+  if (smooth.size() < 2) return std::nullopt;
+  StateChange change;
+  change.start_V = smooth.front();
+  const double difference = Vavg - change.start_V;
+  const double err = std::isfinite(Vavg_err) ? Vavg_err : 0.0;
+  if (std::abs(difference) < min_change || std::abs(difference) < z * err) return std::nullopt;
+  change.orders = difference > 0;
+  change.level = 0.5 * (change.start_V + Vavg);
+  for (std::size_t k = 1; k < smooth.size(); ++k) {
+    const bool crossed = change.orders ? smooth[k] >= change.level : smooth[k] <= change.level;
+    if (!crossed) continue;
+    const double f = (change.level - smooth[k - 1]) / (smooth[k] - smooth[k - 1]);
+    change.time = times[k - 1] + f * (times[k] - times[k - 1]);
+    return change;
+  }
+  return std::nullopt;
 }
 
 double Histogram::bin_centre(std::size_t k) const {

@@ -280,6 +280,52 @@ TEST(Refinement, AGradualChangeStopsAtTheBudgetAndSaysSo) {
   }
 }
 
+// "rule": "half_height" bisects the pair in which Vavg crosses half its plateau: on the ramp
+// (plateau 0.8, level 0.4) at 2.2 + 0.6 x 0.35 / 0.75 = 2.48 forward, 1.28 backward. The
+// bracket reaches the target where the jump rule runs out of budget, and the
+// transition_points view's interpolated point is exact on the straight ramp.
+TEST(Refinement, TheHalfHeightRuleRefinesAGradualChangeToItsTarget) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  FakeExecutor executor(ramping_crowd);
+  std::unique_ptr<Study> study;
+  json doc = json::parse(kRefinedHysteresis);
+  doc["refine"]["rule"] = "half_height";
+  session(doc, store, executor, 2, false, &study);
+  for (const std::string& line : study->report())
+    EXPECT_EQ(line.find("not reached"), std::string::npos) << line;
+  const QueryTable t = store.query(
+      "SELECT direction, Cv_crit, Cv_below, Cv_above, width FROM transition_points WHERE study = "
+      "'h' AND rule = 'half_height'");
+  ASSERT_EQ(t.rows.size(), 4u);
+  for (const auto& row : t.rows) {
+    const double crossing = *row[0] == "forward" ? 2.48 : 1.28;
+    EXPECT_NEAR(number(row[1]), crossing, 1e-9) << *row[0];
+    EXPECT_LE(number(row[2]), crossing);
+    EXPECT_GE(number(row[3]), crossing);
+    EXPECT_LE(number(row[4]), 0.1);
+  }
+  // Unknown rules, and the rule on a grid, are refused with the field's path.
+  for (const char* rule : {"steepest", "half_height"}) {
+    json bad = doc;
+    bad["refine"]["rule"] = rule;
+    if (std::string(rule) == "half_height") {
+      bad = {{"name", "g"},
+             {"kind", "grid"},
+             {"model", {{"R_over_d", 4}}},
+             {"axes", {{"beta", {0.01}}, {"Cv", {1, 2}}}},
+             {"chain_along", "Cv"},
+             {"refine", {{"to", 0.1}, {"rule", "half_height"}}}};
+    }
+    try {
+      parse_study(bad, "s.json");
+      ADD_FAILURE() << "refine.rule " << rule << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("/refine/rule"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // A grid chained along Cv: the jump moves with beta (Cv_crit = 100 beta + 0.3); refinement
 // brackets it per beta, and the phase_boundary view reports those brackets.
 TEST(Refinement, AGridChainedAlongCvTracesThePhaseBoundary) {

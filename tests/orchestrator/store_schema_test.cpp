@@ -9,6 +9,7 @@
 
 #include "expect_message.hpp"
 #include "scratch_dir.hpp"
+#include "sweep/engine/observables.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/store/sqlite_connection.hpp"
 #include "sweep/orchestrator/store/store.hpp"
@@ -82,6 +83,59 @@ TEST(StoreSchema, ALayout1DatabaseIsMigrated) {
   // Every stored parameter of the table has its column.
   for (const std::string& column : parameter_column_names())
     EXPECT_NO_THROW(store.query("SELECT " + column + " FROM runs")) << column;
+}
+
+// Layout 4's results columns are filled from the stored samples of the runs of before: a
+// run that orders at t = 40.25 s (V 0.03 -> 0.45, AR(1) noise of known autocorrelation in
+// its window 100 .. 300 s) and a run without samples.
+TEST(StoreSchema, MigrationFillsTheSampleStatisticsOfExistingRuns) {
+  ScratchDir dir;
+  const std::string path = dir.file("old.db");
+  write_layout_1(path);
+  std::vector<double> window_V;
+  {
+    SqliteConnection db(path, SQLITE_OPEN_READWRITE);
+    db.execute(
+        "INSERT INTO results (run_id, Vavg, Vavg_err, G, measure_start_s, measure_end_s) VALUES "
+        "('crowd', 0.45, 0.002, 0.66, 100, 300), ('slurry', 0.1, 0.01, 0.5, 0, 10)");
+    SqliteStatement insert = db.prepare(
+        "INSERT INTO samples (run_id, sample, t_s, V, vr, vtheta, speed, polarization) "
+        "VALUES ('crowd', ?1, ?2, ?3, 0, ?3, 1, 0.01)");
+    double noise = 0;
+    std::uint64_t state = 12345;
+    for (int i = 0; i < 600; ++i) {
+      const double t = 0.5 * (i + 1);
+      // A cheap uniform noise in [-0.01, 0.01], smoothed as an AR(1) with phi = 0.8.
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      noise = 0.8 * noise + 0.02 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+      const double V = (t < 40.25 ? 0.03 : 0.45) + noise;
+      if (t > 100 && t <= 300) window_V.push_back(V);
+      insert.bind(1, i).bind(2, t).bind(3, V);
+      insert.run();
+      insert.reset();
+    }
+  }
+  Store store(path, Store::Access::read_write);
+  const engine::Autocorrelation a = engine::integrated_autocorrelation(window_V);
+  EXPECT_NEAR(std::stod(one(store, "SELECT tau_V_s FROM results WHERE run_id = 'crowd'")),
+              a.tau * 0.5, 1e-12);
+  EXPECT_NEAR(std::stod(one(store, "SELECT window_over_tau FROM results WHERE run_id = 'crowd'")),
+              200 / (a.tau * 0.5), 1e-9);
+  EXPECT_NEAR(std::stod(one(store, "SELECT Vavg_err_tau FROM results WHERE run_id = 'crowd'")),
+              engine::correlated_mean(window_V).error, 1e-15);
+  EXPECT_NEAR(std::stod(one(store, "SELECT G_err FROM results WHERE run_id = 'crowd'")),
+              engine::binder_with_error(window_V).error, 1e-15);
+  EXPECT_EQ(one(store, "SELECT short_window FROM results WHERE run_id = 'crowd'"),
+            a.window_found && 200 / (a.tau * 0.5) >= 20 ? "0" : "1");
+  EXPECT_EQ(one(store, "SELECT transition FROM results WHERE run_id = 'crowd'"), "orders");
+  EXPECT_NEAR(std::stod(one(store, "SELECT transition_time_s FROM results WHERE run_id = 'crowd'")),
+              40.25, 0.5);
+  for (const char* column : {"tau_V_s", "short_window", "G_err", "transition", "transition_time_s"})
+    EXPECT_EQ(one(store, std::string("SELECT ") + column + " FROM results WHERE run_id = 'slurry'"),
+              "NULL")
+        << column;
+  // The columns of before are as they were.
+  EXPECT_EQ(one(store, "SELECT Vavg_err FROM results WHERE run_id = 'crowd'"), "0.002");
 }
 
 TEST(StoreSchema, MigratingTwiceChangesNothing) {

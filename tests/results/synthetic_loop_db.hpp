@@ -76,7 +76,8 @@ inline void write_synthetic_loop_db(const std::string& path, const std::string& 
         result.msd.msd.push_back(0.01 * k);
       }
       result.final_state = engine::initial_state(node.config.sim);
-      store.record(node, result, 0.01, 1, study->definition().output, true, std::nullopt);
+      store.record(orchestrator::FinishedRun{node, 0.01, 1, study->definition().output, true},
+                   result);
     }
   }
 }

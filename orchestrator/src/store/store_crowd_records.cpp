@@ -2,6 +2,7 @@
 // state, its probe outcome.
 
 #include "store_impl.hpp"
+#include "store_result_statistics.hpp"
 
 namespace sweep::orchestrator {
 
@@ -136,6 +137,9 @@ void record_crowd(SqliteConnection& db, const FinishedRun& run, const engine::Ru
   const std::string& id = run.node.run_id;
   mark_done(db, run, result);
   insert_results(db, id, result);
+  update_result_statistics(db, id,
+                           result_statistics(result.series, result.measure_start,
+                                             result.measure_end, result.Vavg, result.Vavg_err));
   if (run.output.samples) insert_samples(db, id, result.series);
   if (run.output.profiles) insert_profile(db, id, result.profile);
   if (run.output.histograms) insert_histograms(db, id, result);

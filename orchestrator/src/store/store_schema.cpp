@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "store_result_statistics.hpp"
 #include "store_views.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
@@ -292,14 +293,31 @@ void add_frames_and_provenance(SqliteConnection& db) {
   db.execute(kTablesV3);
 }
 
+// Layout 4: per crowd run, from its samples (store_result_statistics.hpp): the integrated
+// autocorrelation time of V, the window in units of it and the short-window flag, errors
+// of Vavg, G and the other means from the autocorrelation, and when the run changed state.
+// The runs already there get them from their stored samples (NULL without samples).
+void add_result_statistics(SqliteConnection& db) {
+  const std::set<std::string> present = columns_of(db, "results");
+  for (const char* column :
+       {"tau_V_s REAL", "window_over_tau REAL", "short_window INTEGER", "Vavg_err_tau REAL",
+        "G_err REAL", "speed_err REAL", "vtheta_err REAL", "polarization_err REAL",
+        "transition TEXT", "transition_time_s REAL"}) {
+    const std::string definition = column;
+    if (!present.count(definition.substr(0, definition.find(' '))))
+      db.execute("ALTER TABLE results ADD COLUMN " + definition);
+  }
+  store_detail::fill_result_statistics(db);
+}
+
 struct Migration {
   int to;  ///< the layout it leads to, from to - 1
   std::function<void(SqliteConnection&)> apply;
 };
 
 const std::vector<Migration>& migrations() {
-  static const std::vector<Migration> steps = {{2, add_parameter_columns},
-                                               {3, add_frames_and_provenance}};
+  static const std::vector<Migration> steps = {
+      {2, add_parameter_columns}, {3, add_frames_and_provenance}, {4, add_result_statistics}};
   return steps;
 }
 

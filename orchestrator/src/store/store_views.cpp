@@ -7,6 +7,7 @@
 
 #include <sstream>
 
+#include "store_ensemble_views.hpp"
 #include "store_impl.hpp"
 #include "sweep/orchestrator/studies/critical_point_rule.hpp"
 
@@ -70,6 +71,7 @@ sizes AS (SELECT DISTINCT study, R_over_d, seed FROM h)
 SELECT z.study, z.R_over_d, z.seed, f.Cv_crit AS Cv_crit_forward, b.Cv_crit AS Cv_crit_backward,
        (f.Cv_crit + b.Cv_crit) / 2 AS Cv_crit_mean)sql" +
          columns + R"sql(
+  , 'jump' AS rule
 FROM sizes z
 LEFT JOIN point f ON f.study = z.study AND f.R_over_d = z.R_over_d AND f.seed = z.seed
                  AND f.direction = 'forward'
@@ -136,7 +138,8 @@ ORDER BY sr.study, r.Cv, s.H_over_h, r.seed;
 CREATE VIEW hysteresis AS
 SELECT sr.study, r.R_over_d, r.seed, sr.direction, sr.position, r.Cv,
        res.Vavg, res.Vavg_err, res.G, res.speed, res.rotation_sense, res.phase,
-       r.converged, r.run_id
+       r.converged, r.run_id, res.G_err, res.Vavg_err_tau, res.tau_V_s, res.window_over_tau,
+       res.short_window, res.transition, res.transition_time_s, res.measure_end_s
 FROM study_runs sr
 JOIN studies s ON s.name = sr.study AND s.kind = 'hysteresis'
 JOIN runs r ON r.run_id = sr.run_id
@@ -183,11 +186,13 @@ ORDER BY study, direction, mode, u, seed;
 
 void create_views(SqliteConnection& db) {
   for (const char* view : {"drum_regimes", "dam_froude", "hysteresis", "critical_points",
-                           "phase_map", "phase_boundary", "impulse_thresholds"})
+                           "phase_map", "phase_boundary", "impulse_thresholds", "transition_points",
+                           "critical_point_ensembles", "loop_widths", "ordering_times"})
     db.execute(std::string("DROP VIEW IF EXISTS ") + view);
   db.execute(kViews);
   db.execute(critical_points_view());
   db.execute(phase_boundary_view());
+  for (const std::string& view : ensemble_views()) db.execute(view);
 }
 
 }  // namespace sweep::orchestrator::store_detail

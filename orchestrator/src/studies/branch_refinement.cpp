@@ -10,19 +10,20 @@
 
 namespace sweep::orchestrator {
 
-std::optional<double> parse_refine_target(const nlohmann::json& document, const std::string& file,
-                                          const std::string& axis) {
+std::optional<RefineTarget> parse_refine_target(const nlohmann::json& document,
+                                                const std::string& file, const std::string& axis,
+                                                bool half_height_allowed) {
   if (!document.contains("refine")) return std::nullopt;
   const nlohmann::json& r = document.at("refine");
   const std::string example = "e.g. {\"to\": 0.1}: bisect the transition along " + axis +
                               " until its bracket is at most 0.1 wide";
   if (!r.is_object()) fail(file, "/refine", "expected an object, " + example);
   for (const auto& [key, value] : r.items())
-    if (key != "to") {
-      const std::string near = closest_key(key, {"to"});
+    if (key != "to" && key != "rule") {
+      const std::string near = closest_key(key, {"to", "rule"});
       fail(file, "/refine/" + key,
            "unknown key '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
-               "; allowed: to");
+               "; allowed: to, rule");
     }
   if (!r.contains("to"))
     fail(file, "/refine/to", "missing: the bracket width to reach, " + example);
@@ -31,7 +32,19 @@ std::optional<double> parse_refine_target(const nlohmann::json& document, const 
     fail(file, "/refine/to",
          "= " + to.dump() + ": the bracket width must be a number > 0 (in the units of " + axis +
              ")");
-  return to.get<double>();
+  RefineTarget target{to.get<double>(), TransitionRule::jump};
+  if (r.contains("rule")) {
+    const nlohmann::json& rule = r.at("rule");
+    const std::string allowed = half_height_allowed ? "\"jump\" or \"half_height\"" : "\"jump\"";
+    if (!rule.is_string()) fail(file, "/refine/rule", "= " + rule.dump() + ": expected " + allowed);
+    if (rule == "half_height" && half_height_allowed)
+      target.rule = TransitionRule::half_height;
+    else if (rule != "jump")
+      fail(file, "/refine/rule",
+           "= " + rule.dump() + ": expected " + allowed +
+               (half_height_allowed ? "" : " (the half-height rule refines hysteresis branches)"));
+  }
+  return target;
 }
 
 RunConfig with_model_value(RunConfig config, const std::string& key, double value) {
@@ -100,6 +113,7 @@ std::optional<BranchRefinement::Bracket> BranchRefinement::bracket(const Branch&
     visit.push_back(&point);
   }
   if (!branch.ascending) std::reverse(visit.begin(), visit.end());
+  if (rule_ == TransitionRule::half_height) return half_height_bracket(branch, visit);
   // The pair the critical_points view reports: the largest jump, the first on ties.
   std::size_t best = 1;
   const auto jump = [&](std::size_t k) { return std::abs(visit[k]->Vavg - visit[k - 1]->Vavg); };
@@ -114,6 +128,29 @@ std::optional<BranchRefinement::Bracket> BranchRefinement::bracket(const Branch&
     bracket.why = "the change spreads over several points: no single step passes the rule";
     return bracket;
   }
+  if (bisections(std::abs(b.value - a.value)) == 0) return bracket;
+  if (branch.refined >= budget(branch)) {
+    bracket.stopped = true;
+    bracket.why = "its budget of " + std::to_string(budget(branch)) + " runs is spent";
+    return bracket;
+  }
+  bracket.next = 0.5 * (a.value + b.value);
+  return bracket;
+}
+
+std::optional<BranchRefinement::Bracket> BranchRefinement::half_height_bracket(
+    const Branch& branch, const std::vector<const Point*>& visit) const {
+  // The pair the transition_points view's half-height row reports.
+  std::vector<BranchPoint> points;
+  for (const Point* p : visit) points.push_back({p->value, p->Vavg, p->Vavg_err});
+  const std::optional<HalfHeightCrossing> crossing = half_height_crossing(points, branch.ascending);
+  if (!crossing) {
+    if (branch.refined == 0) return std::nullopt;  // no change on the coarse branch
+    return Bracket{0, 0, std::nullopt, true, "Vavg no longer crosses half its plateau"};
+  }
+  const Point& a = *visit[crossing->after - 1];
+  const Point& b = *visit[crossing->after];
+  Bracket bracket{a.value, b.value, std::nullopt, false, ""};
   if (bisections(std::abs(b.value - a.value)) == 0) return bracket;
   if (branch.refined >= budget(branch)) {
     bracket.stopped = true;
@@ -180,8 +217,10 @@ Study::DynamicEstimate BranchRefinement::estimate(const RunGraph& graph) const {
   estimate.noun = "refinement runs";
   estimate.bound = "at most";
   estimate.explanation =
-      "bisecting each branch's transition to a bracket <= " + format_value(target_) +
-      " wide, at most " + std::to_string(estimate.rounds) +
+      "bisecting each branch's transition (" +
+      std::string(rule_ == TransitionRule::jump ? "its largest jump" : "its half-height crossing") +
+      ") to a bracket <= " + format_value(target_) + " wide, at most " +
+      std::to_string(estimate.rounds) +
       " rounds after its coarse points (an upper bound: a branch without a "
       "jump takes none)";
   return estimate;

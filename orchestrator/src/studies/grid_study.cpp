@@ -152,7 +152,7 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
       fail(file, "/refine",
            "refinement along '" + key + "' is not supported; chain along '" + parameter->name +
                "' (in " + parameter->unit + ") to refine it");
-    const std::optional<double> refine = parse_refine_target(document, file, key);
+    const std::optional<RefineTarget> refine = parse_refine_target(document, file, key, false);
     // A midpoint: the neighbour's run with the chain axis changed, from its state.
     auto make_point = [key](const RunGraph& g, std::size_t neighbour, double value) {
       const RunNode& from = g.node(neighbour);
@@ -167,7 +167,7 @@ std::unique_ptr<GridStudy> GridStudy::parse(const json& document, const std::str
     auto value_of = [parameter](const RunNode& node) {
       return parameter->get(node.config.sim).get<double>();
     };
-    study->refinement_.emplace(*refine, value_of, make_point);
+    study->refinement_.emplace(refine->to, value_of, make_point);
     study->refinement_->track(graph);
   }
   return study;

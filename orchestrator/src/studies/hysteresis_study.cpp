@@ -71,7 +71,7 @@ std::unique_ptr<HysteresisStudy> HysteresisStudy::parse(const json& document,
            "branch alone");
   }
   if (!study->forward_) study->backward_start_ = BackwardStart::fresh;
-  const std::optional<double> refine = parse_refine_target(document, file, "Cv");
+  const std::optional<RefineTarget> refine = parse_refine_target(document, file, "Cv", true);
   const std::size_t directions = (study->forward_ ? 1 : 0) + (study->backward_ ? 1 : 0);
   check_study_runs(static_cast<double>(study->definition().seeds.size()) *
                        static_cast<double>(study->sizes_.size()) *
@@ -95,7 +95,8 @@ std::unique_ptr<HysteresisStudy> HysteresisStudy::parse(const json& document,
       return node;
     };
     study->refinement_.emplace(
-        *refine, [](const RunNode& node) { return node.config.sim.model.Cv; }, make_point);
+        refine->to, [](const RunNode& node) { return node.config.sim.model.Cv; }, make_point,
+        refine->rule);
     study->refinement_->track(graph);
   }
   return study;

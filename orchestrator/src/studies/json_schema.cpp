@@ -176,7 +176,8 @@ json study_key_schema(const std::string& key) {
   if (key == "modes") return {{"type", "array"}};
   if (key == "verify_bracket") return {{"type", "boolean"}};
   if (key == "refine") {
-    json refine = closed_object({{"to", {{"type", "number"}, {"exclusiveMinimum", 0}}}});
+    json refine = closed_object({{"to", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+                                 {"rule", {{"enum", json::array({"jump", "half_height"})}}}});
     refine["required"] = {"to"};
     return refine;
   }

@@ -2,6 +2,7 @@
 // Measurements on a crowd in the circular arena (docs/model.md "Observables"). Velocities are
 // scaled by the characteristic speed U = sqrt(beta R); lengths by R.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,50 @@ MeanWithError block_mean(const std::vector<double>& series, int blocks = 10);
 /// Binder cumulant G = 1 - <V^4> / (3 <V^2>^2): 2/3 for a constant series, 1/3 for the
 /// modulus of a 2-D Gaussian vector.
 double binder_cumulant(const std::vector<double>& V);
+
+/// Integrated autocorrelation time of a series, in samples (docs/model.md "Observables"):
+/// tau = 1/2 + sum_{t=1..M} rho(t), rho the normalised autocovariance, cut at Sokal's
+/// window M, the smallest M >= 5 tau(M). `window_found` is false when no M <= n/2 qualifies
+/// (the series is too short for its own correlation, or not stationary): tau is then the sum
+/// to n/2, a lower bound. A constant series has tau = 1/2 (no correlation to measure).
+struct Autocorrelation {
+  double tau = 0.5;
+  std::size_t window = 0;
+  bool window_found = true;
+};
+Autocorrelation integrated_autocorrelation(const std::vector<double>& series);
+
+/// Mean of a correlated series with the standard error sqrt(2 tau s^2 / n), s^2 the sample
+/// variance and tau its integrated autocorrelation time (1/2 for independent samples).
+struct CorrelatedMean {
+  double mean = 0;
+  double error = 0;
+  Autocorrelation autocorrelation;
+};
+CorrelatedMean correlated_mean(const std::vector<double>& series);
+
+/// binder_cumulant(V) with a standard error from the autocorrelation of its linearisation
+/// g_t = 2 <V^4> V_t^2 / (3 <V^2>^3) - V_t^4 / (3 <V^2>^2) (the delta method: the error of
+/// the mean of g is the error of G).
+struct BinderWithError {
+  double G = 0;
+  double error = 0;
+};
+BinderWithError binder_with_error(const std::vector<double>& V);
+
+/// When a run changes state (docs/model.md "Observables", time to order): V smoothed by a
+/// centred mean over `smoothing_s`; the start level is that mean over the first
+/// `smoothing_s`; the run changes when |Vavg - start| >= min_change and >= z Vavg_err, and
+/// the time is the first sample time (linearly interpolated) at which the smoothed V
+/// crosses the midpoint of the start level and Vavg. nullopt: no change, or no crossing.
+struct StateChange {
+  bool orders = true;  ///< false: it disorders
+  double start_V = 0, level = 0;
+  double time = 0;  ///< [s], in the samples' clock (a run's time starts at 0)
+};
+std::optional<StateChange> state_change(const std::vector<double>& t, const std::vector<double>& V,
+                                        double Vavg, double Vavg_err, double min_change, double z,
+                                        double smoothing_s = 10);
 
 /// Radial profiles, time-averaged over samples, in bins of r/R.
 struct RadialProfile {

@@ -2,7 +2,9 @@
 // Adaptive refinement of chained branches (the Cv branches of a hysteresis study, the chain
 // axis of a grid study). Once a branch's coarse points are done, its transition as the
 // `critical_points` view defines it (among all its runs, the neighbouring pair with the
-// largest jump of Vavg, if that passes critical_point_rule.hpp) is bisected: a run at the
+// largest jump of Vavg, if that passes critical_point_rule.hpp), or with "rule":
+// "half_height" the pair in which Vavg crosses half its plateau (the `transition_points`
+// view's half-height row), is bisected: a run at the
 // pair's midpoint, then the view's pair again, until the pair is no wider than the study's
 // target, no longer passes the rule (the change is spread out at that resolution), or the
 // branch's refinement budget is spent. A new point starts from the final state of the pair's
@@ -20,14 +22,22 @@
 #include <vector>
 
 #include "sweep/orchestrator/graph/run_graph.hpp"
+#include "sweep/orchestrator/studies/critical_point_rule.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
 
 namespace sweep::orchestrator {
 
-/// Parses "refine": {"to": width} of a study file (width > 0, in the units of the refined
-/// axis `axis`); nullopt when the key is absent.
-std::optional<double> parse_refine_target(const nlohmann::json& document, const std::string& file,
-                                          const std::string& axis);
+/// "refine": {"to": width, "rule": "jump" | "half_height"} of a study file.
+struct RefineTarget {
+  double to = 0;                               ///< bracket width, in the units of the axis
+  TransitionRule rule = TransitionRule::jump;  ///< which rule's pair is bisected
+};
+/// Parses "refine" (width > 0, in the units of the refined axis `axis`; "rule" optional,
+/// "jump" by default, "half_height" only where `half_height_allowed`); nullopt when the key
+/// is absent.
+std::optional<RefineTarget> parse_refine_target(const nlohmann::json& document,
+                                                const std::string& file, const std::string& axis,
+                                                bool half_height_allowed);
 
 /// `config` with the model parameter `key` (a parameter_table() key) set to `value`.
 RunConfig with_model_value(RunConfig config, const std::string& key, double value);
@@ -40,8 +50,12 @@ class BranchRefinement {
   /// The refined axis' value of a node.
   using ValueOf = std::function<double(const RunNode&)>;
 
-  BranchRefinement(double target, ValueOf value_of, PointMaker make_point)
-      : target_(target), value_of_(std::move(value_of)), make_point_(std::move(make_point)) {}
+  BranchRefinement(double target, ValueOf value_of, PointMaker make_point,
+                   TransitionRule rule = TransitionRule::jump)
+      : target_(target),
+        rule_(rule),
+        value_of_(std::move(value_of)),
+        make_point_(std::move(make_point)) {}
 
   /// Registers the coarse branches of an expanded graph: nodes sharing `branch`, visited in
   /// `position` order; a branch is ascending when its values grow along it.
@@ -61,6 +75,7 @@ class BranchRefinement {
   std::vector<std::string> report() const;
 
   double target() const { return target_; }
+  TransitionRule rule() const { return rule_; }
 
   /// The refinement part of a study's dry-run estimate.
   Study::DynamicEstimate estimate(const RunGraph& graph) const;
@@ -88,6 +103,8 @@ class BranchRefinement {
     std::string why;  ///< for a stop: a run failed, the rule, the budget
   };
   std::optional<Bracket> bracket(const Branch& branch) const;
+  std::optional<Bracket> half_height_bracket(const Branch& branch,
+                                             const std::vector<const Point*>& visit) const;
   bool coarse_done(const Branch& branch) const;
   std::size_t bisections(double gap) const;
   /// Refinement runs a branch may take: the bisections of its widest coarse gap, plus two
@@ -95,6 +112,7 @@ class BranchRefinement {
   std::size_t budget(const Branch& branch) const;
 
   double target_;
+  TransitionRule rule_;
   ValueOf value_of_;
   PointMaker make_point_;
   std::vector<Branch> branches_;
