@@ -6,6 +6,7 @@ add_library(sweep_results
   src/critical_point.cpp
   src/figure_writer.cpp
   src/hysteresis_figures.cpp
+  src/ensemble_figures.cpp
   src/run_figures.cpp
   src/snapshot_figure.cpp
   src/slurry_figures.cpp

@@ -8,7 +8,7 @@
 namespace sweep::results {
 
 const char* const kHysteresisLoopSql = R"sql(SELECT R_over_d, seed, direction, position, Cv,
-       Vavg, Vavg_err, G, phase, converged, run_id
+       Vavg, Vavg_err, G, phase, converged, run_id, G_err, short_window
 FROM hysteresis
 WHERE study = ?1
 ORDER BY R_over_d, seed, CASE direction WHEN 'forward' THEN 0 ELSE 1 END,
@@ -32,6 +32,8 @@ std::vector<LoopBranch> read_loop_branches(const ResultsDatabase& db, const std:
     run.converged = rows.number(i, "converged").value_or(0) != 0;
     run.phase = rows.text(i, "phase");
     run.run_id = rows.text(i, "run_id");
+    run.G_err = rows.number(i, "G_err").value_or(0.0);
+    run.short_window = rows.number(i, "short_window").value_or(0) != 0;
     branches.back().runs.push_back(std::move(run));
   }
   return branches;
@@ -97,10 +99,12 @@ Figure loop_data_figure(const std::vector<LoopBranch>& branches, const std::stri
   figure.sql_parameters = {study};
   const bool seeds = several_seeds(branches);
   for (const LoopBranch& branch : branches) {
-    DataSeries s{
-        branch_title(branch, seeds), {"Cv_Pa_s", "Vavg", "Vavg_err", "G", "converged"}, {}};
+    DataSeries s{branch_title(branch, seeds),
+                 {"Cv_Pa_s", "Vavg", "Vavg_err", "G", "converged", "G_err", "short_window"},
+                 {}};
     for (const LoopRun& r : branch.runs)
-      s.rows.push_back({r.Cv, r.Vavg, r.Vavg_err, r.G, r.converged ? 1.0 : 0.0});
+      s.rows.push_back({r.Cv, r.Vavg, r.Vavg_err, r.G, r.converged ? 1.0 : 0.0, r.G_err,
+                        r.short_window ? 1.0 : 0.0});
     figure.add_series(std::move(s));
   }
   return figure;
@@ -157,14 +161,34 @@ std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& bran
   figure.title = study + ": Binder cumulant";
   figure.caption =
       "Binder cumulant G = 1 - <V^4> / (3 <V^2>^2) over each run's measurement window vs Cv, "
-      "forward (solid) and backward (dashed) per R/d; G = 2/3 for an ordered (rotating) crowd, "
-      "1/3 for a disordered one, a dip between marks a first-order transition (thesis fig. "
-      "5.4).";
+      "forward (solid) and backward (dashed) per R/d, error bars from the samples' "
+      "autocorrelation (G_err); G = 2/3 for an ordered (rotating) crowd, 1/3 for a disordered "
+      "one, a dip between marks a first-order transition (thesis fig. 5.4). Black squares: "
+      "runs whose window spans fewer than 20 autocorrelation times of V (short_window), whose "
+      "G and errors are not to be trusted.";
   std::ostringstream gp;
   gp << "set xlabel 'Cv [Pa s]'\n"
      << "set ylabel 'Binder cumulant G'\n"
      << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key bottom right\n"
-     << plot_branches(branches, figure, "1:4 with linespoints");
+     << plot_branches(branches, figure, "1:4:6 with yerrorlines");
+  std::size_t short_windows = 0;
+  for (const LoopBranch& b : branches)
+    for (const LoopRun& r : b.runs) short_windows += r.short_window ? 1 : 0;
+  if (short_windows > 0) {
+    bool titled = false;
+    for (std::size_t i = 0; i < branches.size(); ++i) {
+      if (std::none_of(branches[i].runs.begin(), branches[i].runs.end(),
+                       [](const LoopRun& r) { return r.short_window; }))
+        continue;  // a block without a valid point is a gnuplot warning
+      gp << ", \\\n     data index " << i
+         << " using 1:($7 > 0 ? $4 : 1/0) with points pt 4 ps 1.6 lc rgb 'black' "
+         << (titled ? "notitle" : "title 'window < 20 tau'");
+      titled = true;
+    }
+    figure.notes.push_back(std::to_string(short_windows) +
+                           " run(s) have a window shorter than 20 autocorrelation times of V "
+                           "(results.short_window): their G and errors are rough.");
+  }
   gp << ", \\\n     2.0/3 with lines lc rgb 'black' dt 3 title 'G = 2/3 (ordered)'"
      << ", \\\n     1.0/3 with lines lc rgb 'gray40' dt 4 title 'G = 1/3 (disordered)'\n";
   figure.gnuplot = gp.str();

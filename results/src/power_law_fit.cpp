@@ -1,6 +1,7 @@
 #include "sweep/results/power_law_fit.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace sweep::results {
@@ -47,6 +48,116 @@ std::optional<PowerLawFit> fit_power_law(const std::vector<double>& x,
   fit.r_squared = syy > 0 ? 1.0 - residual / syy : 1.0;
   fit.exponent_error = n > 2 ? std::sqrt(residual / static_cast<double>(n - 2) / sxx) : 0.0;
   return fit;
+}
+
+namespace {
+
+// Regularized lower incomplete gamma P(a, x) by its series (x < a + 1), the upper Q(a, x)
+// by its continued fraction (Lentz) otherwise.
+double gamma_series_p(double a, double x) {
+  double term = 1 / a, sum = term;
+  for (int n = 1; n < 1000; ++n) {
+    term *= x / (a + n);
+    sum += term;
+    if (std::abs(term) < std::abs(sum) * 1e-16) break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+}
+
+double gamma_fraction_q(double a, double x) {
+  constexpr double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1) < 1e-16) break;
+  }
+  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+}
+
+std::string number(double x, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, x);
+  return text;
+}
+
+}  // namespace
+
+double chi_squared_survival(double chi2, std::size_t k) {
+  if (k == 0 || !(chi2 >= 0)) return NAN;
+  const double a = 0.5 * static_cast<double>(k), x = 0.5 * chi2;
+  if (x == 0) return 1;
+  return x < a + 1 ? 1 - gamma_series_p(a, x) : gamma_fraction_q(a, x);
+}
+
+std::optional<PowerLawFit> fit_power_law_weighted(const std::vector<double>& x,
+                                                  const std::vector<double>& y,
+                                                  const std::vector<double>& y_err) {
+  if (x.size() != y.size() || x.size() != y_err.size())
+    throw std::invalid_argument("fit_power_law_weighted: x, y and y_err differ in size");
+  std::vector<double> lx, ly, w;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] > 0 && y[i] > 0)) continue;
+    if (!(std::isfinite(y_err[i]) && y_err[i] > 0)) return std::nullopt;
+    lx.push_back(std::log(x[i]));
+    ly.push_back(std::log(y[i]));
+    const double sigma = y_err[i] / y[i];
+    w.push_back(1 / (sigma * sigma));
+  }
+  const std::size_t n = lx.size();
+  if (n < 2) return std::nullopt;
+  double S = 0, Sx = 0, Sy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    S += w[i];
+    Sx += w[i] * lx[i];
+    Sy += w[i] * ly[i];
+  }
+  const double mx = Sx / S, my = Sy / S;
+  double Sxx = 0, Sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Sxx += w[i] * (lx[i] - mx) * (lx[i] - mx);
+    Sxy += w[i] * (lx[i] - mx) * (ly[i] - my);
+  }
+  if (!(Sxx > 0)) return std::nullopt;
+  PowerLawFit fit;
+  fit.weighted = true;
+  fit.points = n;
+  fit.exponent = Sxy / Sxx;
+  fit.prefactor = std::exp(my - fit.exponent * mx);
+  fit.exponent_error = std::sqrt(1 / Sxx);
+  double chi2 = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = ly[i] - (my + fit.exponent * (lx[i] - mx));
+    chi2 += w[i] * r * r;
+    syy += w[i] * (ly[i] - my) * (ly[i] - my);
+  }
+  fit.chi_squared = chi2;
+  fit.r_squared = syy > 0 ? 1 - chi2 / syy : 1.0;
+  fit.dof = n - 2;
+  fit.p_value = chi_squared_survival(chi2, fit.dof);
+  return fit;
+}
+
+std::string describe_fit(const PowerLawFit& fit) {
+  std::string text = "exponent " + number(fit.exponent, 3) + " +- " +
+                     number(fit.exponent_error, 2) + " (" + std::to_string(fit.points) +
+                     " sizes, " + (fit.weighted ? "weighted by the errors" : "unweighted") + ")";
+  if (!fit.weighted) return text;
+  if (fit.dof == 0)
+    return text +
+           "; fewer than 3 sizes: no chi^2 test of the power law (a line through two "
+           "points fits exactly)";
+  text += "; chi^2 = " + number(fit.chi_squared, 3) + " for " + std::to_string(fit.dof) +
+          " degree" + (fit.dof == 1 ? "" : "s") + " of freedom, p = " + number(fit.p_value, 2);
+  if (fit.p_value < 0.05) text += ": the power law does not fit within the errors";
+  return text;
 }
 
 }  // namespace sweep::results

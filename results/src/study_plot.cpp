@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "study_readme.hpp"
+#include "sweep/results/ensemble_figures.hpp"
 #include "sweep/results/html_report.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
 #include "sweep/results/impulse_figures.hpp"
@@ -129,6 +130,11 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
     if (!branches.empty()) {
       readme.critical_points = analyse_critical_points(db, study.name);
       keep(critical_point_figure(*readme.critical_points, study.name));
+      const std::vector<EnsemblePoint> ensemble = read_critical_point_ensembles(db, study.name);
+      for (const char* rule : {"jump", "half_height"})
+        keep(ensemble_critical_point_figure(ensemble, study.name, rule));
+      keep(loop_width_figure(db, study.name));
+      keep(ordering_time_figure(db, study.name));
     }
   } else if (study.kind == "grid") {
     for (Figure& f : phase_map_figures(db, study.name)) keep(std::move(f));

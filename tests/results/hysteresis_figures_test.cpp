@@ -38,6 +38,24 @@ std::vector<std::vector<int>> plotted_columns(const std::string& gnuplot) {
   return out;
 }
 
+TEST(HysteresisFigures, BinderFigureMarksShortWindows) {
+  std::vector<LoopBranch> branches = known_branches();
+  ASSERT_TRUE(binder_cumulant_figure(branches, "s"));
+  EXPECT_EQ(binder_cumulant_figure(branches, "s")->gnuplot.find("window < 20 tau"),
+            std::string::npos);
+  branches.back().runs.front().short_window = true;
+  const auto figure = binder_cumulant_figure(branches, "s");
+  const std::string& gp = figure->gnuplot;
+  EXPECT_NE(gp.find("data index " + std::to_string(branches.size() - 1) +
+                    " using 1:($7 > 0 ? $4 : 1/0) with points"),
+            std::string::npos)
+      << gp;
+  EXPECT_EQ(figure->series.back().columns.at(6), "short_window");
+  EXPECT_EQ(figure->series.back().rows.front().at(6), 1.0);
+  ASSERT_FALSE(figure->notes.empty());
+  EXPECT_NE(figure->notes.back().find("1 run(s)"), std::string::npos);
+}
+
 TEST(HysteresisFigures, BinderFigurePlotsGAgainstCv) {
   const std::vector<LoopBranch> branches = known_branches();
   const auto figure = binder_cumulant_figure(branches, "s");
@@ -45,11 +63,12 @@ TEST(HysteresisFigures, BinderFigurePlotsGAgainstCv) {
   const auto plotted = plotted_columns(figure->gnuplot);
   ASSERT_EQ(plotted.size(), branches.size()) << figure->gnuplot;
   for (std::size_t b = 0; b < branches.size(); ++b) {
-    ASSERT_EQ(plotted[b].size(), 2u);
+    ASSERT_EQ(plotted[b].size(), 3u);
     const DataSeries& series = figure->series[b];
     const int x = plotted[b][0] - 1, y = plotted[b][1] - 1;
     EXPECT_EQ(series.columns.at(x), "Cv_Pa_s");
     EXPECT_EQ(series.columns.at(y), "G");
+    EXPECT_EQ(series.columns.at(plotted[b][2] - 1), "G_err");
     ASSERT_EQ(series.rows.size(), branches[b].runs.size());
     for (std::size_t k = 0; k < series.rows.size(); ++k) {
       EXPECT_EQ(series.rows[k].at(x), branches[b].runs[k].Cv);

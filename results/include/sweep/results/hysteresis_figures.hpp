@@ -18,6 +18,8 @@ struct LoopRun {
   double Cv = 0, Vavg = 0, Vavg_err = 0, G = 0;
   bool converged = false;
   std::string phase, run_id;
+  double G_err = 0;           ///< from the samples' autocorrelation (0 when unknown)
+  bool short_window = false;  ///< window < 20 autocorrelation times of V
 };
 
 /// The runs of one R/d, one seed and one direction, in the order the sweep visited them.
