@@ -84,8 +84,9 @@ Autocorrelation integrated_autocorrelation(const std::vector<double>& x) {
     for (std::size_t i = 0; i + lag < n; ++i) sum += (x[i] - mean) * (x[i + lag] - mean);
     return sum / static_cast<double>(n);
   };
+  // A series constant to rounding (deviations of 1e-12 of its mean) has nothing to measure.
   const double c0 = autocovariance(0);
-  if (!(c0 > 0)) return out;
+  if (!(c0 > 1e-24 * mean * mean)) return out;
   // Sokal's automatic window: the smallest M with M >= 5 tau(M).
   constexpr double kWindowFactor = 5;
   double tau = 0.5;
