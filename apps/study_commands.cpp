@@ -63,11 +63,16 @@ void add_run_command(CLI::App& app) {
 void add_status_command(CLI::App& app) {
   auto db = std::make_shared<std::string>(kDefaultDb);
   auto study = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("status", "Runs by status, progress and ETA per study");
   cmd->add_option("study", *study, "Only this study (its name)");
   cmd->add_option("--db", *db, "Results database")->capture_default_str();
-  cmd->callback(
-      [db, study] { exit_with(orchestrator::show_status(*db, *study, std::cout, std::cerr)); });
+  cmd->add_flag("--json", *json,
+                "One JSON object: per study the runs by status, planned and at-most totals, "
+                "work done and left, ETA, last activity, whether a writer is active");
+  cmd->callback([db, study, json] {
+    exit_with(orchestrator::show_status(*db, *study, std::cout, std::cerr, *json));
+  });
 }
 
 void add_query_command(CLI::App& app) {

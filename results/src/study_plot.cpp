@@ -89,8 +89,8 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   readme.kind = study.kind;
   readme.description = study.description;
   // An absolute path names the machine that drew the figures: the README gives the file name.
-  const std::filesystem::path db(options.db_path);
-  readme.db_path = db.is_absolute() ? db.filename().string() : options.db_path;
+  const std::filesystem::path db_file(options.db_path);
+  readme.db_path = db_file.is_absolute() ? db_file.filename().string() : options.db_path;
   readme.runs_by_status = runs_by_status(db, study.name);
 
   StudyPlotReport report;

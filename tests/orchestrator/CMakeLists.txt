@@ -18,6 +18,7 @@ sweep_test_binary(orchestrator_tests
   study_cli_test.cpp
   command_line_test.cpp
   json_schema_test.cpp
+  status_json_test.cpp
   reliability_test.cpp
   mpi_run_test.cpp
 )
