@@ -8,6 +8,7 @@ add_executable(sweep
   plot_command.cpp
   export_command.cpp
   schema_command.cpp
+  serve_command.cpp
   argument_suggestions.cpp
 )
 target_link_libraries(sweep PRIVATE sweep_results sweep_orchestrator sweep_engine CLI11::CLI11 Threads::Threads)

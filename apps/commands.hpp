@@ -64,5 +64,6 @@ void add_query_command(CLI::App& app);   // study_commands.cpp
 void add_plot_command(CLI::App& app);    // plot_command.cpp
 void add_export_command(CLI::App& app);  // export_command.cpp
 void add_schema_command(CLI::App& app);  // schema_command.cpp
+void add_serve_command(CLI::App& app);   // serve_command.cpp
 
 }  // namespace sweep::apps

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   sweep::apps::add_plot_command(app);
   sweep::apps::add_export_command(app);
   sweep::apps::add_schema_command(app);
+  sweep::apps::add_serve_command(app);
   default_databases_from_environment(app);
   try {
     app.parse(argc, argv);

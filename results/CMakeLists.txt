@@ -16,11 +16,12 @@ add_library(sweep_results
   src/trajectory_export.cpp
   src/gsd_file.cpp
   src/html_report.cpp
+  src/study_server.cpp
 )
 target_include_directories(sweep_results PUBLIC include)
 target_link_libraries(sweep_results
   PUBLIC sweep_orchestrator sweep_engine
-  PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json Threads::Threads)
 # `sweep plot --html` renders each study's README with cmark-gfm (Debian libcmark-gfm-dev,
 # libcmark-gfm-extensions-dev), which ships no CMake package.
 find_path(CMARK_GFM_INCLUDE_DIR cmark-gfm.h REQUIRED)
@@ -28,3 +29,15 @@ find_library(CMARK_GFM_LIBRARY cmark-gfm REQUIRED)
 find_library(CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)
 target_include_directories(sweep_results PRIVATE ${CMARK_GFM_INCLUDE_DIR})
 target_link_libraries(sweep_results PRIVATE ${CMARK_GFM_EXTENSIONS_LIBRARY} ${CMARK_GFM_LIBRARY})
+# `sweep serve` uses cpp-httplib (Debian libcpp-httplib-dev, a compiled library without a
+# CMake package); without it `sweep serve` says so and exits 2.
+find_path(HTTPLIB_INCLUDE_DIR httplib.h)
+find_library(HTTPLIB_LIBRARY cpp-httplib)
+if(HTTPLIB_INCLUDE_DIR AND HTTPLIB_LIBRARY)
+  target_include_directories(sweep_results PRIVATE ${HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(sweep_results PRIVATE ${HTTPLIB_LIBRARY})
+  target_compile_definitions(sweep_results PRIVATE SWEEP_WITH_HTTPLIB=1)
+else()
+  message(STATUS "cpp-httplib not found: `sweep serve` is not built in")
+endif()
+

@@ -74,3 +74,15 @@ add_subdirectory(python)
 add_test(NAME includes_point_one_way
   COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layers.py
           ${PROJECT_SOURCE_DIR})
+
+# `sweep serve` in headless Chromium while `sweep run` writes the study (skipped without
+# Chromium).
+find_program(SWEEP_CHROMIUM NAMES chromium chromium-browser)
+if(NOT SWEEP_CHROMIUM)
+  set(SWEEP_CHROMIUM "")
+endif()
+add_test(NAME serve_pages_in_chromium
+  COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.py
+          $<TARGET_FILE:sweep> "${SWEEP_CHROMIUM}")
+set_tests_properties(serve_pages_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
