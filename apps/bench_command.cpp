@@ -109,12 +109,18 @@ void add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Measure particle-steps/s of the crowd model (thesis size by default)");
-  cmd->add_option("--N", options->N, "Agents at density 4/m^2 (default: R/d = 45.1, N ~ 6400)");
+  // Every count is checked: 0 or a negative never falls back to a default in silence.
+  cmd->add_option("--N", options->N, "Agents at density 4/m^2 (default: R/d = 45.1, N ~ 6400)")
+      ->check(whole_in(1, 100000000));
   cmd->add_option("--threads", options->threads, "Threads inside the run")
       ->check(whole_in(1, kMaxThreads))
       ->capture_default_str();
-  cmd->add_option("--steps", options->steps, "Timed steps")->capture_default_str();
-  cmd->add_option("--warmup", options->warmup, "Untimed steps first")->capture_default_str();
+  cmd->add_option("--steps", options->steps, "Timed steps")
+      ->check(whole_in(1, 1000000000))
+      ->capture_default_str();
+  cmd->add_option("--warmup", options->warmup, "Untimed steps first")
+      ->check(whole_in(0, 1000000000))
+      ->capture_default_str();
   cmd->add_option("--crowd-interval", options->crowd_interval,
                   "Steps between refreshes of v_c for the main figure (1: exact; the exact "
                   "figure is always measured too)")
@@ -127,7 +133,7 @@ void add_bench_command(CLI::App& app) {
                 "(Cv 3, 20) and 24 (Cv 10), from common states (minutes, all CPUs)");
   cmd->add_option("--equilibration", options->accuracy_options.equilibration_s,
                   "With --accuracy: simulated seconds at k = 1 to each common state")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_seconds())
       ->capture_default_str();
   cmd->add_option("--window", options->accuracy_options.measurement_s,
                   "With --accuracy: simulated seconds of each measurement (>= 10)")

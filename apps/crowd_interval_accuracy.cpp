@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -138,21 +140,30 @@ std::vector<CaseResult> run_all(const AccuracyOptions& options) {
   std::atomic<std::size_t> next{0};
   // Per case: each k, then k = 1 at dt/2 (the last row).
   const std::size_t rows = std::size(kIntervals) + 1, jobs = results.size() * rows;
+  std::mutex error_mutex;
+  std::exception_ptr error;  // the first a thread threw, rethrown once all have joined
   const auto work = [&] {
-    for (std::size_t job; (job = next++) < jobs;) {
-      const std::size_t c = job / rows, i = job % rows;
-      const bool half_dt = i + 1 == rows;
-      Measured& m = results[c].rows[i];
-      m = measure(case_params(kCases[c]), starts[c], half_dt ? 1 : kIntervals[i], half_dt,
-                  options.measurement_s, exact_1s[c]);
-      std::cerr << "  R/d " << kCases[c].R_over_d << ", Cv " << kCases[c].Cv << ", k = " << m.k
-                << (half_dt ? " at dt/2" : "") << " done in " << m.seconds << " s\n";
+    try {
+      for (std::size_t job; (job = next++) < jobs;) {
+        const std::size_t c = job / rows, i = job % rows;
+        const bool half_dt = i + 1 == rows;
+        Measured& m = results[c].rows[i];
+        m = measure(case_params(kCases[c]), starts[c], half_dt ? 1 : kIntervals[i], half_dt,
+                    options.measurement_s, exact_1s[c]);
+        std::cerr << "  R/d " << kCases[c].R_over_d << ", Cv " << kCases[c].Cv << ", k = " << m.k
+                  << (half_dt ? " at dt/2" : "") << " done in " << m.seconds << " s\n";
+      }
+    } catch (...) {
+      const std::lock_guard lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = jobs;  // the others stop at their next job
     }
   };
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
     threads.emplace_back(work);
   for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   for (CaseResult& r : results) r.dt_halving_divergence_m = r.rows.back().divergence_m;
   return results;
 }

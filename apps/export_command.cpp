@@ -27,7 +27,11 @@ void add_export_command(CLI::App& app) {
                   "frames as one table")
       ->check(CLI::IsMember({"xyz", "csv"}))
       ->capture_default_str();
-  cmd->add_option("--out", options->out, "File to write")->required();
+  cmd->add_option("--out", options->out,
+                  "File to write: a new file, or a FIFO or /dev/stdout (written to); an "
+                  "existing file only with --force; never the database or its files")
+      ->required();
+  cmd->add_flag("--force", options->force, "Replace an existing --out file");
   cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
   cmd->callback([options, format] {
     options->format =

@@ -1,13 +1,58 @@
 // `sweep`: parses the command line and dispatches to a subcommand.
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "argument_suggestions.hpp"
 #include "commands.hpp"
 #include "sweep/orchestrator/store/provenance.hpp"
 
+namespace {
+
+// Until a subcommand installs its own (`sweep run` checkpoints first), SIGINT, SIGTERM and
+// SIGHUP end any subcommand with exit 130, from the first instruction on.
+extern "C" void exit_on_stop_signal(int) {
+  _exit(130);
+}
+
+void install_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = exit_on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
+}
+
+// What went to stdout must have arrived: a full disk or /dev/full is exit 2 with the reason,
+// never exit 0 with the output cut short.
+int checked_stdout(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed) return code;
+  const int error = errno;
+  std::cerr << "sweep: error: cannot write to stdout"
+            << (error != 0 ? std::string(": ") + std::strerror(error) : std::string()) << "\n";
+  return code == 0 ? sweep::apps::kExitBadInput : code;
+}
+
+int run(int argc, char** argv);
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  install_stop_signals();
+  return checked_stdout(run(argc, argv));
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"sweep: phase-transition studies of dense active crowds (2-D DEM)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Print the help of every subcommand and exit");
@@ -49,3 +94,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace

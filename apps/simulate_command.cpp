@@ -19,6 +19,7 @@
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/config/config_overrides.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/results/output_file.hpp"
 
 namespace sweep::apps {
 namespace {
@@ -31,8 +32,14 @@ struct SimulateOptions {
   std::string initial;
   std::string out = "out";
   int threads = 1;
+  bool force = false;                  // --force: files already in --out may be replaced
   std::vector<std::string> overrides;  // --set key=value
 };
+
+// The files each kind of run writes in --out.
+const std::vector<std::string> kCrowdFiles = {"state.csv",      "series.csv", "profiles.csv",
+                                              "histograms.csv", "msd.csv",    "summary.json"};
+const std::vector<std::string> kSlurryFiles = {"state.csv", "profile.csv", "summary.json"};
 
 // The config as read, with --set applied; a study file is refused with the command it needs.
 orchestrator::RunConfig read_config(const SimulateOptions& options) {
@@ -47,8 +54,11 @@ orchestrator::RunConfig read_config(const SimulateOptions& options) {
   return orchestrator::parse_run_config(document, options.config + " (with --set)");
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  engine::write_file_atomically(path.string(), std::vector<std::uint8_t>(text.begin(), text.end()));
+// One output file, under the rules of output_file.hpp (a FIFO is written to, a device or
+// a file from an earlier run without --force refused).
+void write_text(const SimulateOptions& options, const std::string& file, const std::string& text) {
+  results::write_output_file((fs::path(options.out) / file).string(), text,
+                             results::OutputFileRules{options.force, {}});
 }
 
 std::string series_csv(const RunResult& r) {
@@ -131,7 +141,7 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
   const engine::SlurryResult r = run.result();
   const fs::path out(options.out);
   fs::create_directories(out);
-  engine::write_state_csv((out / "state.csv").string(), r.final_state);
+  write_text(options, "state.csv", engine::state_csv(r.final_state));
   std::ostringstream profile;
   profile.precision(10);
   nlohmann::json summary = {{"scenario", r.scenario},
@@ -162,8 +172,8 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
     summary["dead_zone"] = r.surface.dead_zone;
     summary["dead_zone_length"] = r.surface.dead_zone_length;
   }
-  write_text(out / "profile.csv", profile.str());
-  write_text(out / "summary.json", summary.dump(2) + "\n");
+  write_text(options, "profile.csv", profile.str());
+  write_text(options, "summary.json", summary.dump(2) + "\n");
   std::cout << r.scenario << ": " << (drum ? "regime " + engine::regime_name(r.regime) + ", " : "")
             << "Fr = " << r.Fr << "; wrote " << out.string()
             << "/{state,profile}.csv and summary.json\n";
@@ -171,8 +181,9 @@ int simulate_slurry(const SimulateOptions& options, const orchestrator::RunConfi
 }
 
 // The output folder, made (or found) writable before the run: a long run must not end in
-// an error about where to write.
-void prepare_output_folder(const std::string& folder) {
+// an error about where to write. The files it will write are checked too.
+void prepare_output_folder(const SimulateOptions& options, const std::vector<std::string>& files) {
+  const std::string& folder = options.out;
   std::error_code error;
   if (fs::exists(folder, error) && !fs::is_directory(folder, error))
     throw std::invalid_argument("--out " + folder + ": exists and is not a folder");
@@ -180,12 +191,15 @@ void prepare_output_folder(const std::string& folder) {
   if (error) throw std::invalid_argument("--out " + folder + ": cannot create: " + error.message());
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw std::invalid_argument("--out " + folder + ": not writable");
+  for (const std::string& file : files)
+    results::check_output_file((fs::path(folder) / file).string(),
+                               results::OutputFileRules{options.force, {}});
 }
 
 int simulate(const SimulateOptions& options) {
   const orchestrator::RunConfig config = read_config(options);
   if (config.is_slurry()) {
-    if (options.initial.empty()) prepare_output_folder(options.out);
+    if (options.initial.empty()) prepare_output_folder(options, kSlurryFiles);
     return simulate_slurry(options, config);
   }
   engine::ParticleState initial;
@@ -196,7 +210,7 @@ int simulate(const SimulateOptions& options) {
     initial = engine::read_state_csv(options.initial, lines);
     engine::check_arena_state(initial, lines, config.sim.model.d, options.initial);
   }
-  prepare_output_folder(options.out);
+  prepare_output_folder(options, kCrowdFiles);
   engine::SimulationParams sim = config.sim;
   if (!options.initial.empty()) sim.arena.R = engine::arena_radius(initial, sim.model.d);
   engine::RunProtocol run(sim, config.control(), std::move(initial), options.threads);
@@ -228,12 +242,12 @@ int simulate(const SimulateOptions& options) {
 
   const fs::path out(options.out);
   fs::create_directories(out);
-  engine::write_state_csv((out / "state.csv").string(), result.final_state);
-  write_text(out / "series.csv", series_csv(result));
-  write_text(out / "profiles.csv", profiles_csv(result));
-  write_text(out / "histograms.csv", histograms_csv(result));
-  write_text(out / "msd.csv", msd_csv(result));
-  write_text(out / "summary.json", summary_json(result, config, wall).dump(2) + "\n");
+  write_text(options, "state.csv", engine::state_csv(result.final_state));
+  write_text(options, "series.csv", series_csv(result));
+  write_text(options, "profiles.csv", profiles_csv(result));
+  write_text(options, "histograms.csv", histograms_csv(result));
+  write_text(options, "msd.csv", msd_csv(result));
+  write_text(options, "summary.json", summary_json(result, config, wall).dump(2) + "\n");
   std::cout << std::setprecision(4) << "Vavg = " << result.Vavg << " +- " << result.Vavg_err
             << ", G = " << result.G << ", speed/U = " << result.speed
             << ", phase = " << engine::phase_name(result.phase)
@@ -253,7 +267,10 @@ void add_simulate_command(CLI::App& app) {
       ->required();
   cmd->add_option("--initial", options->initial,
                   "Start from this state file (CSV kind,x,y,vx,vy; walls define the arena)");
-  cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
+  cmd->add_option("--out", options->out,
+                  "Output folder; files of an earlier run in it are replaced only with --force")
+      ->capture_default_str();
+  cmd->add_flag("--force", options->force, "Replace the files of an earlier run in --out");
   cmd->add_option("--set", options->overrides,
                   "Change the config as read: key=value, e.g. --set model.Cv=12 --set "
                   "run.measurement_time=10 (JSON values; checked like the file's)")

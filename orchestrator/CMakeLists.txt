@@ -40,6 +40,7 @@ add_library(sweep_orchestrator
   src/graph/run_graph_dot.cpp
   src/store/database_path.cpp
   src/mpi/mpi_launch.cpp
+  src/mpi/task_identity.cpp
 )
 # The MPI dispatcher and worker ranks (mpi_dispatcher.hpp), or the message saying how to get
 # them.

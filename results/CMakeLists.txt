@@ -14,6 +14,7 @@ add_library(sweep_results
   src/study_readme.cpp
   src/study_plot.cpp
   src/trajectory_export.cpp
+  src/output_file.cpp
   src/html_report.cpp
 )
 target_include_directories(sweep_results PUBLIC include)

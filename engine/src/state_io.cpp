@@ -50,14 +50,18 @@ bool parse_double(const std::string& field, double& out) {
 
 }  // namespace
 
-void write_state_csv(const std::string& path, const ParticleState& state) {
+std::string state_csv(const ParticleState& state) {
   std::ostringstream out;
   out.precision(17);
   out << "kind,x,y,vx,vy\n";
   for (std::size_t k = 0; k < state.size(); ++k)
     out << (k < state.n_agents ? "agent" : "wall") << ',' << state.r[k].x() << ',' << state.r[k].y()
         << ',' << state.v[k].x() << ',' << state.v[k].y() << '\n';
-  const std::string text = out.str();
+  return out.str();
+}
+
+void write_state_csv(const std::string& path, const ParticleState& state) {
+  const std::string text = state_csv(state);
   write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
 }
 

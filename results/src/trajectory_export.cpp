@@ -8,6 +8,7 @@
 #include "sweep/engine/crowd_force.hpp"
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/store/store.hpp"
+#include "sweep/results/output_file.hpp"
 
 namespace sweep::results {
 namespace {
@@ -60,10 +61,6 @@ std::string frames_csv(const std::vector<orchestrator::StoredFrame>& frames,
   return out.str();
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  engine::write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));
-}
-
 }  // namespace
 
 std::string extended_xyz_frame(const ParticleState& s, const engine::ModelParams& model, bool crowd,
@@ -94,6 +91,9 @@ int export_run(const ExportOptions& options, std::ostream& out, std::ostream& er
   try {
     if (!std::filesystem::exists(options.db_path))
       throw orchestrator::StoreError(options.db_path + ": no such database (--db)");
+    // Before anything is read: --out may not name the database (output_file.hpp).
+    const OutputFileRules rules{options.force, database_files(options.db_path)};
+    check_output_file(options.out, rules);
     orchestrator::Store store(options.db_path, orchestrator::Store::Access::read_only);
     const std::string run_id = store.resolve_run_id(options.run);
     const std::optional<orchestrator::RunConfig> config = store.run_config(run_id);
@@ -129,15 +129,17 @@ int export_run(const ExportOptions& options, std::ostream& out, std::ostream& er
       text = frames_csv(frames, model, crowd);
     }
     if (options.format == TrajectoryFormat::csv && !options.frames)
-      engine::write_state_csv(options.out, frames.front().state);
-    else
-      write_text(options.out, text);
+      text = engine::state_csv(frames.front().state);
+    write_output_file(options.out, text, rules);
     out << "wrote " << options.out << ": run " << run_id << ", "
         << (options.frames ? std::to_string(frames.size()) + " frames" : std::string("final state"))
         << ", " << frames.front().state.n_agents << " " << (crowd ? "agents" : "grains") << " and "
         << frames.front().state.n_walls() << " wall particles\n";
     return 0;
   } catch (const orchestrator::StoreError& error) {
+    err << "error: " << error.what() << "\n";
+    return 2;
+  } catch (const OutputFileError& error) {
     err << "error: " << error.what() << "\n";
     return 2;
   } catch (const std::exception& error) {

@@ -1,16 +1,19 @@
 // The store and the file readers under hostile input and damage (issue 16): database
 // paths, JSON out of range or nested too deep, a connection that only reads, checkpoints
-// whose bytes changed, a damaged file refused for writing, failed runs' checkpoints.
+// whose bytes changed, a damaged file refused for writing, failed runs' checkpoints; a
+// worker rank's check of the task it was sent; duplicate keys, seeds and counts.
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
+#include "sweep/orchestrator/mpi/task_identity.hpp"
 #include "sweep/orchestrator/store/database_path.hpp"
 #include "sweep/orchestrator/store/store.hpp"
 #include "sweep/orchestrator/studies/study_kinds.hpp"
@@ -175,6 +178,52 @@ TEST(StoreFault, UnderARunInFlightIsNotTheRunsFailure) {
   const RunOutcome outcome = executor.execute({graph.node(0), ""}, activity, {});
   EXPECT_EQ(outcome.kind, RunOutcome::Kind::store_fault) << outcome.error;
   EXPECT_NE(outcome.error.find("checkpoints"), std::string::npos) << outcome.error;
+}
+
+// A worker rank runs a task only when its config hashes to the run id rank 0 sent: a config
+// altered in flight (or another build's numbers) is refused before anything runs.
+TEST(MpiTask, AConfigAlteredInFlightIsRefused) {
+  RunNode node;
+  node.config = parse_run_config(json::parse(R"({"model": {"R_over_d": 4, "Cv": 1}})"), "c.json");
+  node.run_id = run_identity(node.config, "", std::nullopt);
+  EXPECT_NO_THROW(check_task_identity(node, ""));
+  RunNode altered = node;
+  altered.config.sim.model.Cv = 1.5;
+  const std::string message =
+      error_of<std::runtime_error>([&] { check_task_identity(altered, ""); });
+  EXPECT_NE(message.find("hashes to run id"), std::string::npos) << message;
+  EXPECT_NE(message.find(node.run_id), std::string::npos) << message;
+  EXPECT_NE(error_of<std::runtime_error>([&] { check_task_identity(node, "another-parent"); }), "");
+}
+
+TEST(JsonInput, DuplicateKeysAreRefused) {
+  ScratchDir dir;
+  const std::string file = dir.write("d.json", R"({"model": {"Cv": 1, "beta": 0, "Cv": 2}})");
+  const std::string message = error_of<ConfigError>([&] { read_json_file(file); });
+  EXPECT_NE(message.find("/model/Cv: appears twice"), std::string::npos) << message;
+  EXPECT_NO_THROW(read_json_file(dir.write("e.json", R"({"a": {"Cv": 1}, "b": {"Cv": 2}})")));
+}
+
+TEST(RunConfigBounds, SeedsStayExactAndNegativeZeroIsZero) {
+  const auto config = [](const std::string& model) {
+    return parse_run_config(json::parse(R"({"model": )" + model + "}"), "c.json");
+  };
+  EXPECT_EQ(config(R"({"seed": 9007199254740992})").seed(), 9007199254740992u);
+  for (const char* seed : {"9007199254740993", "9223372036854775807", "18446744073709551615"})
+    EXPECT_NE(error_of<ConfigError>([&] { config(std::string(R"({"seed": )") + seed + "}"); }), "")
+        << seed;
+  const RunConfig negative = config(R"({"beta": -0.0})"), zero = config(R"({"beta": 0})");
+  EXPECT_FALSE(std::signbit(negative.sim.model.beta));
+  EXPECT_EQ(run_identity(negative, "", std::nullopt), run_identity(zero, "", std::nullopt));
+}
+
+TEST(RunConfigBounds, BinsAreBounded) {
+  for (const char* key : {"profile_bins", "histogram_bins", "msd_frames"}) {
+    const json document = {{"model", {{"R_over_d", 4}}}, {"run", {{key, 2e9}}}};
+    const std::string message =
+        error_of<ConfigError>([&] { parse_run_config(document, "c.json"); });
+    EXPECT_NE(message.find(key), std::string::npos) << message;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <ostream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -90,8 +91,14 @@ MeasuredRates measure_rates(const std::vector<const RunConfig*>& configs, int jo
   const std::size_t stride = (sizes.size() + 7) / 8;
   std::size_t k = 0;
   for (const auto& [n, config] : sizes)
-    if (k++ % stride == 0 || n == sizes.rbegin()->first)
-      rates.rate[n] = measure_throughput(*config, rates.concurrent);
+    if (k++ % stride == 0 || n == sizes.rbegin()->first) {
+      try {
+        rates.rate[n] = measure_throughput(*config, rates.concurrent);
+      } catch (const std::exception& error) {
+        throw std::runtime_error("timing a run of " + std::to_string(n) +
+                                 " particles: " + error.what());
+      }
+    }
   return rates;
 }
 

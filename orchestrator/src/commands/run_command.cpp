@@ -1,11 +1,15 @@
 #include "sweep/orchestrator/commands/run_command.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <ostream>
+#include <set>
 #include <stop_token>
 #include <thread>
 
 #include "dry_run.hpp"
+#include "sweep/engine/circular_arena.hpp"
+#include "sweep/engine/errors.hpp"
 #include "sweep/orchestrator/config/config_overrides.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/execution/scheduler.hpp"
@@ -23,6 +27,31 @@ namespace {
 int default_jobs() {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores > 0 ? static_cast<int>(cores) : 1;
+}
+
+// Placements that cannot succeed are bad input, refused before the database is written:
+// each first run of a chain (the others start from a state) that starts from scratch is
+// placed once here, where that is cheap (up to kPlacedAtValidation agents); the placement
+// is deterministic for its seed, so the run would meet the same failure.
+constexpr long kPlacedAtValidation = 5000;
+
+void check_placements(const RunGraph& graph, const std::string& study_file) {
+  std::set<std::string> placed;
+  for (const RunNode& node : graph.nodes()) {
+    if (node.external || node.parent || node.config.is_slurry()) continue;
+    if (node.config.particle_count() > kPlacedAtValidation) continue;
+    const engine::ArenaParams& arena = node.config.sim.arena;
+    char key[160];
+    std::snprintf(key, sizeof key, "%.17g %.17g %d %.17g %llu", arena.R, arena.density, arena.N,
+                  node.config.sim.model.d, static_cast<unsigned long long>(arena.seed));
+    if (!placed.insert(key).second) continue;
+    try {
+      engine::initial_state(node.config.sim);
+    } catch (const engine::ParameterError& error) {
+      throw ConfigError(study_file + ": run " + node.point + " (" + node.branch +
+                        "): its agents cannot be placed: " + error.what());
+    }
+  }
 }
 
 }  // namespace
@@ -59,6 +88,7 @@ int run_study(const RunStudyOptions& options, std::ostream& out, std::ostream& e
     for (const RunConfig& config : study->dynamic_estimate(graph).configs)
       most += run_cost(config).max_particle_steps();
     check_study_cost(most, options.study_file);
+    check_placements(graph, options.study_file);
   } catch (const ConfigError& error) {
     err << "error: " << error.what() << "\n";
     return 2;

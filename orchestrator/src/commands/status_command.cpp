@@ -16,6 +16,9 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
                 std::ostream& err) {
   try {
     check_database_path(db_path);
+    // Asked before SQLite opens the file: closing another descriptor of it later would drop
+    // this process's SQLite locks (POSIX locks belong to the process, not the descriptor).
+    const bool active = writer_active(db_path);
     Store store(db_path, Store::Access::read_only);
     const std::vector<StudyProgress> studies = store.progress(study);
     if (studies.empty()) {
@@ -31,7 +34,6 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
       return 0;
     }
     warn_if_damaged(store, db_path, err);
-    const bool active = writer_active(db_path);
     out << db_path << ": "
         << (active ? "a `sweep run` is writing to it now" : "no `sweep run` active") << "\n";
     for (const StudyProgress& p : studies) {

@@ -12,22 +12,32 @@
 namespace sweep::orchestrator {
 namespace {
 
-struct flock whole_file_lock(short type) {
+// One byte far past the ones SQLite locks (its lock bytes start at 1 GiB, PENDING_BYTE), so
+// that this open-file-description lock never meets SQLite's own POSIX locks on the file.
+constexpr off_t kWriterByte = off_t{1} << 40;
+
+struct flock writer_byte_lock(short type) {
   struct flock lock {};
   lock.l_type = type;
   lock.l_whence = SEEK_SET;
+  lock.l_start = kWriterByte;
+  lock.l_len = 1;
   return lock;
 }
 
 }  // namespace
 
-WriterLock::WriterLock(const std::string& db_path)
-    : path_(resolved_database_path(db_path) + ".lock") {
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw StoreError(path_ + ": cannot create the lock file: " + std::strerror(errno));
-  struct flock lock = whole_file_lock(F_WRLCK);
+WriterLock::WriterLock(const std::string& db_path) : path_(db_path) {
+  // The database file itself (made empty if new: SQLite reads an empty file as an empty
+  // database), so that every path to it, hard links included, meets one lock.
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOCTTY, 0644);
+  if (fd_ < 0) throw StoreError(path_ + ": cannot open the database: " + std::strerror(errno));
+  struct flock lock = writer_byte_lock(F_WRLCK);
   if (::fcntl(fd_, F_OFD_SETLK, &lock) != 0) {
+    const int error = errno;
     ::close(fd_);
+    if (error != EAGAIN && error != EACCES)
+      throw StoreError(db_path + ": cannot lock the database: " + std::strerror(error));
     throw StoreError(db_path +
                      ": another `sweep run` is writing to this database; wait for "
                      "it, or use another --db");
@@ -39,9 +49,9 @@ WriterLock::~WriterLock() {
 }
 
 bool writer_active(const std::string& db_path) {
-  const int fd = ::open((resolved_database_path(db_path) + ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(db_path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) return false;
-  struct flock lock = whole_file_lock(F_WRLCK);
+  struct flock lock = writer_byte_lock(F_WRLCK);
   const bool held = ::fcntl(fd, F_OFD_GETLK, &lock) == 0 && lock.l_type != F_UNLCK;
   ::close(fd);
   return held;

@@ -6,10 +6,10 @@
 
 namespace sweep::orchestrator {
 
-// One `sweep run` writes to a database at a time: an open-file-description lock on a file
-// beside it (the kernel drops it when the process dies, even by kill -9). The lock file is
-// named after the resolved database file, so that a symlink or a `./` path to the same
-// database meets the same lock.
+// One `sweep run` writes to a database at a time: an open-file-description lock on a byte of
+// the database file itself (the kernel drops it when the process dies, even by kill -9). The
+// lock belongs to the file, not to a name, so that a symlink, a `./` path, a hard link or a
+// bind mount of the same database meets the same lock.
 class WriterLock {
  public:
   /// Throws StoreError when another `sweep run` holds the lock or the file cannot be made.

@@ -19,9 +19,17 @@ std::vector<std::string> split_path(const std::string& path) {
   return keys;
 }
 
-json parse_value(const std::string& text) {
-  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return value.is_discarded() ? json(text) : value;
+// The value as JSON, or else as a string (model.Cv=12 is a number, name=run a string); a
+// number no double holds (1e400) is refused as the file's would be, not taken as a string.
+json parse_value(const std::string& text, const std::string& assignment) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& error) {  // 406: out_of_range, a number too large
+    if (error.id == 406)
+      throw ConfigError("--set '" + assignment + "': number overflow parsing '" + text +
+                        "'; allowed: numbers a double holds (|x| < 1.8e308)");
+    return json(text);
+  }
 }
 
 }  // namespace
@@ -50,7 +58,7 @@ void apply_overrides(json& document, const std::vector<std::string>& assignments
     if (keys.size() == 2 && keys.front() == "model")
       if (const std::string other = alternative_parameter_key(last); !other.empty())
         object->erase(other);
-    (*object)[last] = parse_value(assignment.substr(equals + 1));
+    (*object)[last] = parse_value(assignment.substr(equals + 1), assignment);
   }
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
+#include <set>
+#include <string>
 
 #include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/state_io.hpp"
@@ -60,6 +62,9 @@ class PathTrackingSax : public nlohmann::detail::json_sax_dom_parser<json> {
   }
   bool key(json::string_t& k) {
     frames_.back().key = k;
+    if (!frames_.back().keys.insert(k).second)
+      fail(file_, path(),
+           "appears twice in one object (JSON would keep only the last); give it once");
     return json_sax_dom_parser::key(k);
   }
   bool end_object() { return close(json_sax_dom_parser::end_object()); }
@@ -85,6 +90,7 @@ class PathTrackingSax : public nlohmann::detail::json_sax_dom_parser<json> {
     bool array = false;
     std::size_t index = 0;
     std::string key;
+    std::set<std::string> keys;  ///< of an object, so far
   };
 
   void open(bool array) {
@@ -92,7 +98,7 @@ class PathTrackingSax : public nlohmann::detail::json_sax_dom_parser<json> {
       fail(file_, path(),
            "nested deeper than " + std::to_string(kMaxJsonDepth) +
                " arrays/objects; a sweep file needs a handful");
-    frames_.push_back({array, 0, ""});
+    frames_.push_back({array, 0, "", {}});
   }
   bool close(bool ok) {
     frames_.pop_back();

@@ -143,6 +143,7 @@ std::vector<Parameter> build_table() {
     Parameter* seed = add(arena_field(&engine::ArenaParams::seed), "seed", "", ">= 0");
     seed->type = ParameterType::whole;
     seed->min_whole = 0;
+    seed->max_whole = kMaxSeed;  // every seed exact as a double, in JSON and in SQLite
     seed->stored = true;
     seed->column = [](const RunConfig& c) -> ColumnValue {
       return static_cast<std::int64_t>(c.seed());
@@ -216,9 +217,11 @@ std::vector<RunControlParameter> build_run_control_table() {
     t.push_back(std::move(p));
     return &t.back();
   };
-  const auto whole = [](RunControlParameter* p, std::int64_t min) {
+  // Counts of bins and frames: bounded, so that a typo cannot ask for gigabytes per run.
+  const auto whole = [](RunControlParameter* p, std::int64_t min, std::int64_t max) {
     p->type = ParameterType::whole;
     p->min_whole = min;
+    p->max_whole = max;
   };
   using engine::RunControl;
   using engine::SteadyStateRule;
@@ -237,10 +240,16 @@ std::vector<RunControlParameter> build_run_control_table() {
     };
   }
   add(control_field(&RunControl::measurement_time), "measurement_time", "s", ">= sample_interval");
-  whole(add(control_field(&RunControl::profile_bins), "profile_bins", "bins", ">= 1"), 1);
-  whole(add(control_field(&RunControl::histogram_bins), "histogram_bins", "bins", ">= 1"), 1);
+  whole(add(control_field(&RunControl::profile_bins), "profile_bins", "bins",
+            "a whole number in [1, " + std::to_string(kMaxBins) + "]"),
+        1, kMaxBins);
+  whole(add(control_field(&RunControl::histogram_bins), "histogram_bins", "bins",
+            "a whole number in [1, " + std::to_string(kMaxBins) + "]"),
+        1, kMaxBins);
   add(control_field(&RunControl::histogram_range), "histogram_range", "U", "> 0");
-  whole(add(control_field(&RunControl::msd_frames), "msd_frames", "frames", ">= 2"), 2);
+  whole(add(control_field(&RunControl::msd_frames), "msd_frames", "frames",
+            "a whole number in [2, " + std::to_string(kMaxMsdFrames) + "]"),
+        2, kMaxMsdFrames);
   // Frames change no result; left out at 0 so that runs without them keep their ids.
   add(control_field(&RunControl::frame_interval), "frame_interval", "s", ">= 0 s (0: no frames)")
       ->canonical = [](const RunControl& c) {
@@ -315,6 +324,7 @@ ScenarioParameter<Scenario> scenario_field(T Scenario::*field, std::string key, 
   if constexpr (std::is_integral_v<T>) {
     p.type = ParameterType::whole;
     p.max_whole = std::is_same_v<T, int> ? INT32_MAX : INT64_MAX;
+    if (p.key == "seed") p.max_whole = kMaxSeed;
   }
   p.get = [field](const Scenario& s) { return json(s.*field); };
   p.set = [field](Scenario& s, const json& v) { s.*field = v.get<T>(); };

@@ -24,7 +24,7 @@ double number_at(const json& object, const std::string& key, double fallback,
          std::string("expected a number, got ") + type_name(value) + " " + value.dump());
   const double x = value.get<double>();
   if (!std::isfinite(x)) fail(file, join_path(path, key), "must be a finite number");
-  return x;
+  return x == 0 ? 0.0 : x;  // -0.0 is 0: one physics, one run id
 }
 
 bool bool_at(const json& object, const std::string& key, bool fallback, const std::string& file,
@@ -50,6 +50,22 @@ std::int64_t whole_at(std::int64_t min_whole, std::int64_t max_whole, const std:
     fail(file, key_path,
          std::string("expected a whole number") + (bounded ? " in " + range : "") + ", got " +
              type_name(value) + " " + value.dump());
+  // An integer is compared as one: beyond 2^53 a double would round it into range.
+  const auto out_of_range = [&] {
+    if (value.is_number_unsigned())
+      return value.get<std::uint64_t>() > static_cast<std::uint64_t>(max_whole) ||
+             (min_whole > 0 && value.get<std::uint64_t>() < static_cast<std::uint64_t>(min_whole));
+    if (value.is_number_integer())
+      return value.get<std::int64_t>() < min_whole || value.get<std::int64_t>() > max_whole;
+    return false;
+  };
+  if (out_of_range()) {
+    if (bounded) fail(file, key_path, "= " + value.dump() + ": must be a whole number in " + range);
+    fail(file, key_path,
+         "= " + value.dump() + ": must be >= " + std::to_string(min_whole) +
+             " and <= " + std::to_string(max_whole));
+  }
+  if (value.is_number_integer()) return value.get<std::int64_t>();
   const double x = value.get<double>();
   if (bounded && (x < static_cast<double>(min_whole) || x > static_cast<double>(max_whole)))
     fail(file, key_path, "= " + value.dump() + ": must be a whole number in " + range);
@@ -121,8 +137,9 @@ void parse_parameters(const json& j, bool slurry, engine::SimulationParams& sim,
 }
 
 // Reads a crowd run's "run" block with the run-control table. The one special case:
-// "steady_state" is true / false (wait for a steady state or not) or an object of the
-// rule's keys (waiting); "equilibration_time" without "steady_state" means not waiting.
+// "steady_state" is false (a fixed equilibration) or an object of the rule's keys
+// (waiting; true is refused, the docs name no such value); "equilibration_time" without
+// "steady_state" means not waiting.
 engine::RunControl parse_run(const json& j, const std::string& file, const std::string& path) {
   engine::RunControl c;
   const std::string steady_path = join_path(path, "steady_state");
@@ -134,7 +151,12 @@ engine::RunControl parse_run(const json& j, const std::string& file, const std::
       if (j.contains(p.group)) {
         const json& s = j.at(p.group);
         if (s.is_boolean()) {
-          c.wait_for_steady = s.get<bool>();
+          if (s.get<bool>())
+            fail(file, steady_path,
+                 "= true: give the rule as an object ({} for its defaults: min_time 20, "
+                 "window 20, z 2, abs_tol 0.01, max_time 500) or false for a fixed "
+                 "equilibration_time");
+          c.wait_for_steady = false;
         } else {
           require_object(s, file, steady_path);
           reject_unknown_keys(s, run_control_keys(p.group), file, steady_path);

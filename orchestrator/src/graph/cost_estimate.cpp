@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <thread>
 #include <vector>
 
@@ -80,15 +81,24 @@ double measure_throughput(const RunConfig& config, int concurrent, double second
   const int crowd_interval = config.slurry() ? 1 : config.sim.crowd_interval;
   const int copies = std::max(1, concurrent);
   std::vector<double> rates(static_cast<std::size_t>(copies), 0.0);
+  // What a copy threw (a blow-up, bad_alloc), rethrown here: nothing may leave a thread.
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(copies));
   {
     std::vector<std::jthread> threads;
     for (int k = 0; k < copies; ++k)
       threads.emplace_back([&, k] {
-        engine::Simulation simulation(model, config.sim.time_step(), initial, 1, skin,
-                                      crowd_interval);
-        rates[static_cast<std::size_t>(k)] = time_one(simulation, seconds);
+        const auto i = static_cast<std::size_t>(k);
+        try {
+          engine::Simulation simulation(model, config.sim.time_step(), initial, 1, skin,
+                                        crowd_interval);
+          rates[i] = time_one(simulation, seconds);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
       });
   }
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
   double sum = 0;
   for (double r : rates) sum += r;
   return sum / copies;

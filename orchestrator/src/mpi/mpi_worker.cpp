@@ -14,6 +14,7 @@
 #include "sweep/engine/state_io.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/execution/stop_signal.hpp"
+#include "sweep/orchestrator/mpi/task_identity.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -116,12 +117,8 @@ std::unique_ptr<CurrentRun> start(const nlohmann::json& body, bool stop_at_once)
     node.config = parse_run_config(body.at("config"), "the task rank 0 sent", "/config");
     if (body.contains("impulse")) node.impulse = mpi_wire::impulse_from_message(body["impulse"]);
     run->task.parent_run_id = body.at("parent_run_id").get<std::string>();
-    // Same id from what arrived, or this rank's build would compute other numbers.
-    const std::string id = run_identity(node.config, run->task.parent_run_id, node.impulse);
-    if (id != node.run_id)
-      throw std::runtime_error("the task's config hashes to run id " + id + " on this rank, not " +
-                               node.run_id + ": the worker rank runs another sweep build (" +
-                               engine_version() + ")");
+    // Same id from what arrived, or this rank would compute other numbers.
+    check_task_identity(node, run->task.parent_run_id);
     std::optional<InFlightCheckpoint> checkpoint;
     if (body.contains("checkpoint"))
       checkpoint = InFlightCheckpoint{mpi_wire::bytes_of(body["checkpoint"]),
@@ -136,7 +133,13 @@ std::unique_ptr<CurrentRun> start(const nlohmann::json& body, bool stop_at_once)
     if (stop_at_once) run->stop.request_stop();
     run->thread = std::thread([r = run.get()] {
       const auto started = clock::now();
-      r->outcome = r->executor->execute(r->task, r->activity, r->stop.get_token());
+      try {
+        r->outcome = r->executor->execute(r->task, r->activity, r->stop.get_token());
+      } catch (const std::exception& error) {  // executors should not throw; nothing may
+        r->outcome = RunOutcome{};             // leave a thread either way
+        r->outcome.kind = RunOutcome::Kind::failed;
+        r->outcome.error = error.what();
+      }
       r->busy_s = std::chrono::duration<double>(clock::now() - started).count();
       r->done = true;
     });

@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 
 #include "sweep/orchestrator/store/store_error.hpp"
@@ -21,11 +23,38 @@ void check_database_path(const std::string& path, const std::string& option) {
                      "' is an SQLite in-memory name or URI, not a file; results written "
                      "there would be lost or land elsewhere" +
                      plain);
+  if (path.find_first_not_of(" \t\n\r\v\f") == std::string::npos)
+    throw StoreError(option + " '" + path + "' is only spaces (a quoting slip?)" + plain);
+  if (std::isspace(static_cast<unsigned char>(path.front())) ||
+      std::isspace(static_cast<unsigned char>(path.back())))
+    throw StoreError(option + " '" + path +
+                     "' starts or ends with a space or a line break (a quoting slip?); "
+                     "the database would be a file of that odd name" +
+                     plain);
   struct stat info {};
   if (::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode))
     throw StoreError(path + ": " + option + " names " +
                      (S_ISDIR(info.st_mode) ? "a folder" : "a device or other special file") +
                      ", not a database file" + plain);
+}
+
+void check_single_name(const std::string& path, bool writing) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode) || info.st_nlink <= 1) return;
+  if (!writing) {
+    // Bytes 18 and 19 of the header are 2 in WAL mode, 1 in rollback-journal mode.
+    unsigned char header[20] = {};
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    const bool wal =
+        file && std::fread(header, 1, sizeof header, file) == sizeof header && header[18] == 2;
+    if (file) std::fclose(file);
+    if (!wal) return;
+  }
+  throw StoreError(path + ": the database file has " + std::to_string(info.st_nlink) +
+                   " names (hard links); SQLite keeps its WAL beside the name, so writing, or "
+                   "reading it in WAL mode, through two names loses commits. Remove the other "
+                   "links (find / -samefile " +
+                   path + ") or use a copy");
 }
 
 std::string resolved_database_path(const std::string& path) {

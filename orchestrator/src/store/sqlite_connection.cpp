@@ -3,8 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
@@ -44,20 +48,22 @@ double steady_seconds() {
 }
 
 // PRAGMAs that only report, whatever their argument (a table's or an index's name).
+const std::set<std::string> kReportingPragmasWithArgument = {
+    "table_info",       "table_xinfo",       "index_list",      "index_info", "index_xinfo",
+    "foreign_key_list", "foreign_key_check", "integrity_check", "quick_check"};
+
 bool reporting_pragma_with_argument(const std::string& name) {
-  static const std::set<std::string> names = {
-      "table_info",       "table_xinfo",       "index_list",      "index_info", "index_xinfo",
-      "foreign_key_list", "foreign_key_check", "integrity_check", "quick_check"};
-  return names.count(name) > 0;
+  return kReportingPragmasWithArgument.count(name) > 0;
 }
 
 // PRAGMAs that report when given no argument (with one, most of them change a setting).
+const std::set<std::string> kReportingPragmas = {
+    "database_list",   "collation_list", "function_list",  "module_list",    "pragma_list",
+    "compile_options", "user_version",   "schema_version", "application_id", "page_count",
+    "page_size",       "freelist_count", "journal_mode",   "encoding",       "data_version"};
+
 bool reporting_pragma(const std::string& name) {
-  static const std::set<std::string> names = {
-      "database_list",   "collation_list", "function_list",  "module_list",    "pragma_list",
-      "compile_options", "user_version",   "schema_version", "application_id", "page_count",
-      "page_size",       "freelist_count", "journal_mode",   "encoding",       "data_version"};
-  return names.count(name) > 0;
+  return kReportingPragmas.count(name) > 0;
 }
 
 extern "C" int authorize_reads(void*, int action, const char* first, const char* second,
@@ -82,6 +88,24 @@ extern "C" int authorize_reads(void*, int action, const char* first, const char*
 
 extern "C" int past_deadline(void* deadline) {
   return steady_seconds() > *static_cast<const double*>(deadline) ? 1 : 0;
+}
+
+// Past spaces, `;`, `-- ...` and `/* ... */` comments: where a next statement would start.
+const char* skip_blanks_and_comments(const char* p) {
+  while (p && *p) {
+    if (std::isspace(static_cast<unsigned char>(*p)) || *p == ';') {
+      ++p;
+    } else if (p[0] == '-' && p[1] == '-') {
+      while (*p && *p != '\n') ++p;
+    } else if (p[0] == '/' && p[1] == '*') {
+      const char* end = std::strstr(p + 2, "*/");
+      if (!end) return p + std::strlen(p);  // SQLite reads an open comment to the end too
+      p = end + 2;
+    } else {
+      break;
+    }
+  }
+  return p;
 }
 
 [[noreturn]] void throw_error(sqlite3* db, const std::string& path, const std::string& doing) {
@@ -112,9 +136,8 @@ SqliteStatement::SqliteStatement(sqlite3* db, std::string_view sql, const std::s
       SQLITE_OK)
     throw_error(db, path, "SQL error");
   // A second statement after the first would be silently ignored; refuse it instead.
-  while (tail && *tail && std::isspace(static_cast<unsigned char>(*tail))) ++tail;
-  if (tail && *tail == ';') ++tail;
-  while (tail && *tail && std::isspace(static_cast<unsigned char>(*tail))) ++tail;
+  // Spaces, semicolons and comments after it are no statement.
+  tail = skip_blanks_and_comments(tail);
   if (tail && *tail) {
     sqlite3_finalize(statement_);
     statement_ = nullptr;
@@ -233,6 +256,18 @@ std::string SqliteStatement::column_text(int index) const {
               : std::string();
 }
 
+std::string SqliteStatement::column_text_exact(int index) const {
+  if (column_type(index) != SQLITE_FLOAT) return column_text(index);
+  const double value = column_double(index);
+  if (!std::isfinite(value)) return column_text(index);
+  char text[64];
+  const auto [end, error] = std::to_chars(text, text + sizeof text, value);
+  if (error != std::errc()) return column_text(index);
+  std::string out(text, end);
+  if (out.find_first_of(".e") == std::string::npos) out += ".0";  // a REAL looks like one
+  return out;
+}
+
 std::size_t SqliteStatement::column_bytes(int index) const {
   return static_cast<std::size_t>(sqlite3_column_bytes(statement_, index));
 }
@@ -274,6 +309,19 @@ void SqliteConnection::allow_reads_only() {
   int on = 0;
   if (sqlite3_db_config(db_, SQLITE_DBCONFIG_DEFENSIVE, 1, &on) != SQLITE_OK || on != 1)
     throw StoreError(path_ + ": cannot make the connection defensive");
+  // The reporting PRAGMAs' table-valued forms (SELECT * FROM pragma_table_info('runs')) are
+  // made once, before the guard: making one declares a virtual table, which the guard would
+  // see as a write to the schema. Using them later is a PRAGMA the guard allows.
+  const auto warm = [&](const std::string& sql) {
+    sqlite3_stmt* statement = nullptr;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK)
+      sqlite3_step(statement);
+    sqlite3_finalize(statement);
+  };
+  for (const std::string& name : kReportingPragmasWithArgument)
+    warm("SELECT * FROM pragma_" + name + "('sqlite_master') LIMIT 0");
+  for (const std::string& name : kReportingPragmas)
+    warm("SELECT * FROM pragma_" + name + " LIMIT 0");
   sqlite3_set_authorizer(db_, authorize_reads, nullptr);
 }
 

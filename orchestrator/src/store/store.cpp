@@ -11,6 +11,7 @@
 #include "store_impl.hpp"
 #include "sweep/engine/file_checks.hpp"
 #include "sweep/engine/state_io.hpp"
+#include "sweep/orchestrator/store/database_path.hpp"
 #include "sweep/orchestrator/store/store_schema.hpp"
 
 namespace sweep::orchestrator {
@@ -58,6 +59,7 @@ void require_intact(SqliteConnection& db) {
 
 Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  check_single_name(path, access == Access::read_write);
   if (access == Access::read_write) {
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
     std::error_code error;
@@ -80,7 +82,7 @@ Store::Store(const std::string& path, Access access) : impl_(std::make_unique<Im
   }
   // A file that is not one of sweep's, or a damaged one, is refused before anything is
   // written to it.
-  stored_schema_version(db);
+  writable_schema_version(db);
   require_intact(db);
   db.execute("PRAGMA journal_mode = WAL");
   // WAL + NORMAL: a killed process loses nothing committed (only power loss could).
@@ -282,7 +284,7 @@ void Store::query(
       } else if (q.is_blob(c)) {
         row[c] = "<blob " + std::to_string(q.column_bytes(c)) + " bytes>";
       } else {
-        row[c] = q.column_text(c);
+        row[c] = q.column_text_exact(c);
       }
     }
     on_row(row);

@@ -325,22 +325,41 @@ int stored_schema_version(SqliteConnection& db) {
                        ": an SQLite database, but not one of sweep's (no meta table); "
                        "pass another --db");
   }
-  if (const int version = user_version(db); version > 0) return version;
+  const int stored = user_version(db);
   SqliteStatement version = db.prepare("SELECT value FROM meta WHERE key = 'schema_version'");
   const std::string found = version.step() ? version.column_text(0) : "";
-  if (found != "1")
-    throw StoreError(db.path() + ": schema version '" + found +
-                     "', this sweep reads versions 1 to " + std::to_string(kSchemaVersion));
-  return 1;
+  if (stored == 0 && found != "1")
+    throw StoreError(db.path() + ": PRAGMA user_version is 0 but meta.schema_version says '" +
+                     found +
+                     "': only a layout-1 database of an old sweep has no user_version, so "
+                     "another tool changed this file; pass another --db");
+  const int layout = stored > 0 ? stored : 1;
+  // Every layout has the tables of layout 1; a file without them is no sweep database,
+  // whatever its version says (found here, not as SQLite's "no such table" later).
+  for (const char* table : {"studies", "runs", "results"}) {
+    SqliteStatement has =
+        db.prepare("SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+    has.bind(1, std::string(table));
+    has.step();
+    if (has.column_int(0) == 0)
+      throw StoreError(db.path() + ": schema version " + std::to_string(layout) + " but no '" +
+                       table + "' table: not a whole sweep database; pass another --db");
+  }
+  return layout;
+}
+
+int writable_schema_version(SqliteConnection& db) {
+  const int version = stored_schema_version(db);
+  if (version > kSchemaVersion)
+    throw StoreError(db.path() + ": schema version " + std::to_string(version) +
+                     " is newer than this sweep's " + std::to_string(kSchemaVersion) +
+                     "; use the sweep that wrote it (nothing was written to the file)");
+  return version;
 }
 
 void create_or_migrate(SqliteConnection& db) {
   SqliteTransaction transaction(db);
-  int version = stored_schema_version(db);
-  if (version > kSchemaVersion)
-    throw StoreError(db.path() + ": schema version " + std::to_string(version) +
-                     " is newer than this sweep's " + std::to_string(kSchemaVersion) +
-                     "; use the sweep that wrote it");
+  int version = writable_schema_version(db);
   if (version == 0) {
     db.execute(kTablesV1);
     version = 1;

@@ -124,6 +124,14 @@ void ImpulseBisectionStudy::parse_Cv(const json& document, const std::string& fi
   const json& Cv = document.at("Cv");
   if (Cv.is_object()) {
     reject_unknown_keys(Cv, {"forward", "backward"}, file, "/Cv");
+    // Each direction the study runs has its Cv given: a missing one would run at the
+    // model's default in silence.
+    for (const auto& [key, runs] :
+         {std::pair{"forward", forward_}, std::pair{"backward", backward_}})
+      if (runs && !Cv.contains(key))
+        fail(file, std::string("/Cv/") + key,
+             "missing: the study runs the " + std::string(key) +
+                 " direction; give its Cv, or one number for both");
     Cv_forward_ = number_in(Cv, "forward", Cv_forward_, file, "/Cv");
     Cv_backward_ = number_in(Cv, "backward", Cv_backward_, file, "/Cv");
   } else if (Cv.is_number()) {
@@ -234,6 +242,14 @@ void ImpulseBisectionStudy::parse_fraction(const json& document, const std::stri
     fail(file, "/fraction/tolerance",
          "= " + format_value(tolerance_) +
              ": must be in (0, high - low = " + format_value(high_ - low_) + ")");
+  // A step in the kicked fraction below 1/N agents kicks the same agents: probes past it
+  // would rerun one run again and again.
+  const double agents = definition().base_config.particle_count();
+  if (agents > 0 && tolerance_ * agents < 1)
+    fail(file, "/fraction/tolerance",
+         "= " + format_value(tolerance_) + ": must be >= 1/N = " + format_value(1 / agents) +
+             " (the base config has N = " + format_value(agents) +
+             " agents; a finer fraction kicks the same agents)");
   if (document.contains("verify_bracket")) {
     if (!document.at("verify_bracket").is_boolean())
       fail(file, "/verify_bracket", "expected true or false");
@@ -293,8 +309,8 @@ std::unique_ptr<ImpulseBisectionStudy> ImpulseBisectionStudy::parse(const json& 
                                                                     const std::string& file) {
   std::unique_ptr<ImpulseBisectionStudy> study(
       new ImpulseBisectionStudy(parse_study_definition(document, file, keys())));
-  study->parse_Cv(document, file);
   parse_directions(document, file, study->forward_, study->backward_);
+  study->parse_Cv(document, file);
   study->parse_base(document, file);
   study->parse_modes(document, file);
   study->parse_u(document, file);

@@ -67,8 +67,9 @@ json crowd_run_schema() {
     target[p.key] = typed(p.type, p.min_whole, p.max_whole, describe(p.unit, p.allowed));
   }
   own["steady_state"] = {
-      {"description", "true or false (wait for a steady state or not), or the rule's keys"},
-      {"anyOf", json::array({{{"type", "boolean"}}, closed_object(steady)})}};
+      {"description",
+       "false (a fixed equilibration_time), or the rule's keys ({} for its defaults)"},
+      {"anyOf", json::array({{{"const", false}}, closed_object(steady)})}};
   json s = closed_object(std::move(own));
   s["title"] = "crowd run";
   return s;

@@ -60,8 +60,12 @@ std::vector<std::uint64_t> parse_seeds(const json& j, const std::string& file) {
   std::set<std::uint64_t> seen;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string path = "/seeds/" + std::to_string(i);
-    if (!j[i].is_number_integer() || j[i].get<std::int64_t>() < 0)
+    if (!j[i].is_number_integer() || (!j[i].is_number_unsigned() && j[i].get<std::int64_t>() < 0))
       fail(file, path, "= " + j[i].dump() + ": a seed is a whole number >= 0");
+    if (j[i].get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxSeed))
+      fail(file, path,
+           "= " + j[i].dump() + ": a seed is at most 2^53 = " + std::to_string(kMaxSeed) +
+               " (larger ones are not exact as JSON numbers: two would give one run)");
     const std::uint64_t seed = j[i].get<std::uint64_t>();
     if (!seen.insert(seed).second) fail(file, path, "seed " + j[i].dump() + " appears twice");
     seeds.push_back(seed);

@@ -18,6 +18,8 @@ class StateFileError : public std::runtime_error {
 
 /// CSV with header `kind,x,y,vx,vy`, one row per particle, kind `agent` or `wall`, SI units.
 /// Walls are included: a state file fully defines the geometry.
+/// The state as the CSV that write_state_csv writes and read_state_csv reads (17 digits).
+std::string state_csv(const ParticleState& state);
 void write_state_csv(const std::string& path, const ParticleState& state);
 /// Reads a state file; agents keep their file order, walls follow.
 ParticleState read_state_csv(const std::string& path);

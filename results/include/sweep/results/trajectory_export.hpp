@@ -31,6 +31,7 @@ struct ExportOptions {
   bool frames = false;
   TrajectoryFormat format = TrajectoryFormat::xyz;
   std::string out;
+  bool force = false;  ///< --force: an existing --out file may be replaced
   std::string db_path = orchestrator::kDefaultDatabasePath;
 };
 

@@ -28,6 +28,13 @@ namespace sweep::orchestrator {
 
 struct RunConfig;
 
+/// The largest seed: 2^53, so that every seed is exact as a JSON double, in config_json and
+/// in `runs.seed`, and two seeds never give one run.
+constexpr std::int64_t kMaxSeed = std::int64_t{1} << 53;
+/// At most this many profile or histogram bins, and MSD frames, per run.
+constexpr std::int64_t kMaxBins = 10000;
+constexpr std::int64_t kMaxMsdFrames = 10000;
+
 enum class ParameterType {
   real,     ///< a finite number
   whole,    ///< a whole number within [min_whole, max_whole]

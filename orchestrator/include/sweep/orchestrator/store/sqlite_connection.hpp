@@ -60,6 +60,9 @@ class SqliteStatement {
   double column_double(int index) const;
   std::int64_t column_int(int index) const;
   std::string column_text(int index) const;
+  /// As column_text, but a REAL in the shortest digits that read back as the same double
+  /// (SQLite's own text has 15 significant digits, which do not).
+  std::string column_text_exact(int index) const;
   std::vector<std::uint8_t> column_blob(int index) const;
   /// Size of a blob or text value in bytes, without copying it.
   std::size_t column_bytes(int index) const;

@@ -18,6 +18,10 @@ constexpr int kSchemaVersion = 3;
 /// SQLite file that is not one of sweep's.
 int stored_schema_version(SqliteConnection& db);
 
+/// As stored_schema_version, and throws StoreError for a layout newer than this sweep's:
+/// called before anything is written, so that a refused database is left as it was.
+int writable_schema_version(SqliteConnection& db);
+
 /// Creates the schema in an empty database or migrates an older one to kSchemaVersion,
 /// in one transaction; refuses a database of a newer layout.
 void create_or_migrate(SqliteConnection& db);
