@@ -228,13 +228,21 @@ for sig in TERM HUP INT; do
   code=$?
   [ $code -eq 130 ] && pass "SIG$sig during --dry-run: exit 130" || fail "SIG$sig during --dry-run: exit $code"
 done
-"$SWEEP" run tiny.json --db early.db >/dev/null 2>&1 &
-pid=$!
-sleep 0.03
-kill -TERM $pid
-wait $pid
-code=$?
-[ $code -eq 130 ] && pass "SIGTERM at the start of sweep run: exit 130" || fail "SIGTERM at the start of sweep run: exit $code"
+# 30 ms in: before `sweep run` has its own handlers (it had 143 there). A signal before
+# main (the loader, longer on a loaded machine) still ends with 143, so three tries.
+codes=""
+for _ in 1 2 3; do
+  rm -f early.db*
+  "$SWEEP" run tiny.json --db early.db >/dev/null 2>&1 &
+  pid=$!
+  sleep 0.03
+  kill -TERM $pid
+  wait $pid
+  code=$?
+  codes="$codes $code"
+  [ $code -eq 130 ] && break
+done
+[ $code -eq 130 ] && pass "SIGTERM at the start of sweep run: exit 130" || fail "SIGTERM at the start of sweep run: exits$codes"
 
 echo "== messages"
 run_case "--set model.beta=1e400 says number overflow" 2 "number overflow" "$SWEEP" run tiny.json --dry-run --db none.db --set model.beta=1e400
