@@ -16,6 +16,7 @@ add_library(sweep_results
   src/study_plot.cpp
   src/trajectory_export.cpp
   src/gsd_file.cpp
+  src/output_file.cpp
   src/html_report.cpp
   src/study_server.cpp
 )

@@ -206,6 +206,9 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
                 std::ostream& err, bool json_output) {
   try {
     check_database_path(db_path);
+    // Asked before SQLite opens the file (writer_active keeps its descriptor open, so that
+    // no close drops SQLite's POSIX locks, which belong to the process).
+    writer_active(db_path);
     Store store(db_path, Store::Access::read_only);
     const json status = study_status_json(store, db_path, study);
     if (status["studies"].empty() && !study.empty()) {
