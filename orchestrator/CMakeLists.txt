@@ -2,6 +2,7 @@ add_library(sweep_orchestrator
   src/config/json_input.cpp
   src/config/run_config.cpp
   src/config/parameter_table.cpp
+  src/config/parameter_schema.cpp
   src/config/content_hash.cpp
   src/config/value_list.cpp
   src/config/text_format.cpp
@@ -37,6 +38,7 @@ add_library(sweep_orchestrator
   src/commands/damage_warning.cpp
   src/store/provenance.cpp
   src/studies/json_schema.cpp
+  src/studies/key_tables.cpp
   src/config/config_overrides.cpp
   src/graph/run_graph_dot.cpp
   src/store/database_path.cpp

@@ -86,3 +86,8 @@ add_test(NAME serve_pages_in_chromium
           $<TARGET_FILE:sweep> "${SWEEP_CHROMIUM}")
 set_tests_properties(serve_pages_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
+# Every numeric key's bound in the JSON Schema: a value just outside it is refused by the
+# schema and by `sweep`.
+add_test(NAME schema_bounds_match_the_engine
+  COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/schema_bounds.py
+          $<TARGET_FILE:sweep> ${PROJECT_SOURCE_DIR}/studies/schema/study.schema.json)

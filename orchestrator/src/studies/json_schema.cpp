@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/config/parameter_schema.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/studies/grid_study.hpp"
@@ -16,14 +17,12 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string describe(const std::string& unit, const std::string& allowed) {
-  std::string text = unit.empty() ? "" : "[" + unit + "]";
-  if (!allowed.empty()) text += (text.empty() ? "" : " ") + allowed;
-  return text;
-}
-
+// One key's schema: its type, the engine's bounds (parameter_schema.hpp), its default (the
+// engine struct's, left out where it is outside the bounds: 0 for "derived"), and a
+// description: what it is [unit]; what is allowed.
 json typed(ParameterType type, std::int64_t min_whole, std::int64_t max_whole,
-           const std::string& description) {
+           const std::string& unit, const std::string& allowed, const KeySchema* key,
+           const json& default_value) {
   json s;
   switch (type) {
     case ParameterType::real:
@@ -39,7 +38,45 @@ json typed(ParameterType type, std::int64_t min_whole, std::int64_t max_whole,
       s = {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}};
       break;
   }
-  if (!description.empty()) s["description"] = description;
+  const bool whole = type == ParameterType::whole;
+  const auto number = [whole](double x) {
+    return whole ? json(static_cast<std::int64_t>(x)) : json(x);
+  };
+  if (key && key->minimum) {
+    const double lo = whole ? std::max<double>(*key->minimum, min_whole) : *key->minimum;
+    if (key->exclusive_minimum) {
+      s.erase("minimum");
+      s["exclusiveMinimum"] = number(lo);
+    } else {
+      s["minimum"] = number(lo);
+    }
+  }
+  if (key && key->maximum) {
+    const double hi = whole ? std::min<double>(*key->maximum, max_whole) : *key->maximum;
+    if (key->exclusive_maximum) {
+      s.erase("maximum");
+      s["exclusiveMaximum"] = number(hi);
+    } else {
+      s["maximum"] = number(hi);
+    }
+  }
+  if (!default_value.is_null()) {
+    bool inside = true;
+    if (default_value.is_number()) {
+      const double x = default_value.get<double>();
+      if (key && key->minimum)
+        inside = inside && (key->exclusive_minimum ? x > *key->minimum : x >= *key->minimum);
+      if (key && key->maximum)
+        inside = inside && (key->exclusive_maximum ? x < *key->maximum : x <= *key->maximum);
+      if (whole) inside = inside && x >= min_whole && x <= max_whole;
+    }
+    if (inside) s["default"] = default_value;
+  }
+  std::string text = key ? key->description : "";
+  if (!unit.empty()) text += (text.empty() ? "[" : " [") + unit + "]";
+  const std::string range = key && !key->range.empty() ? key->range : allowed;
+  if (!range.empty()) text += (text.empty() ? "" : "; ") + range;
+  if (!text.empty()) s["description"] = text;
   return s;
 }
 
@@ -49,25 +86,35 @@ json closed_object(json properties) {
 }
 
 json model_schema() {
+  const engine::SimulationParams defaults;
   json properties = json::object();
   for (const Parameter& p : parameter_table()) {
-    properties[p.name] = typed(p.type, p.min_whole, p.max_whole, describe(p.unit, p.allowed));
+    const json value = p.get(defaults);
+    properties[p.name] = typed(p.type, p.min_whole, p.max_whole, p.unit, p.allowed,
+                               key_schema("model", p.name), value);
     if (!p.per_d.empty())
-      properties[p.per_d] = typed(p.type, p.min_whole, p.max_whole, "the same in units of d");
+      properties[p.per_d] =
+          typed(p.type, p.min_whole, p.max_whole, "", "", key_schema("model", p.per_d),
+                value.is_number() ? json(value.get<double>() / defaults.model.d) : json());
   }
   json s = closed_object(std::move(properties));
-  s["description"] = "The model's parameters (docs/model.md, \"Notation and units\").";
+  s["description"] =
+      "The model's parameters (docs/model.md, \"Notation and units\"); defaults are a crowd "
+      "run's (a slurry run's differ: the same table).";
   return s;
 }
 
 json crowd_run_schema() {
+  const engine::RunControl defaults;
   json own = json::object(), steady = json::object();
   for (const RunControlParameter& p : run_control_table()) {
     json& target = p.group.empty() ? own : steady;
-    target[p.key] = typed(p.type, p.min_whole, p.max_whole, describe(p.unit, p.allowed));
+    target[p.key] = typed(p.type, p.min_whole, p.max_whole, p.unit, p.allowed,
+                          key_schema(p.group.empty() ? "run" : p.group, p.key), p.get(defaults));
   }
   own["steady_state"] = {
       {"description", "true or false (wait for a steady state or not), or the rule's keys"},
+      {"default", true},
       {"anyOf", json::array({{{"type", "boolean"}}, closed_object(steady)})}};
   json s = closed_object(std::move(own));
   s["title"] = "crowd run";
@@ -75,9 +122,11 @@ json crowd_run_schema() {
 }
 
 json slurry_run_schema() {
+  const engine::SlurryControl defaults;
   json properties = json::object();
   for (const SlurryControlParameter& p : slurry_control_table())
-    properties[p.key] = typed(p.type, p.min_whole, p.max_whole, describe(p.unit, p.allowed));
+    properties[p.key] = typed(p.type, p.min_whole, p.max_whole, p.unit, p.allowed,
+                              key_schema("slurry_run", p.key), p.get(defaults));
   json s = closed_object(std::move(properties));
   s["title"] = "slurry run";
   return s;
@@ -86,9 +135,11 @@ json slurry_run_schema() {
 template <typename Scenario>
 json scenario_kind_schema(const std::string& kind,
                           const std::vector<ScenarioParameter<Scenario>>& table) {
+  const Scenario defaults{};
   json properties = {{"kind", {{"const", kind}}}};
   for (const ScenarioParameter<Scenario>& p : table)
-    properties[p.key] = typed(p.type, p.min_whole, p.max_whole, describe(p.unit, p.allowed));
+    properties[p.key] = typed(p.type, p.min_whole, p.max_whole, p.unit, p.allowed,
+                              key_schema(kind, p.key), p.get(defaults));
   json s = closed_object(std::move(properties));
   s["required"] = {"kind"};
   s["title"] = kind;
@@ -171,7 +222,19 @@ json study_key_schema(const std::string& key) {
             {"additionalProperties", {{"$ref", "#/$defs/value_list"}}}};
   }
   if (key == "chain_along") return string_enum(GridStudy::chainable_keys());
-  if (key == "chain_direction" || key == "backward_start") return {{"type", "string"}};
+  if (key == "chain_direction") {
+    json s = string_enum({"ascending", "descending"});
+    s["default"] = "ascending";
+    s["description"] = "order along the chain_along axis";
+    return s;
+  }
+  if (key == "backward_start") {
+    json s = string_enum({"forward_end", "fresh"});
+    s["default"] = "forward_end";
+    s["description"] =
+        "the backward branch's first run starts from the forward branch's last state, or fresh";
+    return s;
+  }
   if (key == "probe" || key == "fraction" || key == "base") return {{"type", "object"}};
   if (key == "modes") return {{"type", "array"}};
   if (key == "verify_bracket") return {{"type", "boolean"}};

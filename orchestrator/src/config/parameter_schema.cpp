@@ -1,0 +1,148 @@
+#include "sweep/orchestrator/config/parameter_schema.hpp"
+
+#include <map>
+#include <numbers>
+#include <utility>
+
+#include "sweep/engine/parameters.hpp"
+
+namespace sweep::orchestrator {
+namespace {
+
+// Bounds: the engine's validate() (engine/src/parameters.cpp, run_protocol.cpp,
+// slurry_scenarios.cpp, slurry_run.cpp) and the parser's for keys given explicitly.
+KeySchema above(double lo, std::string description) {  // > lo
+  KeySchema k;
+  k.description = std::move(description);
+  k.minimum = lo;
+  k.exclusive_minimum = true;
+  return k;
+}
+KeySchema at_least(double lo, std::string description) {  // >= lo
+  KeySchema k;
+  k.description = std::move(description);
+  k.minimum = lo;
+  return k;
+}
+KeySchema within(double lo, bool open_lo, double hi, bool open_hi, std::string description) {
+  KeySchema k;
+  k.description = std::move(description);
+  k.minimum = lo;
+  k.exclusive_minimum = open_lo;
+  k.maximum = hi;
+  k.exclusive_maximum = open_hi;
+  return k;
+}
+KeySchema words(std::string description) {  // no number bound (booleans, vectors)
+  KeySchema k;
+  k.description = std::move(description);
+  return k;
+}
+
+using Block = std::map<std::string, KeySchema>;
+
+std::map<std::string, Block> build() {
+  std::map<std::string, Block> b;
+  b["model"] = {
+      {"d", above(0, "diameter of agents, grains and wall particles")},
+      {"m", above(0, "mass of a particle; wall particles weigh m in the crowd average")},
+      {"kn", above(0, "contact stiffness")},
+      {"alpha", at_least(0, "loss of thrust with speed")},
+      {"beta", at_least(0, "thrust per unit mass")},
+      {"Cv", at_least(0, "coordination (crowd) or fluid (slurry) coefficient; Cv d is in kg/s")},
+      {"eta", within(0, false, 700, false, "exponent of the Gaussian weight of the average")},
+      {"h", above(0, "radius of the crowd average")},
+      {"h_over_d", at_least(1, "radius of the crowd average in units of d (h = h_over_d d)")},
+      {"walls_in_average", words("whether wall particles enter the crowd average v_c")},
+      {"g", words("body force per unit mass [gx, gy]")},
+      {"R", above(0, "radius of the arena's free disk")},
+      {"R_over_d", at_least(1, "radius of the arena's free disk in units of d (R = R_over_d d)")},
+      {"N", at_least(1, "number of agents (instead of density)")},
+      {"density", above(0, "number density of agents")},
+      {"wall_spacing", at_least(0, "largest centre spacing of wall particles")},
+      {"v0", at_least(0, "initial speed of every agent")},
+      {"seed", at_least(0, "seed of the initial positions and directions")},
+      {"dt", above(0, "time step; t_contact = pi sqrt(m/(2 kn))")},
+      {"dt_per_contact", at_least(10, "time steps per contact time, when dt is not given")},
+      {"skin", above(0, "cell-list skin")},
+      {"crowd_interval",
+       within(1, false, engine::kMaxCrowdInterval, false,
+              "steps between refreshes of the crowd average v_c (docs/model.md, \"Two clocks\")")},
+  };
+  b["run"] = {
+      {"sample_interval", above(0, "time between samples of the observables")},
+      {"equilibration_time",
+       at_least(0, "time run before measuring, when not waiting for a steady state")},
+      {"measurement_time", above(0, "time measured after equilibration")},
+      {"profile_bins", at_least(1, "radial bins of the profiles")},
+      {"histogram_bins", at_least(1, "bins of the speed histograms")},
+      {"histogram_range", above(0, "upper end of the speed histograms, in units of U")},
+      {"msd_frames", at_least(2, "frames kept for the mean squared displacement")},
+      {"frame_interval", at_least(0, "time between stored trajectory frames")},
+  };
+  b["steady_state"] = {
+      {"min_time", at_least(0, "time before the steady-state rule is first tried")},
+      {"window", above(0, "length of the windows compared")},
+      {"z", above(0, "how many standard errors the windows' means may differ")},
+      {"abs_tol", at_least(0, "difference of the windows' means always accepted, in units of U")},
+      {"max_time", at_least(0, "time after which the run measures anyway")},
+  };
+  b["slurry_run"] = {
+      {"dt", above(0, "time step, > 0 when given (absent: t_contact / dt_per_contact)")},
+      {"dt_per_contact", at_least(10, "time steps per contact time, when dt is not given")},
+      {"equilibration_time", at_least(0, "time run before measuring")},
+      {"measurement_time", above(0, "time measured after equilibration")},
+      {"sample_interval", above(0, "time between samples")},
+      {"depth_bins", within(2, false, 10000, false, "bins of the drum's depth profiles")},
+      {"surface_bins", within(2, false, 10000, false, "bins of the dam's free-surface profile")},
+      {"frame_interval", at_least(0, "time between stored trajectory frames")},
+  };
+  KeySchema packing = within(0, true, std::numbers::pi / (2 * std::numbers::sqrt3), false,
+                             "area fraction of the settled bed, to turn fill into grains");
+  packing.range = "in (0, pi/(2 sqrt 3) = 0.9069] (hexagonal packing)";
+  KeySchema wall_spacing = at_least(0, "largest centre spacing of wall particles");
+  wall_spacing.range = "in (0, d], or 0 for d/2";
+  b["drum"] = {
+      {"D", above(0, "inner diameter of the drum")},
+      {"fill", within(0, true, 0.9, false, "fraction of the drum's area the settled bed fills")},
+      {"packing", packing},
+      {"N", at_least(1, "grains, instead of fill")},
+      {"rpm", within(0, true, 600, false, "drum speed (or Fr)")},
+      {"Fr", within(0, true, 50, false, "Froude number omega^2 (D/2)/|g| (or rpm)")},
+      {"wall_spacing", wall_spacing},
+      {"seed", at_least(0, "seed of the initial placement")},
+  };
+  b["incline_dam"] = {
+      {"angle_deg", within(0, false, 90, true, "incline angle")},
+      {"flow_height", above(0, "height h of the released layer")},
+      {"release_length", above(0, "length of the layer along the incline")},
+      {"run_length", above(0, "distance from the layer's front to the dam")},
+      {"H_over_h", within(0, true, 10, false, "dam height over h")},
+      {"runout_length", above(0, "floor beyond the dam, closed by an end wall")},
+      {"wall_spacing", wall_spacing},
+      {"seed", at_least(0, "seed of the initial placement")},
+  };
+  return b;
+}
+
+const std::map<std::string, Block>& blocks() {
+  static const std::map<std::string, Block> table = build();
+  return table;
+}
+
+}  // namespace
+
+const KeySchema* key_schema(const std::string& block, const std::string& key) {
+  const auto b = blocks().find(block);
+  if (b == blocks().end()) return nullptr;
+  const auto k = b->second.find(key);
+  return k == b->second.end() ? nullptr : &k->second;
+}
+
+const std::vector<std::string>& key_schema_blocks() {
+  static const std::vector<std::string> names = {"model",      "run",  "steady_state",
+                                                 "slurry_run", "drum", "incline_dam"};
+  return names;
+}
+
+}  // namespace sweep::orchestrator
