@@ -127,6 +127,12 @@ def main(workdir):
             check('id="config"' in page and "&quot;model&quot;" in page, "run page: config_json")
             check("sweep_version" in page, "run page: its provenance")
 
+        # A parameter filter: the two branches' runs at Cv = 0.02 (registered, any status).
+        page = get(base + "runs?study=serve-test&Cv=0.02")[1].decode()
+        cells = re.findall(r'<tr class="run-row status-\w+">(.*?)</tr>', page)
+        check(len(cells) == 2 and all("<td>0.02</td>" in c for c in cells),
+              "run table: Cv=0.02 gives the two branches' runs: " + str(len(cells)))
+
         png = os.path.join(workdir, "study.png")
         browser(workdir, "--window-size=1000,800", "--screenshot=" + png, base + "study/serve-test")
         check(os.path.exists(png) and os.path.getsize(png) > 5000, "a screenshot of some size")
@@ -134,6 +140,10 @@ def main(workdir):
             check(open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n", "the screenshot is a PNG")
         check(run.poll() is None, "the study still ran during the checks (make it slower): " +
               open(run_log).read()[-400:])
+        # While it runs, the status moves on: more runs done, a later last activity.
+        later = json.loads(get(base + "api/status")[1])["studies"][0]
+        check(later["runs"]["done"] > s["runs"]["done"], "/api/status: more runs done later")
+        check(later["updated"] > s["updated"], "/api/status: `updated` moves while runs finish")
     finally:
         for process in (serve, run):
             if process and process.poll() is None:
