@@ -3,7 +3,9 @@
 starts `sweep run` on a small slow study in the background, `sweep serve --port 0` beside it,
 loads the study page and the run table in Chromium (--dump-dom) and checks the DOM (the
 study's name, a status count, run rows), fetches /api/status, a run's page and a figure, takes
-a screenshot (a PNG of some size), then stops both. Exit 77 (skipped) without Chromium."""
+a screenshot (a PNG of some size), then stops both. Exit 77 (skipped) without Chromium.
+It took 22-40 s on a 2-core AMD EPYC VM shared with other builds (load 13-17, 2026-12-20),
+most of it Chromium starting three times."""
 import json
 import os
 import re
