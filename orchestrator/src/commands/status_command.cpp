@@ -215,6 +215,7 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
       err << (known.empty() ? "" : "; known studies: " + known) << "\n";
       return 2;
     }
+    if (!status["studies"].empty()) warn_if_damaged(store, db_path, err);  // on stderr
     if (json_output) {
       out << status.dump(2) << "\n";
       return 0;
@@ -223,7 +224,6 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
       out << db_path << ": no studies yet\n";
       return 0;
     }
-    warn_if_damaged(store, db_path, err);
     print_text(status, out);
     return 0;
   } catch (const StoreError& error) {
