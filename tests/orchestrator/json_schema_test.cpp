@@ -95,8 +95,9 @@ TEST(JsonSchema, EveryTableKeyHasADescriptionAndNumbersABound) {
           << "cut off: " << o["description"];
       EXPECT_EQ(text.find("README, \"Parameters\""), std::string::npos) << text;
     }
-    if (o.is_object() && o.contains("type") && o["type"] == "number" && o.contains("description"))
+    if (o.is_object() && o.contains("type") && o["type"] == "number" && o.contains("description")) {
       EXPECT_TRUE(o.contains("minimum") || o.contains("exclusiveMinimum")) << o.dump();
+    }
     if (o.is_structured())
       for (const json& child : o) objects.push_back(&child);
   }
