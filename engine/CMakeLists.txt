@@ -10,6 +10,7 @@ add_library(sweep_engine
   src/state_io.cpp
   src/run_protocol.cpp
   src/grain_contacts.cpp
+  src/grain_friction.cpp
   src/slurry_scenarios.cpp
   src/drum_observables.cpp
   src/dam_observables.cpp

@@ -40,6 +40,9 @@ class ContactList {
   double work_before(std::size_t s) const { return kPerSlot * static_cast<double>(s) + start_[s]; }
   /// The first slot s with work_before(s) >= share * work_before(size).
   std::size_t slot_at_share(double share) const;
+  /// Partners of slot s, ascending: [partners_begin(s), partners_end(s)).
+  const std::uint32_t* partners_begin(std::size_t s) const { return partner_.data() + start_[s]; }
+  const std::uint32_t* partners_end(std::size_t s) const { return partner_.data() + start_[s + 1]; }
 
  private:
   static constexpr double kPerSlot = 3;  ///< a slot's kick, drift, force law: ~3 contacts

@@ -115,51 +115,108 @@ DrumMetrics measure_drum(const ParticleState& state, const ModelParams& model, d
 }
 
 void accumulate_depth_profile(DepthProfileSums& sums, const ParticleState& state,
-                              const ModelParams& model, double R, double omega, int bins) {
+                              const ModelParams& model, double R, double omega, int bins, int block,
+                              int blocks) {
   if (sums.count.empty()) {
-    sums.count.assign(static_cast<std::size_t>(bins), 0.0);
-    sums.velocity.assign(static_cast<std::size_t>(bins), 0.0);
+    sums.bins = bins, sums.blocks = blocks;
+    const auto cells = static_cast<std::size_t>(bins) * static_cast<std::size_t>(blocks);
+    sums.count.assign(cells, 0.0);
+    sums.velocity.assign(cells, 0.0);
+    for (auto* v : {&sums.layer_count, &sums.layer_velocity, &sums.samples})
+      v->assign(static_cast<std::size_t>(blocks), 0.0);
   }
-  const int nb = static_cast<int>(sums.count.size());
-  sums.samples += 1;
+  const int nb = sums.bins;
+  const auto k = static_cast<std::size_t>(std::clamp(block, 0, sums.blocks - 1));
+  const std::size_t first = k * static_cast<std::size_t>(nb);
+  sums.samples[k] += 1;
   const BedSurface surface = find_bed_surface(state, model, R, omega);
   if (!surface.found) return;
   const Vec2 along(-surface.normal.y(), surface.normal.x());
-  for (std::size_t k = 0; k < state.n_agents; ++k) {
-    const Vec2& r = state.r[k];
+  for (std::size_t i = 0; i < state.n_agents; ++i) {
+    const Vec2& r = state.r[i];
     if (std::abs(r.dot(along)) > R / 4) continue;  // the strip through the bed's middle
     const double depth = surface.top - r.dot(surface.normal);
     if (depth < 0 || depth >= R) continue;
+    const double v = state.v[i].dot(surface.downhill);
     const auto b = static_cast<std::size_t>(std::min(nb - 1, static_cast<int>(depth / R * nb)));
-    sums.count[b] += 1;
-    sums.velocity[b] += state.v[k].dot(surface.downhill);
+    sums.count[first + b] += 1;
+    sums.velocity[first + b] += v;
+    if (depth < model.d) {  // the top grain layer: centres within one diameter of the surface
+      sums.layer_count[k] += 1;
+      sums.layer_velocity[k] += v;
+    }
   }
 }
 
-DepthProfile depth_profile(const DepthProfileSums& sums, double R) {
-  DepthProfile p;
-  const std::size_t nb = sums.count.size();
-  const double width = nb > 0 ? R / static_cast<double>(nb) : 0.0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    p.depth.push_back((static_cast<double>(b) + 0.5) * width);
-    p.velocity.push_back(sums.count[b] > 0 ? sums.velocity[b] / sums.count[b] : 0.0);
-    p.count.push_back(sums.samples > 0 ? sums.count[b] / sums.samples : 0.0);
-  }
-  // Bins without grains (above the surface's roughness, or beyond the bed) are skipped.
+namespace {
+
+// Depth of the first sign change of the profile below its top occupied bin, interpolated
+// linearly between the bins' centres (bins no grain visited are skipped); 0 if none.
+double zero_crossing(const std::vector<double>& count, const std::vector<double>& velocity,
+                     const std::vector<double>& depth) {
   std::size_t top = 0;
-  while (top < nb && sums.count[top] == 0) ++top;
-  if (top == nb) return p;
-  p.surface_velocity = p.velocity[top];
-  std::size_t prev = top;
-  for (std::size_t b = top + 1; b < nb; ++b) {
-    if (sums.count[b] == 0) continue;
-    const double v0 = p.velocity[prev], v1 = p.velocity[b];
-    if ((v0 > 0) != (v1 > 0) && v0 != v1) {
-      p.fluidized_depth = p.depth[prev] + (p.depth[b] - p.depth[prev]) * v0 / (v0 - v1);
-      break;
-    }
+  const std::size_t nb = count.size();
+  while (top < nb && count[top] == 0) ++top;
+  for (std::size_t prev = top, b = top + 1; b < nb; ++b) {
+    if (count[b] == 0) continue;
+    const double v0 = velocity[prev] / count[prev], v1 = velocity[b] / count[b];
+    if ((v0 > 0) != (v1 > 0) && v0 != v1)
+      return depth[prev] + (depth[b] - depth[prev]) * v0 / (v0 - v1);
     prev = b;
   }
+  return 0;
+}
+
+// Standard error of the mean of `xs` (0 with fewer than two).
+double standard_error(const std::vector<double>& xs) {
+  const auto n = static_cast<double>(xs.size());
+  if (xs.size() < 2) return 0;
+  double mean = 0, square = 0;
+  for (double x : xs) mean += x / n;
+  for (double x : xs) square += (x - mean) * (x - mean);
+  return std::sqrt(square / (n - 1) / n);
+}
+
+}  // namespace
+
+DepthProfile depth_profile(const DepthProfileSums& sums, double R) {
+  DepthProfile p;
+  const auto nb = static_cast<std::size_t>(sums.bins);
+  const auto blocks = static_cast<std::size_t>(sums.blocks);
+  if (nb == 0 || sums.count.size() != nb * blocks) return p;
+  const double width = R / static_cast<double>(nb);
+  std::vector<double> count(nb, 0.0), velocity(nb, 0.0);
+  double samples = 0, layer = 0, layer_v = 0;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    for (std::size_t b = 0; b < nb; ++b) {
+      count[b] += sums.count[k * nb + b];
+      velocity[b] += sums.velocity[k * nb + b];
+    }
+    samples += sums.samples[k];
+    layer += sums.layer_count[k];
+    layer_v += sums.layer_velocity[k];
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    p.depth.push_back((static_cast<double>(b) + 0.5) * width);
+    p.velocity.push_back(count[b] > 0 ? velocity[b] / count[b] : 0.0);
+    p.count.push_back(samples > 0 ? count[b] / samples : 0.0);
+  }
+  p.surface_velocity = layer > 0 ? layer_v / layer : 0.0;
+  p.fluidized_depth = zero_crossing(count, velocity, p.depth);
+  std::vector<double> block_vs, block_delta;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    if (sums.samples[k] == 0) continue;
+    ++p.blocks;
+    if (sums.layer_count[k] > 0) block_vs.push_back(sums.layer_velocity[k] / sums.layer_count[k]);
+    const std::vector<double> c(sums.count.begin() + static_cast<long>(k * nb),
+                                sums.count.begin() + static_cast<long>((k + 1) * nb));
+    const std::vector<double> v(sums.velocity.begin() + static_cast<long>(k * nb),
+                                sums.velocity.begin() + static_cast<long>((k + 1) * nb));
+    if (const double delta = zero_crossing(c, v, p.depth); delta > 0) block_delta.push_back(delta);
+  }
+  p.delta_blocks = static_cast<int>(block_delta.size());
+  p.surface_velocity_err = standard_error(block_vs);
+  p.fluidized_depth_err = standard_error(block_delta);
   return p;
 }
 

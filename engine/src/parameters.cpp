@@ -41,6 +41,12 @@ void validate(const ModelParams& m) {
   require(std::isfinite(m.gx), "g", m.gx, "must be finite");
   require(std::isfinite(m.gy), "g", m.gy, "must be finite");
   require(std::isfinite(m.wall_omega), "wall_omega", m.wall_omega, "must be finite rad/s");
+  require(m.restitution > 0 && m.restitution <= 1, "restitution", m.restitution,
+          "must be in (0, 1] (1: no damping)");
+  require(m.friction >= 0 && std::isfinite(m.friction), "friction", m.friction, "must be >= 0");
+  require(std::isfinite(m.wall_friction), "wall_friction", m.wall_friction,
+          "must be >= 0, or < 0 for the grains' friction");
+  require(m.kt_over_kn > 0 && m.kt_over_kn <= 10, "kt_over_kn", m.kt_over_kn, "must be in (0, 10]");
 }
 
 void validate(const SimulationParams& p) {
@@ -57,9 +63,10 @@ void validate(const SimulationParams& p) {
     const double walls = 2 * std::numbers::pi * (a.R + p.model.d / 2) / spacing;
     const double gigabytes = (agents + walls) * kBytesPerParticle / 1e9;
     require(agents + walls <= kMaxParticles, a.N > 0 ? "N" : "R", a.N > 0 ? a.N : a.R,
-            "gives " + format_parameter_value(agents) + " agents and " + format_parameter_value(walls) +
-                " wall particles, which would need about " + format_parameter_value(gigabytes) +
-                " GB of memory; at most " + format_parameter_value(kMaxParticles) + " particles are allowed");
+            "gives " + format_parameter_value(agents) + " agents and " +
+                format_parameter_value(walls) + " wall particles, which would need about " +
+                format_parameter_value(gigabytes) + " GB of memory; at most " +
+                format_parameter_value(kMaxParticles) + " particles are allowed");
   }
   require(a.agent_count() >= 1, "N", a.agent_count(), "must be >= 1 agent");
   const double phi = a.area_fraction(p.model.d);

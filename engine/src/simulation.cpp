@@ -11,6 +11,8 @@
 
 #include "contact_list.hpp"
 #include "crowd_kernel.hpp"
+#include "grain_friction.hpp"
+#include "parameter_checks.hpp"
 #include "worker_team.hpp"
 
 namespace sweep::engine {
@@ -151,6 +153,8 @@ struct Simulation::Impl {
   // list's work: cumulative shares over the threads (0 .. 1).
   std::vector<double> held_split;
   std::unique_ptr<WorkerTeam> team;
+  // The grain contact law (damping, friction, spins), when the model asks for it.
+  std::unique_ptr<GrainContacts> grains;
   std::vector<double> tile_load[2];  // work of each phase's tiles, cumulative
   // Tiles finished in this evaluation, by their index along the grid (phase-0 tile t is
   // 2t, phase-1 tile t is 2t + 1).
@@ -169,6 +173,11 @@ struct Simulation::Impl {
         step_count(state.step),
         team(std::make_unique<WorkerTeam>(useful_threads(threads, state.size()))) {
     particles.load(state, model);
+    if (model.grain_contacts()) {
+      require(crowd_interval == 1, "crowd_interval", crowd_interval,
+              "must be 1 with damped or frictional grain contacts");
+      grains = std::make_unique<GrainContacts>(model, state);
+    }
     ring_radius = wall_ring_radius(state);
     wall_cos = std::cos(model.wall_omega * dt);
     wall_sin = std::sin(model.wall_omega * dt);
@@ -245,7 +254,8 @@ struct Simulation::Impl {
     // The margin keeps every pair within h + skin inside two cells despite round-off.
     const double reach = CrowdKernel::reach(model, skin);
     grid.build(particles, reach / 2, reach, *team);
-    if (crowd_interval > 1) contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
+    if (crowd_interval > 1 || grains)
+      contacts.build(particles, grid, (model.d + skin) * (1 + 1e-9), *team);
     share_tiles();
     ++rebuild_count;
   }
@@ -382,6 +392,36 @@ struct Simulation::Impl {
     accumulate_pairs(kernel, [&](int, std::size_t begin, std::size_t end) {
       kernel.finish(particles, begin, end);
     });
+    if (grains) grains->add(particles, contacts, 0.0);
+  }
+
+  // advance() with the grain contact law: each step drifts, evaluates the crowd law and
+  // then the grain law (which reads every particle's half-step velocity and spin), and
+  // kicks, in separate passes (the spins' half kicks around the forces as the velocities').
+  void advance_grains(long steps, double trigger, const CrowdKernel& kernel,
+                      std::vector<double>& largest) {
+    for (long k = 0; k < steps; ++k) {
+      team->run(particles.size(), [&](int chunk, std::size_t begin, std::size_t end) {
+        const double moved = integrate(particles, begin, end, dt, false, true);
+        largest[static_cast<std::size_t>(chunk)] =
+            rotate_walls(begin, end, particles.x.data(), particles.y.data(), moved);
+      });
+      grains->kick(dt);
+      double moved = 0;
+      for (double chunk : largest) moved = max_or_nan(moved, chunk);
+      if (!(moved <= trigger)) rebuild();  // also catches NaN
+      std::fill(largest.begin(), largest.end(), 0.0);
+      accumulate_pairs(kernel, [&](int, std::size_t begin, std::size_t end) {
+        kernel.finish(particles, begin, end);
+      });
+      grains->add(particles, contacts, dt);
+      team->run(particles.size(), [&](int, std::size_t begin, std::size_t end) {
+        integrate(particles, begin, end, dt, true, false);
+      });
+      grains->kick(dt);
+      ++step_count;
+      time = static_cast<double>(step_count) * dt;
+    }
   }
 
   void advance(long steps) {
@@ -389,6 +429,7 @@ struct Simulation::Impl {
     std::vector<double> largest(static_cast<std::size_t>(team->size()));
     const CrowdKernel kernel(model);
     const CrowdForceLaw law(model);
+    if (grains) return advance_grains(steps, trigger, kernel, largest);
     const auto drift = [&](int chunk, std::size_t begin, std::size_t end) {
       const double moved = integrate(particles, begin, end, dt, false, true);
       largest[static_cast<std::size_t>(chunk)] =
@@ -514,6 +555,7 @@ ParticleState Simulation::state() const {
     for (std::size_t s = 0; s < p.size(); ++s)
       if (p.is_agent(s)) out.vc[p.id[s]] = Vec2(p.vcx[s], p.vcy[s]);
   }
+  if (impl_->grains) impl_->grains->store(out);
   return out;
 }
 

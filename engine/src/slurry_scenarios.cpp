@@ -57,6 +57,8 @@ ParticleState settle(ModelParams model, double gx, double gy, ParticleState stat
     if (power >= 0) continue;
     std::fill(state.v.begin(), state.v.end(), Vec2::Zero());
     std::fill(state.a.begin(), state.a.end(), Vec2::Zero());  // forces again at rest
+    std::fill(state.w.begin(), state.w.end(), 0.0);
+    std::fill(state.alpha.begin(), state.alpha.end(), 0.0);
     simulation = std::make_unique<Simulation>(model, dt, state, 1, model.d);
   }
   state = simulation->state();
@@ -64,6 +66,7 @@ ParticleState settle(ModelParams model, double gx, double gy, ParticleState stat
   std::copy(wall_v.begin(), wall_v.end(), state.v.begin() + static_cast<long>(n));
   state.a.assign(state.size(), Vec2::Zero());
   state.r_binned.clear();
+  state.w.clear(), state.alpha.clear(), state.springs.clear();  // at rest, unstretched
   state.time = 0;
   state.step = 0;
   return state;
@@ -100,7 +103,8 @@ int DrumParams::grain_count(const ModelParams& model) const {
 
 void validate(const DrumParams& drum, const ModelParams& model) {
   const double d = model.d;
-  require(drum.D >= 10 * d, "D", drum.D, "must be >= 10 d = " + format_parameter_value(10 * d) + " m");
+  require(drum.D >= 10 * d, "D", drum.D,
+          "must be >= 10 d = " + format_parameter_value(10 * d) + " m");
   // Before grain_count() rounds it into an int: the grains and the wall ring it implies.
   const double particles =
       (drum.N > 0 ? drum.N : drum.fill * drum.packing * drum.D * drum.D / (d * d)) +
@@ -108,8 +112,9 @@ void validate(const DrumParams& drum, const ModelParams& model) {
   require(particles <= kMaxParticles, "D", drum.D,
           "gives " + format_parameter_value(particles) +
               " grains and wall particles, which would need about " +
-              format_parameter_value(particles * kBytesPerParticle / 1e9) + " GB of memory; at most " +
-              format_parameter_value(kMaxParticles) + " particles are allowed");
+              format_parameter_value(particles * kBytesPerParticle / 1e9) +
+              " GB of memory; at most " + format_parameter_value(kMaxParticles) +
+              " particles are allowed");
   require(drum.fill > 0 && drum.fill <= 0.9, "fill", drum.fill, "must be in (0, 0.9]");
   require(drum.packing > 0 && drum.packing <= kHexagonalPacking, "packing", drum.packing,
           "must be in (0, " + format_parameter_value(kHexagonalPacking) + "] (hexagonal packing)");
@@ -126,7 +131,7 @@ void validate(const DrumParams& drum, const ModelParams& model) {
           "give rpm (" + format_parameter_value(drum.rpm) + ") or Fr, not both");
   require(drum.Fr == 0 || gravity(model) > 0, "Fr", drum.Fr, "needs gravity |g| > 0");
   require(drum.wall_spacing >= 0 && drum.wall_spacing <= d, "wall_spacing", drum.wall_spacing,
-          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d/2");
+          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d");
 }
 
 ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
@@ -152,8 +157,9 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
   }
   if (sites.size() < n)
     throw ParameterError(drum.N > 0 ? "N" : "fill", drum.N > 0 ? drum.N : drum.fill,
-                         "the " + std::to_string(n) + " grains do not fit in D = " +
-                             format_parameter_value(drum.D) + " m at packing " + format_parameter_value(drum.packing));
+                         "the " + std::to_string(n) +
+                             " grains do not fit in D = " + format_parameter_value(drum.D) +
+                             " m at packing " + format_parameter_value(drum.packing));
   // The lowest sites first: a bed with a level surface, as after settling.
   std::stable_sort(sites.begin(), sites.end(), [](const Vec2& p, const Vec2& q) {
     return p.y() < q.y() || (p.y() == q.y() && p.x() < q.x());
@@ -167,7 +173,7 @@ ParticleState drum_state(const ModelParams& model, const DrumParams& drum) {
     state.v.push_back(Vec2::Zero());
   }
   const double radius = R + d / 2;
-  const double spacing = drum.wall_spacing > 0 ? drum.wall_spacing : d / 2;
+  const double spacing = drum.wall_spacing > 0 ? drum.wall_spacing : slurry_wall_spacing(model);
   const int walls = static_cast<int>(std::ceil(2 * std::numbers::pi * radius / spacing));
   const double omega = drum.omega(model);
   for (int k = 0; k < walls; ++k) {
@@ -202,37 +208,104 @@ void validate(const InclineDamParams& dam, const ModelParams& model) {
         1.5 * (dam.flow_height + std::tan(dam.angle_deg * std::numbers::pi / 180) * length);
     const double walls = (2 * length + 2 * box_height + dam.dam_height()) / (d / 2);
     require(grains + walls <= kMaxParticles, "release_length", dam.release_length,
-            "with flow_height and the lengths gives about " + format_parameter_value(grains + walls) +
-                " particles, which would need about " +
+            "with flow_height and the lengths gives about " +
+                format_parameter_value(grains + walls) + " particles, which would need about " +
                 format_parameter_value((grains + walls) * kBytesPerParticle / 1e9) +
                 " GB of memory; at most " + format_parameter_value(kMaxParticles) + " are allowed");
   }
   require(dam.wall_spacing >= 0 && dam.wall_spacing <= d, "wall_spacing", dam.wall_spacing,
-          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d/2");
+          "must be in (0, d = " + format_parameter_value(d) + "] m, or 0 for d");
+  require(dam.feed_length >= 0 && dam.feed_length <= dam.release_length, "feed_length",
+          dam.feed_length,
+          "must be in [0, release_length = " + format_parameter_value(dam.release_length) +
+              "] m (0: no feed)");
+}
+
+namespace {
+
+// The released layer's lattice: just looser than touching (spacing 1.02 d), its first row and
+// column clear of the floor and the upstream wall by the jitter's room; sites up to x_end.
+constexpr double kLayerSpacing = 1.02;
+
+std::vector<Vec2> layer_sites(double d, double h, double x_end) {
+  const double a = kLayerSpacing * d, row = a * std::numbers::sqrt3 / 2;
+  const double lo = d / 2 + 0.5 * (a - d) * (1 - 1e-9);
+  std::vector<Vec2> sites;
+  for (int j = 0; lo + j * row <= h - d / 2 + 1e-12; ++j)
+    for (int i = 0; lo + (i + 0.5 * (j & 1)) * a <= x_end - lo + 1e-12; ++i)
+      sites.emplace_back(lo + (i + 0.5 * (j & 1)) * a, lo + j * row);
+  return sites;
+}
+
+}  // namespace
+
+bool feed_and_drain(ParticleState& state, const ModelParams& model, const InclineDamParams& dam) {
+  if (dam.feed_length <= 0) return false;
+  const double d = model.d, beyond = dam.dam_position() + 2 * d;
+  std::vector<std::uint32_t> index(state.size());  // old index -> new (UINT32_MAX: gone)
+  ParticleState out;
+  for (std::size_t k = 0; k < state.size(); ++k) {
+    const bool leaves = k < state.n_agents && state.r[k].x() > beyond;
+    index[k] = leaves ? UINT32_MAX : static_cast<std::uint32_t>(out.r.size());
+    if (leaves) continue;
+    if (k == state.n_agents) out.n_agents = out.r.size();
+    out.r.push_back(state.r[k]);
+    out.v.push_back(state.v[k]);
+    out.a.push_back(k < state.a.size() ? state.a[k] : Vec2::Zero());
+    if (!state.w.empty()) out.w.push_back(state.w[k]), out.alpha.push_back(state.alpha[k]);
+  }
+  if (state.n_agents == state.size()) out.n_agents = out.r.size();
+  // New grains go after the others, before the walls.
+  std::vector<Vec2> added;
+  const double d2 = d * d * (1 - 1e-9);
+  for (const Vec2& site : layer_sites(d, dam.flow_height, dam.feed_length)) {
+    bool empty = true;
+    for (std::size_t k = 0; k < out.n_agents && empty; ++k)
+      empty = (out.r[k] - site).squaredNorm() >= d2;
+    for (const Vec2& p : added) empty = empty && (p - site).squaredNorm() >= d2;
+    if (empty) added.push_back(site);
+  }
+  if (added.empty() && out.r.size() == state.size()) return false;
+  const auto at = static_cast<long>(out.n_agents);
+  out.r.insert(out.r.begin() + at, added.begin(), added.end());
+  out.v.insert(out.v.begin() + at, added.size(), Vec2::Zero());
+  out.a.insert(out.a.begin() + at, added.size(), Vec2::Zero());
+  if (!out.w.empty()) {
+    out.w.insert(out.w.begin() + at, added.size(), 0.0);
+    out.alpha.insert(out.alpha.begin() + at, added.size(), 0.0);
+  }
+  const auto shift = [&](std::uint32_t i) {
+    return i >= out.n_agents ? i + static_cast<std::uint32_t>(added.size()) : i;
+  };
+  for (const TangentialSpring& s : state.springs)
+    if (index[s.i] != UINT32_MAX && index[s.j] != UINT32_MAX)
+      out.springs.push_back({shift(index[s.i]), shift(index[s.j]), s.stretch});
+  out.n_agents += added.size();
+  // Every acceleration again from the new particles; positions binned afresh.
+  std::fill(out.a.begin(), out.a.end(), Vec2::Zero());
+  out.time = state.time;
+  out.step = state.step;
+  state = std::move(out);
+  return true;
 }
 
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam) {
-  const double d = model.d, h = dam.flow_height;
+  const double d = model.d;
   RandomStream random(dam.seed);
-  // A dense triangular lattice just looser than touching, jittered within the spare room;
-  // the first row and column sit that room clear of the floor and the upstream wall.
-  const double a = 1.02 * d, row = a * std::numbers::sqrt3 / 2;
-  const double jitter = 0.5 * (a - d) * (1 - 1e-9);
-  const double lo = d / 2 + jitter;
+  // The lattice jittered within the spare room.
+  const double jitter = 0.5 * (kLayerSpacing * d - d) * (1 - 1e-9);
   ParticleState state;
-  for (int j = 0; lo + j * row <= h - d / 2 + 1e-12; ++j)
-    for (int i = 0; lo + (i + 0.5 * (j & 1)) * a <= dam.release_length - lo + 1e-12; ++i) {
-      const double phi = 2 * std::numbers::pi * random.uniform();
-      const Vec2 site(lo + (i + 0.5 * (j & 1)) * a, lo + j * row);
-      state.r.push_back(site +
-                        jitter * std::sqrt(random.uniform()) * Vec2(std::cos(phi), std::sin(phi)));
-      state.v.push_back(Vec2::Zero());
-    }
+  for (const Vec2& site : layer_sites(d, dam.flow_height, dam.release_length)) {
+    const double phi = 2 * std::numbers::pi * random.uniform();
+    state.r.push_back(site +
+                      jitter * std::sqrt(random.uniform()) * Vec2(std::cos(phi), std::sin(phi)));
+    state.v.push_back(Vec2::Zero());
+  }
   state.n_agents = state.r.size();
 
   // Wall particle centres lie d/2 outside the free region, so that the grains' bodies meet
   // the floor at y = 0, the dam's face at x = dam_position() and its top at y = H.
-  const double spacing = dam.wall_spacing > 0 ? dam.wall_spacing : d / 2;
+  const double spacing = dam.wall_spacing > 0 ? dam.wall_spacing : slurry_wall_spacing(model);
   const double x_dam = dam.dam_position() + d / 2, x_end = dam.end_position() + d / 2;
   const double grain_area = static_cast<double>(state.n_agents) * std::numbers::pi * d * d / 4;
   // The box is closed: the end wall holds the whole release piled in the runout at packing
@@ -241,6 +314,7 @@ ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams
   // h + tan(angle) x), 1.5x for energy passed on in collisions; a roof at that height
   // catches the rare splash off the dam that gets more, which would otherwise fall past
   // a wall for ever.
+  const double h = dam.flow_height;
   const double pile = 2 * (dam.dam_height() + grain_area / (0.5 * dam.runout_length)) + 2 * h;
   const double flight =
       1.5 * (h + std::tan(dam.angle_deg * std::numbers::pi / 180) * dam.end_position());

@@ -106,7 +106,7 @@ TEST_F(Cli, SimulateWritesEveryOutputAndChainsFromItsState) {
 TEST_F(Cli, SimulateRunsASlurryScenario) {
   const std::string drum = file("drum.json", R"({
     "scenario": {"kind": "drum", "D": 0.06, "fill": 0.4, "Fr": 0.3},
-    "run": {"equilibration_time": 0.1, "measurement_time": 0.1, "depth_bins": 10}})");
+    "run": {"steady_state": false, "min_turns": 0.1, "samples_per_turn": 20, "depth_bins": 10}})");
   const Outcome r = sweep("simulate " + drum + " --out " + (dir_ / "d").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("drum: regime "), std::string::npos) << r.out;

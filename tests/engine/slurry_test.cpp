@@ -132,7 +132,8 @@ TEST(DrumState, SettledBedInsideTheRingWithMovingWalls) {
   EXPECT_LT(largest_overlap(s, d), 0.06 * d);
   double top = -1, kinetic = 0;
   for (std::size_t k = 0; k < s.n_agents; ++k) {
-    EXPECT_LT(s.r[k].norm(), R - d / 2 + 0.06 * d);
+    // In the pockets between touching wall particles: sqrt(3)/2 d inside their circle.
+    EXPECT_LT(s.r[k].norm(), R + d / 2 - std::sqrt(3.0) / 2 * d + 0.06 * d);
     top = std::max(top, s.r[k].y());
     kinetic += s.v[k].squaredNorm();
   }
@@ -147,7 +148,10 @@ TEST(DrumState, SettledBedInsideTheRingWithMovingWalls) {
     const std::size_t next = k + 1 < s.size() ? k + 1 : s.n_agents;
     largest_gap = std::max(largest_gap, (s.r[next] - s.r[k]).norm());
   }
-  EXPECT_LE(largest_gap, d / 2 + 1e-12);
+  // The slurry default: a ring of touching wall particles (spacing d, a hair less so that
+  // a whole number of them closes the ring).
+  EXPECT_LE(largest_gap, d + 1e-12);
+  EXPECT_GT(largest_gap, 0.99 * d);
 }
 
 // Kinetic, contact and gravitational potential energy of the grains.
@@ -305,6 +309,46 @@ TEST(DrumDepthProfile, LinearShearRecoversSurfaceVelocityAndFluidizedDepth) {
   EXPECT_NEAR(p.surface_velocity, Vs * (1 - d / 2 / delta), 1e-9);
   EXPECT_NEAR(p.fluidized_depth, delta, 0.05 * delta);
   EXPECT_LT(p.velocity[40], 0.0);  // deep down the bed moves against the surface flow
+  EXPECT_EQ(p.blocks, 1);
+  EXPECT_EQ(p.fluidized_depth_err, 0.0);  // one block: no spread to tell
+}
+
+// V_s and delta per block of the window, their errors from the blocks' spread: four blocks
+// of beds sheared to delta 20, 25, 30 and 35 mm.
+TEST(DrumDepthProfile, ErrorsOfVsAndDeltaComeFromTheBlocks) {
+  const ModelParams model = slurry_model();
+  const double R = 0.1, d = model.d, omega = 1, Vs = 0.04;
+  double top = -1;
+  hand_bed(R, d, omega, true, [&](const Vec2& r) {
+    top = std::max(top, r.y() + d / 2);
+    return Vec2::Zero();
+  });
+  DepthProfileSums sums;
+  std::vector<double> deltas, surface;
+  for (int block = 0; block < 4; ++block) {
+    const double delta = 0.02 + 0.005 * block;
+    const ParticleState s = hand_bed(R, d, omega, true, [&](const Vec2& r) {
+      return Vec2(-Vs * (1 - (top - r.y()) / delta), 0);
+    });
+    accumulate_depth_profile(sums, s, model, R, omega, 50, block, 4);
+    const DepthProfile alone = [&] {
+      DepthProfileSums one;
+      accumulate_depth_profile(one, s, model, R, omega, 50);
+      return depth_profile(one, R);
+    }();
+    deltas.push_back(alone.fluidized_depth);
+    surface.push_back(alone.surface_velocity);
+  }
+  const DepthProfile p = depth_profile(sums, R);
+  EXPECT_EQ(p.blocks, 4);
+  EXPECT_EQ(p.delta_blocks, 4);
+  double mean = 0, square = 0;
+  for (double x : deltas) mean += x / 4;
+  for (double x : deltas) square += (x - mean) * (x - mean);
+  EXPECT_NEAR(p.fluidized_depth_err, std::sqrt(square / 3 / 4), 1e-12);
+  EXPECT_NEAR(p.fluidized_depth_err, 0.00645 / 2, 0.0005);  // sd of 20 .. 35 mm over 2
+  EXPECT_GT(p.surface_velocity_err, 0.0);
+  EXPECT_NEAR(p.fluidized_depth, 0.0275, 0.003);  // the mean profile's crossing
 }
 
 // --- incline with a dam ---------------------------------------------------------------------
@@ -324,8 +368,9 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
   for (std::size_t k = 0; k < s.n_agents; ++k) {
     EXPECT_GE(s.r[k].x(), d / 2 - 0.02 * d);
     EXPECT_LE(s.r[k].x(), dam.release_length);
-    // The bottom row sits in the pockets between floor particles, sqrt(15)/4 d above them.
-    EXPECT_GE(s.r[k].y(), (std::sqrt(15.0) / 4 - 0.5 - 0.02) * d);
+    // The bottom row sits in the pockets between the touching floor particles, sqrt(3)/2 d
+    // above them.
+    EXPECT_GE(s.r[k].y(), (std::sqrt(3.0) / 2 - 0.5 - 0.02) * d);
     EXPECT_LE(s.r[k].y(), dam.flow_height);
     EXPECT_EQ(s.v[k].norm(), 0.0);
   }
@@ -338,9 +383,9 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
       ++dam_column, dam_top = std::max(dam_top, r.y());
     if (std::abs(r.x() - dam.end_position() - d / 2) < 1e-12) end_top = std::max(end_top, r.y());
   }
-  EXPECT_GE(floor, static_cast<int>((dam.end_position() + d) / (d / 2)));
+  EXPECT_GE(floor, static_cast<int>((dam.end_position() + d) / d));  // touching
   EXPECT_NEAR(floor_end, dam.end_position() + d / 2, 1e-12);
-  EXPECT_GE(dam_column, static_cast<int>(H / (d / 2)));
+  EXPECT_GE(dam_column, static_cast<int>(H / d));
   EXPECT_NEAR(dam_top, H - d / 2, 1e-12);  // the dam's body reaches y = H
   EXPECT_GT(end_top, 1.5 * std::tan(35 * std::numbers::pi / 180) * dam.end_position());
   int roof = 0, back = 0;  // a closed box: the back wall and a roof as high as the end wall
@@ -348,8 +393,8 @@ TEST(DamState, GeometryOfLayerFloorDamAndEndWall) {
     if (std::abs(s.r[k].y() - end_top) < 1e-12) ++roof;
     if (std::abs(s.r[k].x() + d / 2) < 1e-12) ++back;
   }
-  EXPECT_GE(roof, static_cast<int>(dam.end_position() / (d / 2)));
-  EXPECT_GE(back, static_cast<int>(end_top / (d / 2)));
+  EXPECT_GE(roof, static_cast<int>(dam.end_position() / d));
+  EXPECT_GE(back, static_cast<int>(end_top / d));
   ModelParams tilted = model;
   set_incline_gravity(tilted, 35);
   EXPECT_NEAR(tilted.gx, 9.81 * std::sin(35 * std::numbers::pi / 180), 1e-12);
@@ -457,18 +502,23 @@ TEST(SlurryRun, DrumCheckpointResumeIsBitIdentical) {
   const ModelParams model = slurry_model();
   DrumParams drum;
   drum.D = 0.06;
-  drum.rpm = 30;
+  drum.rpm = 30;  // a turn in 2 s
   SlurryControl control;
-  control.equilibration_time = 0.02;
-  control.measurement_time = 0.04;
-  control.sample_interval = 0.01;
+  control.steady_state = false;  // measure from min_turns on
+  control.steady.min_turns = 0.1;
+  control.samples_per_turn = 20;
+  control.delta_blocks = 4;
   SlurryRun whole(model, drum, control);
   while (!whole.advance(3)) {
   }
   const SlurryResult a = whole.result();
   EXPECT_EQ(a.scenario, "drum");
   EXPECT_EQ(a.grains, drum.grain_count(model));
-  EXPECT_EQ(a.series.size(), 6u);
+  EXPECT_EQ(a.series.size(), 22u);  // 2 to min_turns, then one turn of 20
+  EXPECT_NEAR(a.measure_start, 0.2, 1e-3);
+  EXPECT_NEAR(a.measure_end - a.measure_start, 2.0, 1e-3);  // one full turn
+  EXPECT_FALSE(a.converged);
+  EXPECT_EQ(a.depth.blocks, 4);
   EXPECT_NEAR(a.omega, std::numbers::pi, 1e-12);
   EXPECT_NEAR(a.Fr, a.omega * a.omega * 0.03 / 9.81, 1e-12);
   expect_same_result(a, run_in_pieces(model, drum, control, 2));
@@ -478,6 +528,43 @@ TEST(SlurryRun, DrumCheckpointResumeIsBitIdentical) {
   EXPECT_THROW(SlurryRun::resume(model, InclineDamParams{}, control, blob), StateFileError);
   blob[0] ^= 0xFF;
   EXPECT_THROW(SlurryRun::resume(model, drum, control, blob), StateFileError);
+  // Its windows are turns: a drum at rest has none.
+  drum.rpm = 0;
+  EXPECT_THROW(SlurryRun(model, drum, control), ParameterError);
+}
+
+// The drum waits for a steady bed (wall follow and bed angle alike over two windows), then
+// measures a full turn; a rule it cannot meet ends at max_turns, not converged.
+TEST(SlurryRun, DrumMeasuresAFullTurnOnceTheBedIsSteady) {
+  const ModelParams model = slurry_model();
+  DrumParams drum;
+  drum.D = 0.06;
+  drum.rpm = 30;
+  SlurryControl control;
+  control.samples_per_turn = 40;
+  control.steady.min_turns = 0.25;
+  control.steady.window_turns = 0.25;
+  control.steady.max_turns = 2;
+  control.delta_blocks = 4;
+  SlurryRun run(model, drum, control);
+  while (!run.advance(10)) {
+  }
+  const SlurryResult a = run.result();
+  const double turn = 2.0;
+  EXPECT_TRUE(a.converged);
+  EXPECT_GE(a.steady_time, 0.5 * turn - 1e-9);  // two windows of a quarter turn, at least
+  EXPECT_LE(a.steady_time, 2 * turn);
+  EXPECT_NEAR(a.measure_start, a.steady_time, 1e-12);
+  EXPECT_GE(a.measure_end - a.measure_start, turn - 1e-9);
+  control.steady.abs_tol = 0;
+  control.steady.z = 1e-9;  // no two windows agree that closely
+  SlurryRun strict(model, drum, control);
+  while (!strict.advance(10)) {
+  }
+  const SlurryResult b = strict.result();
+  EXPECT_FALSE(b.converged);
+  EXPECT_EQ(b.steady_time, -1);
+  EXPECT_NEAR(b.measure_start, control.steady.max_turns * turn, 0.05 * turn);
 }
 
 TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {
@@ -503,6 +590,51 @@ TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {
   EXPECT_GT(a.Fr, 0.0);
   EXPECT_EQ(a.Fr, a.surface.froude);
   expect_same_result(a, run_in_pieces(model, dam, control, 4));
+}
+
+// A steady feed: the inlet is topped up to h after every sample and grains past the dam
+// leave, so the gauge still sees the stream long after a single release would have passed.
+TEST(SlurryRun, DamFeedKeepsTheStreamFlowing) {
+  const ModelParams model = slurry_model();
+  InclineDamParams dam;
+  dam.flow_height = 0.02;
+  dam.release_length = 0.1;
+  dam.run_length = 0.1;
+  dam.runout_length = 0.05;
+  dam.H_over_h = 0.5;
+  SlurryControl control;
+  control.equilibration_time = 0;
+  control.measurement_time = 0.8;
+  control.sample_interval = 0.02;
+  control.surface_bins = 10;
+  const auto run = [&](double feed) {
+    dam.feed_length = feed;
+    SlurryRun r(model, dam, control);
+    while (!r.advance(10)) {
+    }
+    return r.result();
+  };
+  const SlurryResult once = run(0), fed = run(0.04);
+  const std::size_t released = incline_dam_state(model, dam).n_agents;
+  EXPECT_GT(static_cast<std::size_t>(fed.grains), 0u);
+  double last_fed = 0, last_once = 0;  // the gauge's Fr over the last quarter
+  for (std::size_t k = 3 * fed.series.size() / 4; k < fed.series.size(); ++k) {
+    last_fed += fed.series[k].froude;
+    last_once += once.series[k].froude;
+  }
+  EXPECT_GT(last_fed, 0.0);
+  EXPECT_GT(last_fed, 2 * last_once);
+  const ParticleState& s = fed.final_state;
+  for (std::size_t k = 0; k < s.n_agents; ++k)
+    EXPECT_LE(s.r[k].x(), dam.dam_position() + 2 * model.d) << "grain " << k;
+  // The inlet (40% of the release, 28 lattice sites) still holds grains: topped up, though
+  // the grains accelerating out of it leave it looser than the lattice.
+  int inlet = 0;
+  for (std::size_t k = 0; k < s.n_agents; ++k) inlet += s.r[k].x() < dam.feed_length;
+  EXPECT_GT(inlet, static_cast<int>(released) / 8);
+  // Resumed mid-run, a fed run continues bit for bit.
+  dam.feed_length = 0.04;
+  expect_same_result(fed, run_in_pieces(model, dam, control, 13));
 }
 
 }  // namespace

@@ -53,14 +53,17 @@ TEST(CostEstimate, FixedEquilibrationAndSlurryRuns) {
   RunConfig slurry = crowd(200, 1e-4);
   SlurryConfig grains_config;
   engine::DrumParams drum;
-  drum.N = 200;  // grains, as the scenario gives them
+  drum.N = 200;   // grains, as the scenario gives them
+  drum.rpm = 30;  // a turn in 2 s
   grains_config.scenario = drum;
-  grains_config.control.equilibration_time = 3;
-  grains_config.control.measurement_time = 4;
+  grains_config.control.steady.min_turns = 0.5;
+  grains_config.control.steady.window_turns = 0.5;  // first test after two windows: 1 turn
+  grains_config.control.steady.max_turns = 3;
+  grains_config.control.measurement_turns = 2.5;
   slurry.scenario = grains_config;
   const RunCost grains = run_cost(slurry);
-  EXPECT_DOUBLE_EQ(grains.expected_sim_time_s, 7);
-  EXPECT_DOUBLE_EQ(grains.max_sim_time_s, 7);
+  EXPECT_DOUBLE_EQ(grains.expected_sim_time_s, 7);                     // (1 + 2.5) turns
+  EXPECT_DOUBLE_EQ(grains.max_sim_time_s, 11);                         // (3 + 2.5) turns
   EXPECT_DOUBLE_EQ(grains.expected_particle_steps(), 200 * 7 / 1e-4);  // 1.4e7
 }
 

@@ -12,9 +12,9 @@
 
 #include "expect_message.hpp"
 #include "sweep/orchestrator/config/content_hash.hpp"
-#include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/graph/run_graph.hpp"
+#include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/studies/study_file.hpp"
 
 namespace sweep::orchestrator {
@@ -22,13 +22,24 @@ namespace {
 
 using nlohmann::json;
 
-std::string error_of(const json& model) {
+// A crowd's config with `model`; for a slurry-only key (the grain contact law's), a drum's.
+json config_with(const Parameter& p, const json& model) {
+  json config = {{"model", model}};
+  if (!p.crowd) config["scenario"] = {{"kind", "drum"}, {"rpm", 2.3}};
+  return config;
+}
+
+std::string error_of_config(const json& config) {
   try {
-    parse_run_config(json{{"model", model}}, "t.json");
+    parse_run_config(config, "t.json");
   } catch (const ConfigError& error) {
     return error.what();
   }
   return "";
+}
+
+std::string error_of(const json& model) {
+  return error_of_config(json{{"model", model}});
 }
 
 TEST(ParameterTable, EveryKeyIsAModelKeyWithItsDefaultFromTheEngine) {
@@ -42,8 +53,11 @@ TEST(ParameterTable, EveryKeyIsAModelKeyWithItsDefaultFromTheEngine) {
       EXPECT_EQ(find_parameter(p.per_d), &p);
     }
     EXPECT_EQ(p.get(parsed.sim), p.get(defaults)) << p.name;
+    EXPECT_TRUE(p.crowd || p.slurry) << p.name << " is in no model block";
   }
-  EXPECT_EQ(model_keys(), parameter_keys([](const Parameter&) { return true; }));
+  // A crowd's keys; the grain contact law's are a slurry's only.
+  EXPECT_EQ(model_keys(), parameter_keys([](const Parameter& p) { return p.crowd; }));
+  EXPECT_EQ(std::find(model_keys().begin(), model_keys().end(), "friction"), model_keys().end());
   EXPECT_NE(std::find(model_keys().begin(), model_keys().end(), "crowd_interval"),
             model_keys().end());
 }
@@ -55,10 +69,9 @@ TEST(ParameterTable, EveryEntryParsesAValueOfItsType) {
     if (p.name == "N") value = 100;    // the default 0 means "from density"
     if (p.name == "dt") value = 1e-4;  // the default 0 means "from dt_per_contact"
     if (p.name == "density") continue;
-    json model = {{p.name, value}};
-    EXPECT_EQ(error_of(model), "") << p.name;
-    const RunConfig config = parse_run_config(json{{"model", model}}, "t.json");
-    EXPECT_EQ(p.get(config.sim), value) << p.name;
+    const json config = config_with(p, {{p.name, value}});
+    EXPECT_EQ(error_of_config(config), "") << p.name;
+    EXPECT_EQ(p.get(parse_run_config(config, "t.json").sim), value) << p.name;
   }
 }
 
@@ -70,8 +83,8 @@ TEST(ParameterTable, EveryEntryRejectsAValueOfAnotherType) {
   for (const Parameter& p : parameter_table()) {
     const std::string where = "t.json: /model/" + p.name + ": ";
     const std::string value = wrong.at(p.type).dump();
-    EXPECT_MESSAGE(error_of({{p.name, wrong.at(p.type)}}), where.c_str(), "expected",
-                   value.c_str());
+    EXPECT_MESSAGE(error_of_config(config_with(p, {{p.name, wrong.at(p.type)}})), where.c_str(),
+                   "expected", value.c_str());
   }
 }
 
@@ -101,14 +114,18 @@ TEST(ParameterTable, EveryEntryRejectsAValueOutOfItsRange) {
       {"dt_per_contact", {5, "must be >= 10"}},
       {"skin", {0, "must be in (0, h] m"}},
       {"crowd_interval", {0, "= 0: must be a whole number in [1, 100000] steps"}},
+      {"restitution", {1.5, "must be in (0, 1]"}},
+      {"friction", {-0.1, "must be >= 0"}},
+      {"kt_over_kn", {0, "must be in (0, 10]"}},
   };
   std::size_t checked = 0;
   for (const Parameter& p : parameter_table()) {
     if (p.type == ParameterType::boolean || p.type == ParameterType::vector2) continue;
+    if (p.name == "wall_friction") continue;  // every finite value means something (< 0: mu)
     ASSERT_TRUE(bad.count(p.name)) << "no out-of-range case for " << p.name;
     const Bad& b = bad.at(p.name);
     const std::string where = "t.json: /model/" + p.name + ": ";
-    EXPECT_MESSAGE(error_of({{p.name, b.value}}), where.c_str(), b.allowed);
+    EXPECT_MESSAGE(error_of_config(config_with(p, {{p.name, b.value}})), where.c_str(), b.allowed);
     ++checked;
   }
   EXPECT_EQ(checked, bad.size());
@@ -179,44 +196,46 @@ TEST(ParameterTable, ColumnsFollowTheTable) {
   EXPECT_EQ(std::get<double>(columns.at("dt")), config.sim.time_step());
 }
 
-// Canonical JSON and ids of slurry runs, pinned from the code before the parameter table.
+// Canonical JSON and ids of slurry runs, pinned when the slurry walls became touching (spacing
+// d) and a drum's windows turns (which changed every slurry run id on purpose; the ids of
+// before were pinned here from the code before the parameter table).
 TEST(ParameterTable, SlurryConfigsKeepTheirCanonicalJsonAndIds) {
   const RunConfig drum = parse_run_config(json::parse(R"({
     "model": {"Cv": 0.2},
     "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
-    "run": {"equilibration_time": 1, "measurement_time": 1}})"),
+    "run": {"min_turns": 0.25, "measurement_turns": 2}})"),
                                           "drum.json");
-  EXPECT_EQ(canonical_json(drum).dump(),
-            R"({"model":{"Cv":0.2,"alpha":0.0,"beta":0.0,"d":0.005,"eta":1.0,"g":[0.0,-9.81],"h)"
-            R"(":0.025,"kn":1000.0,"m":0.00016362461737446838,"walls_in_average":true},"run":{")"
-            R"(depth_bins":30,"dt":4.4929253329061893e-05,"equilibration_time":1.0,"measurement)"
-            R"(_time":1.0,"sample_interval":0.05},"scenario":{"D":0.1,"N":164,"fill":0.5,"kind")"
-            R"(:"drum","packing":0.82,"rpm":2.3,"seed":1,"wall_spacing":0.0025}})");
-  EXPECT_EQ(content_hash(canonical_json(drum)), "f5aa8d88cd708c0a");
+  EXPECT_EQ(
+      canonical_json(drum).dump(),
+      R"({"model":{"Cv":0.2,"alpha":0.0,"beta":0.0,"d":0.005,"eta":1.0,"g":[0.0,-9.81],"h":0.025,"kn")"
+      R"(:1000.0,"m":0.00016362461737446838,"walls_in_average":true},"run":{"delta_blocks":10,"depth_)"
+      R"(bins":30,"dt":4.4929253329061893e-05,"max_turns":4.0,"measurement_turns":2.0,"min_turns":0.2)"
+      R"(5,"samples_per_turn":200,"steady_abs_tol":0.02,"steady_state":true,"steady_z":2.0,"window_tu)"
+      R"(rns":0.25},"scenario":{"D":0.1,"N":164,"fill":0.5,"kind":"drum","packing":0.82,"rpm":2.3,"se)"
+      R"(ed":1,"wall_spacing":0.005}})");
+  EXPECT_EQ(content_hash(canonical_json(drum)), "05270a9e1b900604");
   const RunConfig dam = parse_run_config(json::parse(R"({
     "model": {"Cv": 0.1, "h_over_d": 4},
     "scenario": {"kind": "incline_dam", "angle_deg": 35, "flow_height": 0.02, "H_over_h": 1.5},
     "run": {"equilibration_time": 1, "measurement_time": 1, "surface_bins": 40}})"),
                                          "dam.json");
-  EXPECT_EQ(canonical_json(dam).dump(),
-            R"({"model":{"Cv":0.1,"alpha":0.0,"beta":0.0,"d":0.005,"eta":1.0,"h":0.02,"kn":1000)"
-            R"(.0,"m":0.00016362461737446838,"walls_in_average":true},"run":{"dt":4.49292533290)"
-            R"(61893e-05,"equilibration_time":1.0,"measurement_time":1.0,"sample_interval":0.05)"
-            R"(,"surface_bins":40},"scenario":{"H_over_h":1.5,"angle_deg":35.0,"flow_height":0.)"
-            R"(02,"kind":"incline_dam","release_length":1.0,"run_length":1.0,"runout_length":0.)"
-            R"(5,"seed":1,"wall_spacing":0.0025}})");
-  EXPECT_EQ(content_hash(canonical_json(dam)), "60bb26e8f493b400");
-  // Their run ids with the engine of that time; the identity's layout holds.
+  EXPECT_EQ(
+      canonical_json(dam).dump(),
+      R"({"model":{"Cv":0.1,"alpha":0.0,"beta":0.0,"d":0.005,"eta":1.0,"h":0.02,"kn":1000.0,"m":0.000)"
+      R"(16362461737446838,"walls_in_average":true},"run":{"dt":4.4929253329061893e-05,"equilibration)"
+      R"(_time":1.0,"measurement_time":1.0,"sample_interval":0.05,"surface_bins":40},"scenario":{"H_o)"
+      R"(ver_h":1.5,"angle_deg":35.0,"flow_height":0.02,"kind":"incline_dam","release_length":1.0,"ru)"
+      R"(n_length":1.0,"runout_length":0.5,"seed":1,"wall_spacing":0.005}})");
+  EXPECT_EQ(content_hash(canonical_json(dam)), "f3a73b428aa75f00");
+  // Their run ids; the identity's layout holds.
   const auto id = [](const RunConfig& config, const std::string& engine) {
     return content_hash({{"config", canonical_json(config)},
                          {"parent", nullptr},
                          {"impulse", nullptr},
                          {"engine", engine}});
   };
-  const std::string engine_then = "sweep-engine 0.1.0, checkpoint v1, physics v1";
-  EXPECT_EQ(id(drum, engine_then), "112cff680ec9f962");
-  EXPECT_EQ(id(dam, engine_then), "895eb81bd837e3c2");
   EXPECT_EQ(run_identity(drum, "", std::nullopt), id(drum, engine_version()));
+  EXPECT_EQ(run_identity(dam, "", std::nullopt), id(dam, engine_version()));
 }
 
 }  // namespace

@@ -165,18 +165,31 @@ TEST(SlurryControlTable, EveryEntryIsAKeyWithItsDefaultFromTheEngine) {
 }
 
 // parse -> canonical -> parse: every key away from its default (dt given, or dt_per_contact,
-// which the canonical JSON resolves into dt); each scenario keeps its own bins.
+// which the canonical JSON resolves into dt); each scenario keeps its own keys (a drum's
+// windows in turns, an incline's in seconds), the steady-state rule's only while it waits.
 TEST(SlurryControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
-  const json given = {{"dt", 2e-5},
-                      {"equilibration_time", 3},
-                      {"measurement_time", 2},
-                      {"sample_interval", 0.1},
-                      {"depth_bins", 12},
-                      {"surface_bins", 50}};
-  json per_contact = given;
-  per_contact.erase("dt");
-  per_contact["dt_per_contact"] = 40;
-  for (const char* scenario : {kDrum, kDam}) {
+  const json drum_given = {{"dt", 2e-5},
+                           {"min_turns", 0.3},
+                           {"window_turns", 0.3},
+                           {"steady_z", 3},
+                           {"steady_abs_tol", 0.05},
+                           {"max_turns", 3},
+                           {"measurement_turns", 2},
+                           {"samples_per_turn", 100},
+                           {"delta_blocks", 5},
+                           {"depth_bins", 12}};
+  json fixed = drum_given;
+  fixed["steady_state"] = false;
+  const json dam_given = {{"dt", 2e-5},
+                          {"equilibration_time", 3},
+                          {"measurement_time", 2},
+                          {"sample_interval", 0.1},
+                          {"surface_bins", 50}};
+  for (const auto& [scenario, given] :
+       {std::pair{kDrum, drum_given}, std::pair{kDrum, fixed}, std::pair{kDam, dam_given}}) {
+    json per_contact = given;
+    per_contact.erase("dt");
+    per_contact["dt_per_contact"] = 40;
     for (const json& run : {given, per_contact}) {
       const RunConfig first = slurry(scenario, run);
       const engine::SlurryControl& c = first.slurry()->control;
@@ -194,10 +207,14 @@ TEST(SlurryControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
       EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
     }
   }
-  const json drum_run = canonical_json(slurry(kDrum, given)).at("run");
-  const json dam_run = canonical_json(slurry(kDam, given)).at("run");
+  const json drum_run = canonical_json(slurry(kDrum, drum_given)).at("run");
+  const json fixed_run = canonical_json(slurry(kDrum, fixed)).at("run");
+  const json dam_run = canonical_json(slurry(kDam, dam_given)).at("run");
   EXPECT_TRUE(drum_run.contains("depth_bins") && !drum_run.contains("surface_bins"));
+  EXPECT_TRUE(drum_run.contains("window_turns") && !drum_run.contains("measurement_time"));
+  EXPECT_TRUE(fixed_run.contains("min_turns") && !fixed_run.contains("window_turns"));
   EXPECT_TRUE(dam_run.contains("surface_bins") && !dam_run.contains("depth_bins"));
+  EXPECT_TRUE(dam_run.contains("measurement_time") && !dam_run.contains("measurement_turns"));
 }
 
 TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
@@ -207,8 +224,17 @@ TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
       {"equilibration_time", -2},
       {"measurement_time", 0.01},
       {"sample_interval", 1e-7},
-      {"depth_bins", 1},
       {"surface_bins", 1},
+      {"steady_state", "yes"},
+      {"min_turns", -1},
+      {"window_turns", 0},
+      {"steady_z", 0},
+      {"steady_abs_tol", -1},
+      {"max_turns", 0.1},
+      {"measurement_turns", 0.5},
+      {"samples_per_turn", 10},
+      {"delta_blocks", 2000},
+      {"depth_bins", 1},
       {"frame_interval", -0.5},
   };
   std::size_t checked = 0;
@@ -216,12 +242,13 @@ TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
     ASSERT_TRUE(bad.count(p.key)) << "no out-of-range case for " << p.key;
     std::string message;
     try {
-      slurry(kDrum, json{{p.key, bad.at(p.key)}});
+      slurry(p.scenario == "incline_dam" ? kDam : kDrum, json{{p.key, bad.at(p.key)}});
     } catch (const ConfigError& error) {
       message = error.what();
     }
     const std::string where = "t.json: /run/" + p.key + ": ";
-    const std::string allowed = "must be " + p.allowed;
+    const std::string allowed =
+        p.type == ParameterType::boolean ? "expected true or false" : "must be " + p.allowed;
     EXPECT_MESSAGE(message, where.c_str(), allowed.c_str());
     ++checked;
   }
@@ -294,7 +321,7 @@ TEST(ScenarioTables, InclineDamKeysRoundTripAndAreRefusedOutOfRange) {
   const json dam = json::parse(
       R"({"kind": "incline_dam", "angle_deg": 20, "flow_height": 0.03, "release_length": 0.5,
           "run_length": 0.4, "H_over_h": 2, "runout_length": 0.3, "wall_spacing": 0.003,
-          "seed": 9})");
+          "seed": 9, "feed_length": 0.1})");
   check_scenario_table(incline_dam_table(), {dam}, json::parse(kDam),
                        {{"angle_deg", {{"angle_deg", 95}}},
                         {"flow_height", {{"flow_height", 0.001}}},
@@ -303,7 +330,8 @@ TEST(ScenarioTables, InclineDamKeysRoundTripAndAreRefusedOutOfRange) {
                         {"H_over_h", {{"H_over_h", 0}}},
                         {"runout_length", {{"runout_length", 0}}},
                         {"wall_spacing", {{"wall_spacing", -1}}},
-                        {"seed", {{"seed", -1}}}});
+                        {"seed", {{"seed", -1}}},
+                        {"feed_length", {{"feed_length", 5}}}});
   std::vector<std::string> keys = {"kind"};
   for (const auto& p : incline_dam_table()) keys.push_back(p.key);
   EXPECT_EQ(scenario_keys("incline_dam"), keys);

@@ -19,7 +19,7 @@ using nlohmann::json;
 
 const char* kDrum = R"({
   "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
-  "run": {"equilibration_time": 1, "measurement_time": 1}
+  "run": {"min_turns": 0.25, "measurement_turns": 1.5}
 })";
 
 const char* kDam = R"({
@@ -31,7 +31,7 @@ const char* kDam = R"({
 const char* kDrumGrid = R"({
   "name": "drums", "kind": "grid",
   "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
-  "run": {"equilibration_time": 1, "measurement_time": 1},
+  "run": {"min_turns": 0.25},
   "axes": {"Cv": [0.02, 0.2], "Fr": [0.01, 0.1, 1]}
 })";
 
@@ -59,7 +59,10 @@ TEST(SlurryConfig, DrumTakesTheSlurryModelsDefaults) {
   const auto& drum = std::get<engine::DrumParams>(config.slurry()->scenario);
   EXPECT_EQ(drum.D, 0.1);
   EXPECT_EQ(drum.rpm, 2.3);
-  EXPECT_EQ(config.slurry()->control.measurement_time, 1);
+  EXPECT_EQ(config.slurry()->control.measurement_turns, 1.5);
+  EXPECT_EQ(config.slurry()->control.steady.min_turns, 0.25);
+  EXPECT_TRUE(config.slurry()->control.steady_state);
+  EXPECT_EQ(drum.wall_spacing, 0.0);  // the engine's default: touching, d
   EXPECT_EQ(config.particle_count(), drum.grain_count(config.sim.model));
   EXPECT_EQ(config.radius(), 0.05);
 
@@ -93,6 +96,60 @@ TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
   json viscous = json::parse(kDrum);
   viscous["model"]["Cv"] = 0.05;
   EXPECT_NE(run_identity(parse_run_config(viscous, "v"), "", std::nullopt), id);
+}
+
+// A drum's windows are in turns, an incline's in seconds: each refuses the other's keys.
+TEST(SlurryConfig, EachScenarioKindTakesItsOwnWindows) {
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"measurement_time": 5}})"),
+                 "studies/s.json: /run/measurement_time: not a key of this scenario (drum)",
+                 "measurement_turns");
+  EXPECT_MESSAGE(
+      error_of(kDam, R"({"run": {"measurement_turns": 2}})"),
+      "/run/measurement_turns: not a key of this scenario (incline_dam) but of drum runs");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"measurement_turns": 0.5}})"),
+                 "/run/measurement_turns: measurement_turns = 0.5: must be >= 1");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"steady_state": 1}})"),
+                 "/run/steady_state: expected true or false");
+  const RunConfig fixed = parse_run_config(json::parse(R"({"scenario": {"kind": "drum", "rpm": 2.3},
+        "run": {"steady_state": false, "min_turns": 1}})"),
+                                           "f.json");
+  const json run = canonical_json(fixed).at("run");
+  EXPECT_FALSE(fixed.slurry()->control.steady_state);
+  EXPECT_EQ(run.at("min_turns"), 1.0);
+  EXPECT_FALSE(run.contains("window_turns")) << "the rule's keys only while it waits";
+  EXPECT_FALSE(run.contains("measurement_time")) << "the incline's keys stay out";
+  const json dam = canonical_json(parse_run_config(json::parse(kDam), "dam.json")).at("run");
+  EXPECT_FALSE(dam.contains("measurement_turns"));
+  EXPECT_EQ(dam.at("measurement_time"), 1.0);
+}
+
+// The grain contact law's keys: slurries only, out of the canonical JSON while off.
+TEST(SlurryConfig, FrictionAndRestitutionAreSlurryKeysOffByDefault) {
+  const json plain = canonical_json(parse_run_config(json::parse(kDrum), "d.json"));
+  for (const char* key : {"restitution", "friction", "wall_friction", "kt_over_kn"})
+    EXPECT_FALSE(plain.at("model").contains(key)) << key;
+  json rough = json::parse(kDrum);
+  rough["model"] = {{"friction", 0.4}, {"restitution", 0.6}};
+  const RunConfig config = parse_run_config(rough, "r.json");
+  EXPECT_EQ(config.sim.model.friction, 0.4);
+  EXPECT_EQ(config.sim.model.restitution, 0.6);
+  const json model = canonical_json(config).at("model");
+  EXPECT_EQ(model.at("friction"), 0.4);
+  EXPECT_EQ(model.at("restitution"), 0.6);
+  EXPECT_NEAR(model.at("kt_over_kn").get<double>(), 2.0 / 7, 1e-15);
+  EXPECT_FALSE(model.contains("wall_friction")) << "as friction";
+  EXPECT_NE(run_identity(config, "", std::nullopt),
+            run_identity(parse_run_config(json::parse(kDrum), "d.json"), "", std::nullopt));
+  EXPECT_MESSAGE(error_of(kDrum, R"({"model": {"restitution": 1.5}})"),
+                 "/model/restitution: restitution = 1.5: must be in (0, 1]");
+  // A crowd has no such keys.
+  try {
+    parse_run_config(json{{"model", {{"friction", 0.3}}}}, "c.json");
+    ADD_FAILURE() << "a crowd took friction";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("/model/friction: unknown key"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(SlurryConfig, TheScenarioTypeSaysTheKind) {
@@ -187,8 +244,8 @@ TEST(SlurryConfig, BadScenarioInputNamesThePathAndWhatIsAllowed) {
   EXPECT_MESSAGE(error_of(kDrum, R"({"model": {"Cv": -1}})"), "/model/Cv: Cv = -1");
   EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"depth_bin": 3}})"),
                  "/run/depth_bin: unknown key 'depth_bin' (did you mean 'depth_bins'?)");
-  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"steady_state": false}})"),
-                 "/run/steady_state: unknown key");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"steady": false}})"),
+                 "/run/steady: unknown key 'steady'", "steady_state");
   EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"depth_bins": 0}})"),
                  "/run/depth_bins: = 0: must be >= 1");
   EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"dt": 0.01, "dt_per_contact": 20}})"),

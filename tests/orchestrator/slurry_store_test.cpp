@@ -37,6 +37,14 @@ DrumResult fake_drum(engine::DrumRegime regime, double Fr) {
   r.depth.count = {5, 6, 0};
   r.depth.surface_velocity = 0.04;
   r.depth.fluidized_depth = 0.02;
+  r.depth.surface_velocity_err = 0.002;
+  r.depth.fluidized_depth_err = 0.003;
+  r.depth.blocks = 10;
+  r.depth.delta_blocks = 9;
+  r.converged = true;
+  r.steady_time = 1.5;
+  r.measure_start = 1.5;
+  r.measure_end = 1.5 + 2 * M_PI / r.omega;  // one turn
   for (int i = 0; i < 4; ++i) {
     engine::SlurrySample s;
     s.t = 0.05 * i;
@@ -82,7 +90,7 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
   const auto study = parse_study(json::parse(R"({
     "name": "drums", "kind": "grid",
     "scenario": {"kind": "drum", "D": 0.1, "fill": 0.5, "rpm": 2.3},
-    "run": {"equilibration_time": 1, "measurement_time": 1},
+    "run": {"min_turns": 0.25},
     "axes": {"Cv": [0.02, 0.2], "Fr": [0.01, 1]}
   })"),
                                  "drums.json");
@@ -124,6 +132,20 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
   ASSERT_EQ(view.rows.size(), 1u);
   EXPECT_EQ(*view.rows[0][2], "centrifuging");
   EXPECT_EQ(*view.rows[0][3], id);
+  // The measurement with its errors, and whether and when the bed was steady.
+  EXPECT_EQ(scalar(store,
+                   "SELECT V_s || ' ' || V_s_err || ' ' || fluidized_depth || ' ' || "
+                   "fluidized_depth_err || ' ' || blocks || ' ' || delta_blocks || ' ' || "
+                   "converged || ' ' || round(turns_measured, 9) FROM drum_measures"),
+            "0.04 0.002 0.02 0.003 10 9 1 1.0");
+  EXPECT_EQ(scalar(store, "SELECT converged || ' ' || steady_time_s FROM runs WHERE run_id = '" +
+                              id + "'"),
+            "1 1.5");
+  EXPECT_EQ(scalar(store,
+                   "SELECT seeds || ' ' || delta || ' ' || (delta_spread IS NULL) || ' ' || "
+                   "wall_spacing || ' ' || regimes FROM drum_depth_summary"),
+            "1 0.02 1 0.005 centrifuging");
+  EXPECT_EQ(scalar(store, "SELECT delta_thesis IS NULL FROM drum_depth_summary"), "1");
 
   // Twice is refused, not duplicated; without profiles and samples only the results.
   EXPECT_THROW(store.record(graph.node(1), fake_drum(engine::DrumRegime::rolling, 1), 1, 1,
@@ -136,6 +158,38 @@ TEST(SlurryStore, DrumRunsRoundTripAndFillTheRegimeView) {
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM final_states"), "1");
   EXPECT_EQ(scalar(store, "SELECT COUNT(*) FROM drum_regimes"), "2");
   EXPECT_EQ(store.integrity_check(), "ok");
+}
+
+// The drum's depth-profile summary over seeds: mean and sample spread of delta.
+TEST(SlurryStore, DepthSummaryGivesMeanAndSpreadOverSeeds) {
+  ScratchDir dir;
+  Store store(dir.file("s.db"), Store::Access::read_write);
+  const auto study = parse_study(json::parse(R"({
+    "name": "liao", "kind": "grid",
+    "scenario": {"kind": "drum", "rpm": 2.3},
+    "seeds": [1, 2, 3],
+    "axes": {"Cv": [0.02]}
+  })"),
+                                 "liao.json");
+  const RunGraph graph = study->expand({});
+  store.register_study(study->definition(), graph);
+  ASSERT_EQ(graph.size(), 3u);
+  const double deltas[] = {0.02, 0.03, 0.025};
+  for (std::size_t k = 0; k < 3; ++k) {
+    DrumResult r =
+        fake_drum(k == 1 ? engine::DrumRegime::slipping : engine::DrumRegime::rolling, 0);
+    r.slurry.depth.fluidized_depth = deltas[k];
+    r.slurry.drum_metrics.wall_follow = 0.8 + 0.05 * static_cast<double>(k);
+    store.record(graph.node(k), r, 1, 1, OutputOptions{}, false);
+  }
+  EXPECT_EQ(scalar(store,
+                   "SELECT seeds || ' ' || round(delta, 9) || ' ' || round(delta_spread, 9) || ' ' "
+                   "|| round(wall_follow, 9) || ' ' || round(wall_follow_spread, 9) || ' ' || "
+                   "steady_runs || ' ' || regimes FROM drum_depth_summary WHERE study = 'liao'"),
+            "3 0.025 0.005 0.85 0.05 3 rolling,slipping");
+  // Liao's drum (D = 0.2 m at 2.3 rpm): the thesis' delta beside the model's.
+  EXPECT_EQ(scalar(store, "SELECT delta_thesis FROM drum_depth_summary WHERE study = 'liao'"),
+            "0.027");
 }
 
 TEST(SlurryStore, DamRunsFillTheFroudeViewAndFreeSurfaces) {
@@ -186,7 +240,7 @@ TEST(SlurryRuns, StopAndResumeFromTheCheckpointIsExactAndTheSchedulerRecordsIt) 
   auto study = parse_study(json::parse(R"({
     "name": "tiny-drum", "kind": "grid",
     "scenario": {"kind": "drum", "D": 0.06, "fill": 0.4, "Fr": 0.3},
-    "run": {"equilibration_time": 0.2, "measurement_time": 0.2, "sample_interval": 0.02},
+    "run": {"steady_state": false, "min_turns": 0.1, "samples_per_turn": 20},
     "axes": {"Cv": [0.02, 2]}
   })"),
                            "tiny-drum.json");

@@ -48,7 +48,7 @@ TEST_F(SlurryFigures, RegimeMapHoldsEveryDrumRunOnce) {
   }
   // 2 Cv x 2 Fr, each in exactly one regime's series.
   EXPECT_EQ(points,
-            (std::set<std::pair<double, double>>{{0.02, 0.1}, {0.02, 2}, {2, 0.1}, {2, 2}}));
+            (std::set<std::pair<double, double>>{{0.02, 0.1}, {0.02, 3}, {20, 0.1}, {20, 3}}));
   EXPECT_TRUE(contains(map->gnuplot, "with labels"));
   EXPECT_FALSE(drum_regime_map_figure(db(), "tiny-dam"));
 }

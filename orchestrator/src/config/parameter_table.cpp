@@ -89,6 +89,26 @@ std::vector<Parameter> build_table() {
     w->type = ParameterType::boolean;
     w->slurry = true;
   }
+  // The grain contact law beyond the thesis (slurries only, off by default): left out of
+  // the canonical JSON at the values that switch it off, so that such runs keep their ids.
+  for (const Law& law :
+       {Law{"restitution", &engine::ModelParams::restitution, "", "in (0, 1]", false},
+        Law{"friction", &engine::ModelParams::friction, "", ">= 0", false},
+        Law{"wall_friction", &engine::ModelParams::wall_friction, "",
+            ">= 0, or < 0 for friction's value", false},
+        Law{"kt_over_kn", &engine::ModelParams::kt_over_kn, "", "in (0, 10]", false}}) {
+    Parameter* p = add(model_field(law.field), law.name, law.unit, law.allowed);
+    p->axis = p->slurry = true;
+    p->crowd = false;
+    const double off = engine::ModelParams{}.*law.field;
+    const bool spring = law.field == &engine::ModelParams::kt_over_kn;
+    p->canonical = [field = law.field, off, spring](const SimulationParams& s) {
+      // kt matters only with friction; the others only away from their default.
+      const bool used =
+          spring ? s.model.friction > 0 || s.model.wall_friction > 0 : s.model.*field != off;
+      return used ? json(s.model.*field) : json();
+    };
+  }
   {
     Parameter g;
     g.get = [](const SimulationParams& s) { return json{s.model.gx, s.model.gy}; };
@@ -261,12 +281,17 @@ SlurryControlParameter slurry_field(T engine::SlurryControl::*field) {
 std::vector<SlurryControlParameter> build_slurry_control_table() {
   std::vector<SlurryControlParameter> t;
   const auto add = [&t](SlurryControlParameter p, std::string key, std::string unit,
-                        std::string allowed) {
+                        std::string allowed, std::string scenario = "") {
     p.key = std::move(key);
     p.unit = std::move(unit);
     p.allowed = std::move(allowed);
+    p.scenario = std::move(scenario);
     t.push_back(std::move(p));
     return &t.back();
+  };
+  const auto whole = [](SlurryControlParameter* p, std::int64_t min) {
+    p->type = ParameterType::whole;
+    p->min_whole = min;
   };
   using engine::SlurryControl;
   {
@@ -279,29 +304,60 @@ std::vector<SlurryControlParameter> build_slurry_control_table() {
   }
   add(slurry_field(&SlurryControl::dt_per_contact), "dt_per_contact", "", ">= 10")->canonical =
       [](const RunConfig&) { return json(); };  // resolved into dt
-  add(slurry_field(&SlurryControl::equilibration_time), "equilibration_time", "s", ">= 0 s");
-  add(slurry_field(&SlurryControl::measurement_time), "measurement_time", "s",
-      ">= sample_interval");
-  add(slurry_field(&SlurryControl::sample_interval), "sample_interval", "s", ">= dt");
-  // The bins of the other scenario are left out of its canonical JSON.
-  const auto bins = [](SlurryControlParameter* p, ScenarioKind kind) {
-    p->type = ParameterType::whole;
-    p->min_whole = 1;
-    const auto field = p->canonical;
-    p->canonical = [field, kind](const RunConfig& c) {
-      return c.kind() == kind ? field(c) : json();
+  // The incline's windows in seconds.
+  const std::string dam = "incline_dam", drum = "drum";
+  add(slurry_field(&SlurryControl::equilibration_time), "equilibration_time", "s", ">= 0 s", dam);
+  add(slurry_field(&SlurryControl::measurement_time), "measurement_time", "s", ">= sample_interval",
+      dam);
+  add(slurry_field(&SlurryControl::sample_interval), "sample_interval", "s", ">= dt", dam);
+  whole(
+      add(slurry_field(&SlurryControl::surface_bins), "surface_bins", "bins", "in [2, 10000]", dam),
+      1);
+  // A drum's in turns: its steady-state rule (engine::DrumSteadyRule), then the window.
+  add(slurry_field(&SlurryControl::steady_state), "steady_state", "", "true or false", drum)->type =
+      ParameterType::boolean;
+  const auto steady = [](double engine::DrumSteadyRule::*field) {
+    SlurryControlParameter p;
+    p.get = [field](const SlurryControl& c) { return json(c.steady.*field); };
+    p.set = [field](SlurryControl& c, const json& v) { c.steady.*field = v.get<double>(); };
+    // Only while the run waits for its steady state (min_turns is its equilibration else).
+    p.canonical = [field](const RunConfig& c) {
+      const SlurryControl& control = c.slurry()->control;
+      return control.steady_state || field == &engine::DrumSteadyRule::min_turns
+                 ? json(control.steady.*field)
+                 : json();
     };
+    return p;
   };
-  bins(add(slurry_field(&SlurryControl::depth_bins), "depth_bins", "bins", "in [2, 10000]"),
-       ScenarioKind::drum);
-  bins(add(slurry_field(&SlurryControl::surface_bins), "surface_bins", "bins", "in [2, 10000]"),
-       ScenarioKind::incline_dam);
+  add(steady(&engine::DrumSteadyRule::min_turns), "min_turns", "turns", ">= 0 turns", drum);
+  add(steady(&engine::DrumSteadyRule::window_turns), "window_turns", "turns", "> 0 turns", drum);
+  add(steady(&engine::DrumSteadyRule::z), "steady_z", "", "> 0", drum);
+  add(steady(&engine::DrumSteadyRule::abs_tol), "steady_abs_tol", "", ">= 0", drum);
+  add(steady(&engine::DrumSteadyRule::max_turns), "max_turns", "turns", ">= min_turns", drum);
+  add(slurry_field(&SlurryControl::measurement_turns), "measurement_turns", "turns", ">= 1", drum);
+  whole(add(slurry_field(&SlurryControl::samples_per_turn), "samples_per_turn", "samples",
+            "in [20, 100000]", drum),
+        1);
+  whole(add(slurry_field(&SlurryControl::delta_blocks), "delta_blocks", "blocks", "in [1, 1000]",
+            drum),
+        1);
+  whole(add(slurry_field(&SlurryControl::depth_bins), "depth_bins", "bins", "in [2, 10000]", drum),
+        1);
   // Frames change no result; left out at 0 so that runs without them keep their ids.
   add(slurry_field(&SlurryControl::frame_interval), "frame_interval", "s", ">= 0 s (0: no frames)")
       ->canonical = [](const RunConfig& c) {
     const double interval = c.slurry()->control.frame_interval;
     return interval == 0 ? json() : json(interval);
   };
+  // A key of one scenario kind is in that kind's canonical JSON only.
+  for (SlurryControlParameter& p : t) {
+    if (p.scenario.empty()) continue;
+    const auto field = p.canonical;
+    const ScenarioKind kind = *scenario_kind_named(p.scenario);
+    p.canonical = [field, kind](const RunConfig& c) {
+      return c.kind() == kind ? field(c) : json();
+    };
+  }
   return t;
 }
 
@@ -322,13 +378,14 @@ ScenarioParameter<Scenario> scenario_field(T Scenario::*field, std::string key, 
   return p;
 }
 
-// wall_spacing 0 means d/2; the canonical JSON holds the spacing the run uses.
+// wall_spacing 0 means d (engine::slurry_wall_spacing); the canonical JSON holds the
+// spacing the run uses.
 template <typename Scenario>
 ScenarioParameter<Scenario> wall_spacing_of() {
   ScenarioParameter<Scenario> w =
       scenario_field(&Scenario::wall_spacing, "wall_spacing", "m", "in (0, d");
   w.canonical = [](const Scenario& s, const engine::ModelParams& m) {
-    return json(s.wall_spacing > 0 ? s.wall_spacing : m.d / 2);
+    return json(s.wall_spacing > 0 ? s.wall_spacing : engine::slurry_wall_spacing(m));
   };
   return w;
 }
@@ -376,6 +433,13 @@ std::vector<ScenarioParameter<engine::InclineDamParams>> build_incline_dam_table
   t.push_back(scenario_field(&InclineDamParams::runout_length, "runout_length", "m", ">= 4 d"));
   t.push_back(wall_spacing_of<InclineDamParams>());
   t.push_back(scenario_field(&InclineDamParams::seed, "seed", "", ">= 0"));
+  // Left out at 0 (one release, no feed).
+  ScenarioParameter<InclineDamParams> feed =
+      scenario_field(&InclineDamParams::feed_length, "feed_length", "m", "in [0, release_length");
+  feed.canonical = [](const InclineDamParams& d, const engine::ModelParams&) {
+    return d.feed_length > 0 ? json(d.feed_length) : json();
+  };
+  t.push_back(std::move(feed));
   return t;
 }
 

@@ -89,7 +89,7 @@ void parse_parameters(const json& j, bool slurry, engine::SimulationParams& sim,
                       const std::string& file, const std::string& path) {
   const engine::SimulationParams defaults = sim;
   for (const Parameter& p : parameter_table()) {
-    if (slurry && !p.slurry) continue;
+    if (slurry ? !p.slurry : !p.crowd) continue;
     if (!p.per_d.empty()) reject_both(j, p.name, p.per_d, file, path);
     if (!p.exclusive_with.empty()) reject_both(j, p.name, p.exclusive_with, file, path);
     if (!p.per_d.empty() && j.contains(p.per_d)) {
@@ -166,8 +166,6 @@ engine::RunControl parse_run(const json& j, const std::string& file, const std::
 
 // Kept apart from the crowd's ModelParams parsing: another default set (slurry_model()) and
 // no arena; "g" is the drum's gravity, while the incline's comes from its angle.
-// Another default set (slurry_model()) and no arena; "g" is the drum's gravity, while the
-// incline's comes from its angle.
 engine::ModelParams parse_slurry_model(const json& j, const std::string& file,
                                        const std::string& path, bool gravity_allowed) {
   if (j.contains("g") && !gravity_allowed)
@@ -245,16 +243,26 @@ json canonical_scenario(const std::vector<ScenarioParameter<Scenario>>& table,
   return object;
 }
 
-// Reads a slurry run's "run" block with the slurry run-control table.
-engine::SlurryControl parse_slurry_run(const json& j, const std::string& file,
-                                       const std::string& path) {
+// Reads a slurry run's "run" block with the slurry run-control table; a key of the other
+// scenario kind (a drum's turns, the incline's seconds) is refused.
+engine::SlurryControl parse_slurry_run(const json& j, const std::string& kind,
+                                       const std::string& file, const std::string& path) {
   engine::SlurryControl c;
   for (const SlurryControlParameter& p : slurry_control_table()) {
     if (!p.exclusive_with.empty()) reject_both(j, p.key, p.exclusive_with, file, path);
     if (!j.contains(p.key)) continue;
     const std::string key_path = join_path(path, p.key);
+    if (!p.scenario.empty() && p.scenario != kind)
+      fail(file, key_path,
+           "not a key of this scenario (" + kind + ") but of " + p.scenario +
+               " runs: a drum's windows are in turns (min_turns, measurement_turns, ...), an "
+               "incline_dam's in seconds (equilibration_time, measurement_time)");
     if (p.type == ParameterType::whole) {
       p.set(c, json(whole_at(p.min_whole, p.max_whole, "", j.at(p.key), file, key_path)));
+      continue;
+    }
+    if (p.type == ParameterType::boolean) {
+      p.set(c, json(bool_at(j, p.key, false, file, path)));
       continue;
     }
     const double x = number_at(j, p.key, 0, file, path);
@@ -295,7 +303,7 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
   const bool drum = scenario_kind_named(kind) == ScenarioKind::drum;
   engine::ModelParams model = parse_slurry_model(model_j, file, model_path, drum);
   SlurryConfig slurry;
-  slurry.control = parse_slurry_run(run_j, file, run_path);
+  slurry.control = parse_slurry_run(run_j, kind, file, run_path);
   try {
     engine::validate(model);
     if (drum) {
@@ -323,7 +331,8 @@ json canonical_slurry_json(const RunConfig& config) {
   const engine::ModelParams& m = config.sim.model;
   json model = json::object();
   for (const Parameter& p : parameter_table())
-    if (p.slurry && p.type != ParameterType::vector2) model[p.name] = p.canonical(config.sim);
+    if (p.slurry && p.type != ParameterType::vector2)
+      if (json value = p.canonical(config.sim); !value.is_null()) model[p.name] = std::move(value);
   json run = json::object();
   for (const SlurryControlParameter& p : slurry_control_table())
     if (json value = p.canonical(config); !value.is_null()) run[p.key] = std::move(value);
@@ -365,7 +374,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 const std::vector<std::string>& model_keys() {
   static const std::vector<std::string> keys =
-      parameter_keys([](const Parameter&) { return true; });
+      parameter_keys([](const Parameter& p) { return p.crowd; });
   return keys;
 }
 
@@ -629,7 +638,7 @@ json canonical_json(const RunConfig& config) {
   // nlohmann::json objects keep keys sorted, so dump() is canonical.
   json model = json::object();
   for (const Parameter& p : parameter_table())
-    if (json value = p.canonical(s); !value.is_null()) model[p.name] = std::move(value);
+    if (json value = p.canonical(s); p.crowd && !value.is_null()) model[p.name] = std::move(value);
   json run = json::object();
   for (const RunControlParameter& p : run_control_table()) {
     if (p.group.empty()) {

@@ -129,7 +129,8 @@ RunOutcome drive(const RunNode& node, RunStateStore& store, RunActivity& activit
   const double frame_interval =
       slurry ? slurry->control.frame_interval : node.config.control().frame_interval;
   const double sample_interval =
-      slurry ? slurry->control.sample_interval : node.config.control().sample_interval;
+      slurry ? engine::sample_interval(slurry->control, slurry->scenario, node.config.sim.model)
+             : node.config.control().sample_interval;
   const auto started = clock::now();
   RunOutcome outcome;
   double earlier_wall_s = 0;

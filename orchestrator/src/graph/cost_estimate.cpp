@@ -15,9 +15,10 @@ RunCost run_cost(const RunConfig& config) {
   cost.agents = config.particle_count();
   cost.dt_s = config.sim.time_step();
   if (const SlurryConfig* slurry = config.slurry()) {
-    // A fixed window: equilibrate, then measure.
-    const engine::SlurryControl& s = slurry->control;
-    cost.expected_sim_time_s = cost.max_sim_time_s = s.equilibration_time + s.measurement_time;
+    // The dam's fixed times; a drum's turns, steady at the rule's first test or its cap.
+    const engine::ModelParams& m = config.sim.model;
+    cost.expected_sim_time_s = engine::expected_sim_time(slurry->control, slurry->scenario, m);
+    cost.max_sim_time_s = engine::max_sim_time(slurry->control, slurry->scenario, m);
     return cost;
   }
   const engine::RunControl& c = config.control();

@@ -292,6 +292,29 @@ void add_frames_and_provenance(SqliteConnection& db) {
   db.execute(kTablesV3);
 }
 
+// Layout 4: a drum run's measurement as a physicist reports it: V_s and delta with their
+// errors over blocks of the window, and whether and when the bed was steady.
+constexpr const char* kTablesV4 = R"sql(
+CREATE TABLE IF NOT EXISTS drum_measures (
+  run_id              TEXT PRIMARY KEY,
+  V_s                 REAL,
+  V_s_err             REAL,
+  fluidized_depth     REAL,
+  fluidized_depth_err REAL,
+  blocks              INTEGER,
+  delta_blocks        INTEGER,
+  converged           INTEGER,
+  steady_time_s       REAL,
+  measure_start_s     REAL,
+  measure_end_s       REAL,
+  turns_measured      REAL
+);
+)sql";
+
+void add_drum_measures(SqliteConnection& db) {
+  db.execute(kTablesV4);
+}
+
 struct Migration {
   int to;  ///< the layout it leads to, from to - 1
   std::function<void(SqliteConnection&)> apply;
@@ -299,7 +322,8 @@ struct Migration {
 
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> steps = {{2, add_parameter_columns},
-                                               {3, add_frames_and_provenance}};
+                                               {3, add_frames_and_provenance},
+                                               {4, add_drum_measures}};
   return steps;
 }
 

@@ -40,7 +40,8 @@ void insert_slurry_run(SqliteConnection& db, const RunNode& node) {
         .bind(":rpm", drum->rpm > 0 ? drum->rpm : omega * 60 / (2 * M_PI))
         .bind(":Fr", Fr)
         .bind(":omega", omega)
-        .bind(":wall_spacing", drum->wall_spacing > 0 ? drum->wall_spacing : model.d / 2)
+        .bind(":wall_spacing",
+              drum->wall_spacing > 0 ? drum->wall_spacing : engine::slurry_wall_spacing(model))
         .bind(":seed", static_cast<std::int64_t>(drum->seed));
   } else {
     const auto& dam = std::get<engine::InclineDamParams>(slurry.scenario);
@@ -52,11 +53,18 @@ void insert_slurry_run(SqliteConnection& db, const RunNode& node) {
         .bind(":dam_height", dam.dam_height())
         .bind(":dam_position", dam.dam_position())
         .bind(":runout_length", dam.runout_length)
-        .bind(":wall_spacing", dam.wall_spacing > 0 ? dam.wall_spacing : model.d / 2)
+        .bind(":wall_spacing",
+              dam.wall_spacing > 0 ? dam.wall_spacing : engine::slurry_wall_spacing(model))
         .bind(":seed", static_cast<std::int64_t>(dam.seed));
   }
-  q.bind(":equilibration_time_s", slurry.control.equilibration_time)
-      .bind(":measurement_time_s", slurry.control.measurement_time)
+  // A drum's windows are in turns: the shortest equilibration and the window in seconds.
+  const bool drum = std::holds_alternative<engine::DrumParams>(slurry.scenario);
+  const double turn =
+      drum ? 2 * M_PI / std::abs(std::get<engine::DrumParams>(slurry.scenario).omega(model)) : 0.0;
+  q.bind(":equilibration_time_s",
+         drum ? slurry.control.steady.min_turns * turn : slurry.control.equilibration_time)
+      .bind(":measurement_time_s",
+            drum ? slurry.control.measurement_turns * turn : slurry.control.measurement_time)
       .bind(":scenario_json", canonical.at("scenario").dump());
   q.run();
 }
@@ -70,14 +78,17 @@ void record_slurry(SqliteConnection& db, const RunNode& node, const engine::Slur
     SqliteStatement q = db.prepare(std::string(R"sql(
       UPDATE runs SET status = 'done', error = NULL, finished = )sql") +
                                    kNow + R"sql(,
-        wall_s = ?2, threads = ?3, steps = ?4, sim_time_s = ?5, converged = 1, N = ?6
+        wall_s = ?2, threads = ?3, steps = ?4, sim_time_s = ?5, converged = ?7, N = ?6,
+        steady_time_s = ?8
         WHERE run_id = ?1)sql");
     q.bind(1, id)
         .bind(2, wall_s)
         .bind(3, threads)
         .bind(4, static_cast<std::int64_t>(result.steps))
         .bind(5, result.final_state.time)
-        .bind(6, result.grains);
+        .bind(6, result.grains)
+        .bind(7, result.converged ? 1 : 0)
+        .bind(8, result.steady_time >= 0 ? finite(result.steady_time) : std::nullopt);
     q.run();
   }
   {
@@ -110,6 +121,29 @@ void record_slurry(SqliteConnection& db, const RunNode& node, const engine::Slur
         .bind(17, if_dam(f.froude))
         .bind(18, drum ? std::optional<double>() : std::optional<double>(f.dead_zone ? 1 : 0))
         .bind(19, if_dam(f.dead_zone_length));
+    q.run();
+  }
+  if (drum) {
+    SqliteStatement q = db.prepare(R"sql(
+      INSERT INTO drum_measures (run_id, V_s, V_s_err, fluidized_depth, fluidized_depth_err,
+        blocks, delta_blocks, converged, steady_time_s, measure_start_s, measure_end_s,
+        turns_measured)
+      VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12))sql");
+    const engine::DepthProfile& p = result.depth;
+    const double turns =
+        (result.measure_end - result.measure_start) * std::abs(result.omega) / (2 * M_PI);
+    q.bind(1, id)
+        .bind(2, finite(p.surface_velocity))
+        .bind(3, finite(p.surface_velocity_err))
+        .bind(4, finite(p.fluidized_depth))
+        .bind(5, finite(p.fluidized_depth_err))
+        .bind(6, p.blocks)
+        .bind(7, p.delta_blocks)
+        .bind(8, result.converged ? 1 : 0)
+        .bind(9, result.steady_time >= 0 ? finite(result.steady_time) : std::nullopt)
+        .bind(10, finite(result.measure_start))
+        .bind(11, finite(result.measure_end))
+        .bind(12, finite(turns));
     q.run();
   }
   if (output.profiles && drum) {

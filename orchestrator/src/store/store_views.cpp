@@ -125,7 +125,8 @@ ORDER BY sr.study, s.D, s.fill, r.Cv, s.Fr, r.seed;
 CREATE VIEW dam_froude AS
 SELECT sr.study, r.Cv, s.H_over_h, s.angle_deg, s.flow_height, s.dam_height, r.seed,
        res.froude AS Fr, res.incoming_height, res.incoming_speed, res.dead_zone,
-       res.dead_zone_length, res.grains, r.run_id
+       res.dead_zone_length, res.grains, r.run_id,
+       COALESCE(json_extract(s.scenario_json, '$.feed_length'), 0) AS feed_length
 FROM study_runs sr
 JOIN runs r ON r.run_id = sr.run_id
 JOIN slurry_runs s ON s.run_id = r.run_id AND s.scenario = 'incline_dam'
@@ -178,13 +179,57 @@ FROM b
 ORDER BY study, direction, mode, u, seed;
 )sql";
 
+// ---- Slurry: a drum's depth-profile summary over seeds --------------------------------
+// One row per study and drum (all its parameters but the seed): how many seeds, the mean
+// and spread (sample standard deviation, NULL for one seed) of delta, V_s, wall_follow and
+// the bed angle, the mean of the runs' own errors of delta, how many runs were steady, and
+// the regimes seen; beside delta, the thesis' for Liao's drum (D = 0.2 m at 2.3 rpm: 27 mm).
+constexpr const char* kSlurrySummaryViews = R"sql(
+CREATE VIEW drum_depth_summary AS
+WITH m AS (
+  SELECT sr.study, r.Cv, s.Fr, s.rpm, s.D, s.fill, s.wall_spacing,
+         json_extract(r.config_json, '$.model.friction') AS friction,
+         json_extract(r.config_json, '$.model.restitution') AS restitution,
+         r.seed, res.regime, res.wall_follow, res.bed_angle, dm.V_s, dm.fluidized_depth,
+         dm.fluidized_depth_err, dm.converged, dm.turns_measured
+  FROM study_runs sr
+  JOIN runs r ON r.run_id = sr.run_id
+  JOIN slurry_runs s ON s.run_id = r.run_id AND s.scenario = 'drum'
+  JOIN slurry_results res ON res.run_id = r.run_id
+  JOIN drum_measures dm ON dm.run_id = r.run_id)
+SELECT study, Cv, Fr, rpm, D, fill, wall_spacing, friction, restitution,
+       COUNT(*) AS seeds,
+       AVG(fluidized_depth) AS delta,
+       CASE WHEN COUNT(*) > 1 THEN SQRT(MAX(0, (SUM(fluidized_depth * fluidized_depth)
+         - SUM(fluidized_depth) * SUM(fluidized_depth) / COUNT(*)) / (COUNT(*) - 1))) END
+         AS delta_spread,
+       AVG(fluidized_depth_err) AS delta_err_mean,
+       CASE WHEN ABS(D - 0.2) < 1e-9 AND ABS(rpm - 2.3) < 1e-9 THEN 0.027 END AS delta_thesis,
+       AVG(V_s) AS V_s,
+       CASE WHEN COUNT(*) > 1 THEN SQRT(MAX(0, (SUM(V_s * V_s) - SUM(V_s) * SUM(V_s) / COUNT(*))
+         / (COUNT(*) - 1))) END AS V_s_spread,
+       AVG(wall_follow) AS wall_follow,
+       CASE WHEN COUNT(*) > 1 THEN SQRT(MAX(0, (SUM(wall_follow * wall_follow)
+         - SUM(wall_follow) * SUM(wall_follow) / COUNT(*)) / (COUNT(*) - 1))) END
+         AS wall_follow_spread,
+       AVG(bed_angle) AS bed_angle,
+       SUM(converged) AS steady_runs,
+       MIN(turns_measured) AS turns_measured,
+       GROUP_CONCAT(DISTINCT regime) AS regimes
+FROM m
+GROUP BY study, Cv, Fr, rpm, D, fill, wall_spacing, friction, restitution
+ORDER BY study, D, fill, wall_spacing, friction, Cv, Fr;
+)sql";
+
 }  // namespace
 
 void create_views(SqliteConnection& db) {
   for (const char* view : {"drum_regimes", "dam_froude", "hysteresis", "critical_points",
-                           "phase_map", "phase_boundary", "impulse_thresholds"})
+                           "phase_map", "phase_boundary", "impulse_thresholds",
+                           "drum_depth_summary"})
     db.execute(std::string("DROP VIEW IF EXISTS ") + view);
   db.execute(kViews);
+  db.execute(kSlurrySummaryViews);
   db.execute(critical_points_view());
   db.execute(phase_boundary_view());
 }

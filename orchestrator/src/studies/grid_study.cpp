@@ -29,7 +29,7 @@ const std::vector<std::string>& GridStudy::keys() {
 
 const std::vector<std::string>& GridStudy::axis_keys() {
   static const std::vector<std::string> keys =
-      parameter_keys([](const Parameter& p) { return p.axis; });
+      parameter_keys([](const Parameter& p) { return p.axis && p.crowd; });
   return keys;
 }
 

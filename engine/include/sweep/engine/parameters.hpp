@@ -26,6 +26,17 @@ struct ModelParams {
   /// Angular velocity of the wall particles about the origin [rad/s], counter-clockwise
   /// positive (a rotating drum); 0: walls stay where they are.
   double wall_omega = 0.0;
+  // Grain contacts beyond the thesis (docs/model.md "Contact damping and friction"), off by
+  // default so that the thesis' equations stay the default: a normal dashpot giving the
+  // coefficient of restitution e, and Coulomb friction on a tangential spring with history,
+  // which makes the particles turn (spheres' moment of inertia, m d^2 / 10).
+  double restitution = 1.0;     ///< e in (0, 1]: 1 = no normal damping
+  double friction = 0.0;        ///< mu between two grains (>= 0; 0: frictionless)
+  double wall_friction = -1;    ///< mu between a grain and a wall particle; < 0: = friction
+  double kt_over_kn = 2.0 / 7;  ///< tangential spring stiffness kt / kn (> 0)
+
+  /// True when the grain contact law (damping or friction) acts besides the thesis' one.
+  bool grain_contacts() const { return restitution < 1 || friction > 0 || wall_friction > 0; }
 
   /// Duration of a head-on agent-agent contact, pi sqrt(m_eff/kn) with m_eff = m/2 [s].
   double contact_time() const;

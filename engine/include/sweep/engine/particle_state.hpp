@@ -9,6 +9,14 @@ namespace sweep::engine {
 
 using Vec2 = Eigen::Vector2d;
 
+/// The tangential spring of one contact of the grain contact law (ModelParams::friction):
+/// particles i < j (original indices) and the spring's stretch [m].
+struct TangentialSpring {
+  std::uint32_t i = 0, j = 0;
+  Vec2 stretch = Vec2::Zero();
+  bool operator==(const TangentialSpring&) const = default;
+};
+
 /// Agents occupy indices [0, n_agents); wall particles follow. Walls are fixed unless a
 /// scenario moves them; their velocity enters the crowd average.
 struct ParticleState {
@@ -21,6 +29,12 @@ struct ParticleState {
   /// Crowd velocity v_c of each agent at the last refresh, for a run whose v_c is refreshed
   /// every crowd_interval > 1 steps (empty otherwise): a resumed run holds the same v_c.
   std::vector<Vec2> vc;
+  /// With the grain contact law (ModelParams::grain_contacts()): each particle's angular
+  /// velocity [rad/s, counter-clockwise +] and acceleration, and the tangential springs of the
+  /// contacts, in (i, j) order; empty otherwise. A resumed run carries them on bit for bit.
+  std::vector<double> w;
+  std::vector<double> alpha;  ///< angular accelerations of the last force evaluation [rad/s^2]
+  std::vector<TangentialSpring> springs;
   std::size_t n_agents = 0;
   double time = 0.0;      ///< simulated time [s]
   std::int64_t step = 0;  ///< steps taken since the run started

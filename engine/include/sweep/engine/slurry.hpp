@@ -24,6 +24,16 @@ namespace sweep::engine {
 /// eta = 1, h = 5 d, g = (0, -9.81) m/s^2.
 ModelParams slurry_model();
 
+/// The default centre spacing of a slurry's wall particles: d, a ring (or line) of touching
+/// particles, the plain reading of the thesis' "fixed particles with the same diameter as
+/// the particles" (docs/model.md "Walls of a slurry"). Crowds keep d/2. With frictionless
+/// grains the wall's bumps are the bed's only grip: spacing d/2 lets Liao's drum slip
+/// where spacing d makes it roll. No grain passes between two touching wall particles: it
+/// would have to overlap each by d/2, against kn d/2 per contact.
+inline double slurry_wall_spacing(const ModelParams& model) {
+  return model.d;
+}
+
 // ---------------------------------------------------------------------------------------
 // Rotating drum
 
@@ -34,7 +44,7 @@ struct DrumParams {
   int N = 0;                ///< grains; 0 = round(fill * packing * D^2 / d^2)
   double rpm = 0;           ///< drum speed [rev/min]; give rpm or Fr, not both
   double Fr = 0;            ///< Froude number omega^2 (D/2) / |g|
-  double wall_spacing = 0;  ///< wall particle spacing [m]; 0 = d/2
+  double wall_spacing = 0;  ///< wall particle spacing [m]; 0 = slurry_wall_spacing(), d
   std::uint64_t seed = 1;   ///< seed of the initial placement
 
   /// Angular velocity [rad/s] (counter-clockwise) from rpm or Fr.
@@ -87,8 +97,14 @@ struct DepthProfile {
   std::vector<double> depth;     ///< bin centres, depth below the free surface [m]
   std::vector<double> velocity;  ///< mean velocity along the surface, downhill + [m/s]
   std::vector<double> count;     ///< grains per sample in the bin
-  double surface_velocity = 0;   ///< V_s: velocity of the top bin [m/s]
-  double fluidized_depth = 0;    ///< delta: depth where the velocity first crosses 0 [m]
+  /// V_s: mean velocity along the surface of the top grain layer (centres less than d below
+  /// the free surface, in the strip) [m/s], and its standard error over the blocks.
+  double surface_velocity = 0, surface_velocity_err = 0;
+  /// delta: depth where the mean-velocity profile first crosses 0 below V_s [m] (0: it does
+  /// not), and its standard error over the blocks in which it crosses (0 with fewer than 2).
+  double fluidized_depth = 0, fluidized_depth_err = 0;
+  int blocks = 0;        ///< blocks of consecutive samples the window was split into
+  int delta_blocks = 0;  ///< of them, those whose profile crosses 0
 };
 
 /// The bed's free surface, found from the bed's geometry alone: the direction from the
@@ -105,15 +121,21 @@ BedSurface find_bed_surface(const ParticleState& state, const ModelParams& model
                             double omega);
 
 /// The sums behind a DepthProfile, one sample at a time (SlurryRun keeps them in its
-/// checkpoint). Bins of equal width over depths [0, R].
+/// checkpoint), per block of consecutive samples (block-major: block k's bins are
+/// [k bins, (k + 1) bins)). Bins of equal width over depths [0, R].
 struct DepthProfileSums {
+  int bins = 0, blocks = 0;
   std::vector<double> count;     ///< grains per bin, summed over samples
   std::vector<double> velocity;  ///< their velocity along the surface (downhill +), summed
-  double samples = 0;
+  std::vector<double> layer_count, layer_velocity;  ///< per block: the top grain layer's
+  std::vector<double> samples;                      ///< per block
 };
+/// Adds one sample to block `block` of `blocks` (all the same for a run).
 void accumulate_depth_profile(DepthProfileSums& sums, const ParticleState& state,
-                              const ModelParams& model, double R, double omega, int bins);
-/// V_s is the velocity of the topmost bin holding grains; delta is found by linear
+                              const ModelParams& model, double R, double omega, int bins,
+                              int block = 0, int blocks = 1);
+/// The profile of all blocks together; V_s and delta from it, their errors from the spread
+/// of the blocks' own values (standard error of the mean). delta is found by linear
 /// interpolation between the centres of the first bins on either side of the sign change.
 DepthProfile depth_profile(const DepthProfileSums& sums, double R);
 
@@ -127,8 +149,12 @@ struct InclineDamParams {
   double run_length = 1.0;      ///< distance from the layer's front to the dam [m]
   double H_over_h = 1.0;        ///< dam height over h [-]
   double runout_length = 0.5;   ///< floor beyond the dam, closed by an end wall [m]
-  double wall_spacing = 0;      ///< [m]; 0 = d/2
+  double wall_spacing = 0;      ///< [m]; 0 = slurry_wall_spacing(), d
   std::uint64_t seed = 1;
+  /// A steady feed instead of one surge: > 0, the length [m] of an inlet at the upstream end
+  /// that is topped up to the layer's height h with grains at rest after every sample, while
+  /// grains that have passed the dam leave; 0, the layer is released once (a dam break).
+  double feed_length = 0;
 
   double dam_height() const { return H_over_h * flow_height; }
   /// Position of the dam along the incline [m] (the layer starts at x = 0).
@@ -151,6 +177,12 @@ void validate(const InclineDamParams& dam, const ModelParams& model);
 /// a gate at its front, which is then removed (a dam break). Gravity comes from
 /// set_incline_gravity() (SlurryRun does so).
 ParticleState incline_dam_state(const ModelParams& model, const InclineDamParams& dam);
+
+/// The steady feed (dam.feed_length > 0), applied after a sample: grains beyond the dam's
+/// column (x > dam_position() + 2 d) leave, and every empty site of the initial layer's
+/// lattice over the inlet [0, feed_length) below h (no centre within d) gets a grain at rest.
+/// Returns whether the particles changed (their springs follow their new indices).
+bool feed_and_drain(ParticleState& state, const ModelParams& model, const InclineDamParams& dam);
 
 /// g rotated into the incline's frame: (|g| sin angle, -|g| cos angle).
 void set_incline_gravity(ModelParams& model, double angle_deg, double g = 9.81);
@@ -226,17 +258,46 @@ inline double scenario_skin(const ModelParams& model) {
   return model.d;
 }
 
+/// A drum's steady state (docs/model.md "Drum: steady state and windows"): from min_turns
+/// on, the last two windows of window_turns each have means of wall_follow and of
+/// bed_angle [rad] that agree within max(abs_tol, z x their combined block-mean standard
+/// errors), as the crowd's rule does for V and the speed; by max_turns it is measured
+/// anyway (converged = false).
+struct DrumSteadyRule {
+  double min_turns = 0.5;
+  double window_turns = 0.25;
+  double z = 2;
+  double abs_tol = 0.02;
+  double max_turns = 4;
+};
+
 struct SlurryControl {
   double dt = 0;  ///< [s]; 0 = contact_time / dt_per_contact
   double dt_per_contact = 20;
-  double equilibration_time = 20;  ///< [s] before measuring (drum: from rest)
-  double measurement_time = 20;    ///< [s]
-  double sample_interval = 0.05;   ///< [s]
+  double equilibration_time = 20;  ///< [s] dam: from the release to the window
+  double measurement_time = 20;    ///< [s] dam
+  double sample_interval = 0.05;   ///< [s] dam
   int depth_bins = 30;             ///< drum: bins of the depth profile over [0, R]
   int surface_bins = 60;           ///< dam: bins along the incline
   double frame_interval = 0;       ///< [s] between frames kept for export (0: none; as RunControl)
+  // A drum's windows are in turns of the drum, 2 pi / omega, whatever its speed.
+  bool steady_state = true;  ///< drum: wait for `steady` (false: measure from min_turns on)
+  DrumSteadyRule steady;
+  double measurement_turns = 1;  ///< drum: the window, at least one full turn
+  int samples_per_turn = 200;    ///< drum
+  int delta_blocks = 10;         ///< drum: blocks of the window for the errors of V_s, delta
 };
 void validate(const SlurryControl& control, const ModelParams& model);
+
+/// Seconds between samples: the dam's sample_interval, a drum's turn / samples_per_turn
+/// (rounded to whole steps by the run).
+double sample_interval(const SlurryControl& control, const SlurryScenario& scenario,
+                       const ModelParams& model);
+/// Simulated time a run takes [s]: expected (a drum steady at its first test) and at most.
+double expected_sim_time(const SlurryControl& control, const SlurryScenario& scenario,
+                         const ModelParams& model);
+double max_sim_time(const SlurryControl& control, const SlurryScenario& scenario,
+                    const ModelParams& model);
 
 struct SlurrySample {
   double t = 0;
@@ -253,8 +314,11 @@ struct SlurryResult {
   int grains = 0;
   DrumMetrics drum_metrics;  ///< drum: time means over the window
   DrumRegime regime = DrumRegime::rolling;
-  DepthProfile depth;          ///< drum
-  FreeSurfaceProfile surface;  ///< dam
+  DepthProfile depth;                         ///< drum
+  FreeSurfaceProfile surface;                 ///< dam
+  bool converged = false;                     ///< drum: steady-state rule met (dam: true)
+  double steady_time = -1;                    ///< drum: [s] when it was met (-1: never)
+  double measure_start = 0, measure_end = 0;  ///< [s] the window
   std::vector<SlurrySample> series;
   std::int64_t steps = 0;
   ParticleState final_state;

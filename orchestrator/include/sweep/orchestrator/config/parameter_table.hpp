@@ -55,6 +55,7 @@ struct Parameter {
   bool axis = false;                   ///< may be a grid axis
   bool chainable = false;              ///< runs along it may start from each other's state
   bool slurry = false;                 ///< also in a slurry run's "model" block
+  bool crowd = true;                   ///< in a crowd run's "model" block (false: slurry only)
 
   /// The parameter's value in the engine's parameters (as JSON of its type).
   std::function<nlohmann::json(const engine::SimulationParams&)> get;
@@ -115,12 +116,15 @@ const RunControlParameter* find_run_control_parameter(const std::string& engine_
 struct SlurryControlParameter {
   std::string key;
   std::string unit;                          ///< "" for numbers without one
-  ParameterType type = ParameterType::real;  ///< real or whole
+  ParameterType type = ParameterType::real;  ///< real, whole or boolean
   /// What is allowed, worded as engine::validate() says it after "must be ".
   std::string allowed;
   std::int64_t min_whole = 0, max_whole = INT32_MAX;  ///< whole numbers only
   bool positive_when_given = false;  ///< given explicitly it must be > 0 (0 means derived)
   std::string exclusive_with;        ///< another key that sets the same thing, or ""
+  /// The one scenario kind whose runs take it ("drum": the windows in turns, "incline_dam":
+  /// in seconds), or "" for both; only that kind's runs have it in their canonical JSON.
+  std::string scenario;
 
   std::function<nlohmann::json(const engine::SlurryControl&)> get;
   std::function<void(engine::SlurryControl&, const nlohmann::json&)> set;

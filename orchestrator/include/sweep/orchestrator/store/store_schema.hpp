@@ -11,7 +11,7 @@ class SqliteConnection;
 /// Layout version (PRAGMA user_version, and meta.schema_version): older databases are
 /// migrated at a read-write open, newer ones refused.
 ///   1: the first layout; 2: runs.crowd_interval; 3: frames, run_provenance.
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 
 /// The layout version `db` holds: 0 for an empty database. A database of layout 1 written
 /// before user_version was kept says so in meta.schema_version. Throws StoreError for an
