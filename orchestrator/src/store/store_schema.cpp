@@ -309,6 +309,27 @@ void add_result_statistics(SqliteConnection& db) {
       db.execute("ALTER TABLE results ADD COLUMN " + definition);
   }
   store_detail::fill_result_statistics(db);
+// Layout 5: a drum run's measurement as a physicist reports it: V_s and delta with their
+// errors over blocks of the window, and whether and when the bed was steady.
+constexpr const char* kTablesV5 = R"sql(
+CREATE TABLE IF NOT EXISTS drum_measures (
+  run_id              TEXT PRIMARY KEY,
+  V_s                 REAL,
+  V_s_err             REAL,
+  fluidized_depth     REAL,
+  fluidized_depth_err REAL,
+  blocks              INTEGER,
+  delta_blocks        INTEGER,
+  converged           INTEGER,
+  steady_time_s       REAL,
+  measure_start_s     REAL,
+  measure_end_s       REAL,
+  turns_measured      REAL
+);
+)sql";
+
+void add_drum_measures(SqliteConnection& db) {
+  db.execute(kTablesV5);
 }
 
 struct Migration {
@@ -317,8 +338,10 @@ struct Migration {
 };
 
 const std::vector<Migration>& migrations() {
-  static const std::vector<Migration> steps = {
-      {2, add_parameter_columns}, {3, add_frames_and_provenance}, {4, add_result_statistics}};
+  static const std::vector<Migration> steps = {{2, add_parameter_columns},
+                                               {3, add_frames_and_provenance},
+                                               {4, add_result_statistics},
+                                               {5, add_drum_measures}};
   return steps;
 }
 
