@@ -309,6 +309,8 @@ void add_result_statistics(SqliteConnection& db) {
       db.execute("ALTER TABLE results ADD COLUMN " + definition);
   }
   store_detail::fill_result_statistics(db);
+}
+
 // Layout 5: a drum run's measurement as a physicist reports it: V_s and delta with their
 // errors over blocks of the window, and whether and when the bed was steady.
 constexpr const char* kTablesV5 = R"sql(
