@@ -19,6 +19,12 @@ FROM dam_froude
 WHERE study = ?1
 ORDER BY Cv, H_over_h, seed)sql";
 
+const char* const kDrumDeltaSql = R"sql(SELECT Cv, Fr, rpm, wall_spacing, friction, seeds, delta,
+       delta_spread, delta_err_mean, delta_thesis, wall_follow, wall_follow_spread, regimes
+FROM drum_depth_summary
+WHERE study = ?1
+ORDER BY wall_spacing, friction, Fr, Cv)sql";
+
 namespace {
 
 const char* const kSlurryRunsSql = R"sql(SELECT r.run_id, r.Cv, s.scenario, s.Fr, s.rpm,
@@ -211,6 +217,53 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using 3:4 with linespoints lc "
        << i + 1 << " pt 7 ps 0.6 notitle";
   gp << "\nunset multiplot\n";
+  figure.gnuplot = gp.str();
+  return figure;
+}
+
+std::optional<Figure> drum_delta_figure(const ResultsDatabase& db, const std::string& study) {
+  const SqlRows rows = db.query(kDrumDeltaSql, {study});
+  if (rows.empty()) return std::nullopt;
+  Figure figure;
+  figure.name = "drum_delta";
+  figure.title = study + ": fluidized depth delta over the seeds";
+  figure.caption =
+      "The fluidized depth delta (where the mean velocity profile below the free surface "
+      "first crosses zero) against Cv: the mean over the seeds with their spread (sample "
+      "standard deviation; none for a single seed), one curve per drum speed, wall spacing "
+      "and friction (view drum_depth_summary). Dashed: the thesis' 27 mm for Liao's drum "
+      "(fig. 4.2), where the study runs it.";
+  figure.sql = kDrumDeltaSql;
+  figure.sql_parameters = {study};
+  std::map<std::string, DataSeries> groups;
+  std::vector<double> Cv;
+  bool liao = false;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double mu = rows.number(i, "friction").value_or(0);
+    const std::string title = "Fr " + display_number(rows.number_or_nan(i, "Fr")) + ", walls " +
+                              display_number(rows.number_or_nan(i, "wall_spacing") * 1000) +
+                              " mm, mu " + display_number(mu);
+    auto [it, fresh] = groups.try_emplace(title);
+    if (fresh) it->second = DataSeries{title, {"Cv_Pa_s", "delta_mm", "spread_mm", "seeds"}, {}};
+    const double spread = rows.number(i, "delta_spread").value_or(0);
+    it->second.rows.push_back({rows.number_or_nan(i, "Cv"), 1000 * rows.number_or_nan(i, "delta"),
+                               1000 * spread, rows.number_or_nan(i, "seeds")});
+    Cv.push_back(rows.number_or_nan(i, "Cv"));
+    liao = liao || rows.number(i, "delta_thesis").has_value();
+  }
+  std::ostringstream gp;
+  gp << "set xlabel 'Cv [Pa s]'\nset ylabel 'delta [mm]'\n"
+     << log_scale_if_wide("x", Cv)
+     << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\nset key outside right top\nplot ";
+  std::size_t k = 0;
+  for (auto& [title, series] : groups) {
+    const std::size_t index = figure.add_series(std::move(series));
+    gp << (k ? ", \\\n     " : "") << "data index " << index << " using 1:2:3 with yerrorlines lc "
+       << k + 1 << " pt 7 title " << gnuplot_quote(figure.series[index].title);
+    ++k;
+  }
+  if (liao) gp << ", \\\n     27 with lines dt 2 lc rgb 'black' title 'thesis: 27 mm'";
+  gp << "\n";
   figure.gnuplot = gp.str();
   return figure;
 }

@@ -110,6 +110,7 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
       err << "warning: " << study.name << ": --runs " << skipped << "\n";
     if (scenario == orchestrator::ScenarioKind::drum) {
       keep(drum_regime_map_figure(db, study.name));
+      keep(drum_delta_figure(db, study.name));
       keep(depth_profile_figure(db, study.name, readme.chosen_runs));
     } else {
       keep(dam_froude_figure(db, study.name));

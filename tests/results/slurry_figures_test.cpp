@@ -53,6 +53,27 @@ TEST_F(SlurryFigures, RegimeMapHoldsEveryDrumRunOnce) {
   EXPECT_FALSE(drum_regime_map_figure(db(), "tiny-dam"));
 }
 
+// delta over the seeds against Cv: one curve per drum speed (and wall spacing, friction),
+// each point a row of drum_depth_summary; no thesis line off Liao's drum.
+TEST_F(SlurryFigures, DeltaOverTheSeedsHasOneCurvePerDrum) {
+  const auto figure = drum_delta_figure(db(), "tiny-drum");
+  ASSERT_TRUE(figure);
+  ASSERT_EQ(figure->series.size(), 2u);  // Fr 0.1 and 3, touching walls, frictionless
+  std::size_t points = 0;
+  for (const DataSeries& s : figure->series) {
+    EXPECT_TRUE(contains(s.title, "walls 5 mm, mu 0")) << s.title;
+    for (const auto& row : s.rows) {
+      EXPECT_EQ(row[3], 1.0);  // one seed each
+      EXPECT_EQ(row[2], 0.0);  // so no spread
+      ++points;
+    }
+  }
+  EXPECT_EQ(points, 4u);
+  EXPECT_TRUE(contains(figure->gnuplot, "yerrorlines"));
+  EXPECT_FALSE(contains(figure->gnuplot, "27 with lines"));
+  EXPECT_FALSE(drum_delta_figure(db(), "tiny-dam"));
+}
+
 TEST_F(SlurryFigures, VelocityDepthProfilesScaleByTheirSurfaceVelocity) {
   std::vector<std::string> skipped;
   const std::vector<ChosenRun> runs = choose_slurry_runs(db(), "tiny-drum", {}, skipped);

@@ -29,6 +29,9 @@ std::vector<ChosenRun> choose_slurry_runs(const ResultsDatabase& db, const std::
 
 /// Regime of each drum run over (Cv, Fr), coloured and labelled by regime.
 std::optional<Figure> drum_regime_map_figure(const ResultsDatabase& db, const std::string& study);
+/// delta against Cv, the mean and spread over the seeds, one curve per (Fr, wall spacing,
+/// friction); the thesis' 27 mm where the study runs Liao's drum.
+std::optional<Figure> drum_delta_figure(const ResultsDatabase& db, const std::string& study);
 /// V/V_s vs y/delta, and velocity [m/s] vs depth [m], one curve per run.
 std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std::string& study,
                                            const std::vector<ChosenRun>& runs);
@@ -38,6 +41,7 @@ std::optional<Figure> dam_froude_figure(const ResultsDatabase& db, const std::st
 std::vector<Figure> free_surface_figures(const ResultsDatabase& db, const std::string& study);
 
 extern const char* const kDrumRegimeSql;
+extern const char* const kDrumDeltaSql;
 extern const char* const kDamFroudeSql;
 
 }  // namespace sweep::results
