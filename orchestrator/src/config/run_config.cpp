@@ -257,12 +257,10 @@ engine::SlurryControl parse_slurry_run(const json& j, const std::string& kind,
            "not a key of this scenario (" + kind + ") but of " + p.scenario +
                " runs: a drum's windows are in turns (min_turns, measurement_turns, ...), an "
                "incline_dam's in seconds (equilibration_time, measurement_time)");
-    if (p.type == ParameterType::whole) {
-      p.set(c, json(whole_at(p.min_whole, p.max_whole, "", j.at(p.key), file, key_path)));
-      continue;
-    }
-    if (p.type == ParameterType::boolean) {
-      p.set(c, json(bool_at(j, p.key, false, file, path)));
+    if (p.type != ParameterType::real) {
+      p.set(c, p.type == ParameterType::whole
+                   ? json(whole_at(p.min_whole, p.max_whole, "", j.at(p.key), file, key_path))
+                   : json(bool_at(j, p.key, false, file, path)));
       continue;
     }
     const double x = number_at(j, p.key, 0, file, path);
