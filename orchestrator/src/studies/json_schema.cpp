@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "sweep/orchestrator/config/parameter_table.hpp"
+#include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/studies/hysteresis_study.hpp"
 #include "sweep/orchestrator/studies/impulse_bisection_study.hpp"
-#include "sweep/orchestrator/config/parameter_table.hpp"
-#include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
 #include "sweep/orchestrator/studies/study_file.hpp"
 
@@ -164,9 +164,12 @@ json study_key_schema(const std::string& key) {
   if (key == "directions") return {{"type", "array"}, {"minItems", 1}, {"items", direction}};
   if (key == "axes") {
     std::vector<std::string> axes = GridStudy::axis_keys();
+    const auto add = [&axes](const std::string& axis) {
+      if (std::find(axes.begin(), axes.end(), axis) == axes.end()) axes.push_back(axis);
+    };
+    for (const std::string& axis : GridStudy::slurry_model_axis_keys()) add(axis);
     for (const std::string& kind : scenario_kinds())
-      for (const std::string& axis : GridStudy::scenario_axis_keys(kind))
-        if (std::find(axes.begin(), axes.end(), axis) == axes.end()) axes.push_back(axis);
+      for (const std::string& axis : GridStudy::scenario_axis_keys(kind)) add(axis);
     return {{"type", "object"},
             {"minProperties", 1},
             {"propertyNames", {{"enum", axes}}},
