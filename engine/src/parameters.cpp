@@ -44,8 +44,8 @@ void validate(const ModelParams& m) {
   require(m.restitution > 0 && m.restitution <= 1, "restitution", m.restitution,
           "must be in (0, 1] (1: no damping)");
   require(m.friction >= 0 && std::isfinite(m.friction), "friction", m.friction, "must be >= 0");
-  require(std::isfinite(m.wall_friction), "wall_friction", m.wall_friction,
-          "must be >= 0, or < 0 for the grains' friction");
+  require(std::isfinite(m.wall_friction) && m.wall_friction >= -1, "wall_friction", m.wall_friction,
+          "must be >= 0, or in [-1, 0) for the grains' friction");
   require(m.kt_over_kn > 0 && m.kt_over_kn <= 10, "kt_over_kn", m.kt_over_kn, "must be in (0, 10]");
 }
 

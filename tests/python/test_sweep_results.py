@@ -232,7 +232,7 @@ class Checkpoint(unittest.TestCase):
             run = subprocess.Popen(
                 [SWEEP, "run", STUDY, "--db", db_path, "--jobs", "1", "--set", "R_over_d=[4]",
                  "--set", "Cv=[0.5]", "--set", "directions=[\"forward\"]",
-                 "--set", "run.measurement_time=600"],
+                 "--set", "run.measurement_time=100000"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             deadline = time.monotonic() + 60
             started = False

@@ -28,8 +28,7 @@ CROWD = {"name": "bounds", "kind": "grid", "axes": {"v0": [0.1]},
 STEADY = {"name": "bounds", "kind": "grid", "axes": {"v0": [0.1]}, "model": {"R_over_d": 4},
           "run": {"steady_state": {}, "measurement_time": 1}}
 DRUM = {"name": "bounds", "kind": "grid", "axes": {"Cv": [0.02]},
-        "scenario": {"kind": "drum", "D": 0.1, "rpm": 10, "packing": 0.8},
-        "run": {"equilibration_time": 0.1, "measurement_time": 0.1}}
+        "scenario": {"kind": "drum", "D": 0.1, "rpm": 10, "packing": 0.8}, "run": {}}
 DAM = {"name": "bounds", "kind": "grid", "axes": {"Cv": [0.02]},
        "scenario": {"kind": "incline_dam"},
        "run": {"equilibration_time": 0.1, "measurement_time": 0.1}}
@@ -54,7 +53,11 @@ RELATIVE = {("model", "R"), ("model", "h"), ("run", "measurement_time"),
             ("steady_state", "window"), ("steady_state", "max_time"),
             ("slurry run", "measurement_time"), ("slurry run", "sample_interval"),
             ("drum", "D"), ("drum", "fill"), ("incline_dam", "H_over_h"), ("incline_dam", "flow_height"), ("incline_dam", "release_length"),
-            ("incline_dam", "run_length"), ("incline_dam", "runout_length")}
+            ("incline_dam", "run_length"), ("incline_dam", "runout_length"),
+            ("slurry run", "max_turns"), ("slurry run", "window_turns")}
+# Keys of the model block that only slurry runs take (the grain contact law): tried on a drum.
+SLURRY_MODEL = {"restitution", "friction", "wall_friction", "kt_over_kn"}
+INCLINE_RUN = {"equilibration_time", "measurement_time", "surface_bins"}
 failures = []
 checked = 0
 
@@ -111,11 +114,15 @@ with tempfile.TemporaryDirectory(prefix="sweep-bounds-") as tmp:
             values, inside = outside(s)
             if not values:
                 failures.append(f"{block}/{key}: a number without a bound")
+            key_study = DRUM if block == "model" and key in SLURRY_MODEL else study
+            # A drum's windows are in turns: the windows in seconds are the incline's keys.
+            if block == "slurry run" and key in INCLINE_RUN:
+                key_study = DAM
             pointer = "/" + "/".join(where + [key])
             # sweep names a per-d spelling by the key it sets (R_over_d -> /model/R).
             other = "/" + "/".join(where + [SAME.get(key, key)])
             for value, end in inside:
-                doc = with_value(study, where, key, value)
+                doc = with_value(key_study, where, key, value)
                 errors = [e.message for e in validator.iter_errors(doc)
                           if list(e.absolute_path) == where + [key]]
                 if errors:
@@ -130,7 +137,7 @@ with tempfile.TemporaryDirectory(prefix="sweep-bounds-") as tmp:
                                     f"refused by sweep: {err.strip()[:200]}")
             for value in values:
                 checked += 1
-                doc = with_value(study, where, key, value)
+                doc = with_value(key_study, where, key, value)
                 if validator.is_valid(doc):
                     failures.append(f"{block}/{key} = {value}: the schema accepts it")
                 code, err = sweep_on(tmp, doc)
