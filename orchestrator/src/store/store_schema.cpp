@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "store_units.hpp"
 #include "store_result_statistics.hpp"
+#include "store_units.hpp"
 #include "store_views.hpp"
 #include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"

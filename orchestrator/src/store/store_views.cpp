@@ -228,10 +228,10 @@ ORDER BY study, D, fill, wall_spacing, friction, Cv, Fr;
 }  // namespace
 
 void create_views(SqliteConnection& db) {
-  for (const char* view : {"drum_regimes", "dam_froude", "hysteresis", "critical_points",
-                           "phase_map", "phase_boundary", "impulse_thresholds", "transition_points",
-                           "critical_point_ensembles", "loop_widths", "ordering_times",
-                           "drum_depth_summary"})
+  for (const char* view :
+       {"drum_regimes", "dam_froude", "hysteresis", "critical_points", "phase_map",
+        "phase_boundary", "impulse_thresholds", "transition_points", "critical_point_ensembles",
+        "loop_widths", "ordering_times", "drum_depth_summary"})
     db.execute(std::string("DROP VIEW IF EXISTS ") + view);
   db.execute(kViews);
   db.execute(kSlurrySummaryViews);
