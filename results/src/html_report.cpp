@@ -11,6 +11,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "html_escape.hpp"
+
 namespace sweep::results {
 namespace {
 
@@ -30,29 +32,6 @@ std::string render_markdown(const std::string& markdown) {
   std::string text(html);
   std::free(html);
   return text;
-}
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // The <svg> element of a file gnuplot wrote (no XML prolog or doctype), its ids and the
@@ -104,7 +83,7 @@ std::string html_report(const std::string& markdown, const std::string& title,
   }
   page += body.substr(copied);
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-         escaped(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + page +
+         html_escaped(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + page +
          "</body>\n</html>\n";
 }
 

@@ -29,37 +29,13 @@
 // Eigen's headers.
 #include <httplib.h>
 
+#include "html_escape.hpp"
+
 namespace sweep::results {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string url_part(const std::string& text) {
   std::string out;
@@ -77,7 +53,7 @@ std::string url_part(const std::string& text) {
 }
 
 std::string page(const std::string& title, const std::string& body, const std::string& script) {
-  return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape(title) +
+  return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + html_escaped(title) +
          " - sweep</title><style>body{font-family:sans-serif;margin:1.5em}"
          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
          "font-size:90%}th{background:#eee}pre{background:#f6f6f6;padding:8px}"
@@ -112,15 +88,15 @@ std::string eta_text(const json& s) {
 std::string count_cells(const json& s, const std::string& key) {
   std::string out;
   for (const char* status : kStatuses)
-    out += "<td id=\"" + escape(key) + "-" + status + "\" class=\"count-" + status + "\">" +
+    out += "<td id=\"" + html_escaped(key) + "-" + status + "\" class=\"count-" + status + "\">" +
            std::to_string(s["runs"][status].get<long>()) + "</td>";
   const std::string total =
       std::to_string(s["registered"].get<long>()) +
       (s["at_most"].is_null() ? "" : " (at most " + s["at_most"].dump() + ")");
-  out += "<td id=\"" + escape(key) + "-total\">" + escape(total) + "</td>";
-  out += "<td id=\"" + escape(key) + "-eta\">" + escape(eta_text(s)) + "</td>";
-  out +=
-      "<td id=\"" + escape(key) + "-updated\">" + escape(s["updated"].get<std::string>()) + "</td>";
+  out += "<td id=\"" + html_escaped(key) + "-total\">" + html_escaped(total) + "</td>";
+  out += "<td id=\"" + html_escaped(key) + "-eta\">" + html_escaped(eta_text(s)) + "</td>";
+  out += "<td id=\"" + html_escaped(key) + "-updated\">" +
+         html_escaped(s["updated"].get<std::string>()) + "</td>";
   return out;
 }
 
@@ -168,13 +144,13 @@ class StudyServer {
   std::string index() {
     const json st = status();
     std::string body =
-        "<h1>Studies in " + escape(options_.db_path) + "</h1><p id=\"writer\">" +
+        "<h1>Studies in " + html_escaped(options_.db_path) + "</h1><p id=\"writer\">" +
         (st["writer_active"].get<bool>() ? "a sweep run is writing now" : "no sweep run active") +
         "</p><table><tr><th>study</th><th>kind</th>" + count_header() + "</tr>";
     for (const json& s : st["studies"]) {
       const std::string name = s["name"];
-      body += "<tr><td><a href=\"/study/" + url_part(name) + "\">" + escape(name) +
-              "</a></td><td>" + escape(s["kind"].get<std::string>()) + "</td>" +
+      body += "<tr><td><a href=\"/study/" + url_part(name) + "\">" + html_escaped(name) +
+              "</a></td><td>" + html_escaped(s["kind"].get<std::string>()) + "</td>" +
               count_cells(s, name) + "</tr>";
     }
     return page("studies", body + "</table>", refresh_script(options_.refresh_s, ""));
@@ -186,12 +162,12 @@ class StudyServer {
     const json& s = st["studies"][0];
     const ResultsDatabase db(options_.db_path);
     const SqlRows about = db.query("SELECT description, file FROM studies WHERE name = ?1", {name});
-    std::string body = "<h1 id=\"study-name\">" + escape(name) + "</h1><p>" +
-                       escape(s["kind"].get<std::string>()) + " study";
+    std::string body = "<h1 id=\"study-name\">" + html_escaped(name) + "</h1><p>" +
+                       html_escaped(s["kind"].get<std::string>()) + " study";
     if (!about.empty() && !about.text(0, "file").empty())
-      body += " from " + escape(about.text(0, "file"));
+      body += " from " + html_escaped(about.text(0, "file"));
     if (!about.empty() && !about.text(0, "description").empty())
-      body += ": " + escape(about.text(0, "description"));
+      body += ": " + html_escaped(about.text(0, "description"));
     body += "</p><p id=\"writer\">" +
             std::string(st["writer_active"].get<bool>() ? "a sweep run is writing now"
                                                         : "no sweep run active") +
@@ -207,10 +183,10 @@ class StudyServer {
       const std::string src =
           "/figure/" + url_part(name) + "/" + url_part(figure) + "?v=" + url_part(stamp);
       if (std::regex_match(figure, per_run))
-        links += " <a href=\"" + src + "\">" + escape(figure) + "</a>";
+        links += " <a href=\"" + src + "\">" + html_escaped(figure) + "</a>";
       else
-        body += "<img class=\"figure\" data-name=\"" + escape(figure) + "\" src=\"" + src +
-                "\" alt=\"" + escape(figure) + "\">";
+        body += "<img class=\"figure\" data-name=\"" + html_escaped(figure) + "\" src=\"" + src +
+                "\" alt=\"" + html_escaped(figure) + "\">";
     }
     body += "</div>" + (links.empty() ? "" : "<p>Figures of single runs:" + links + "</p>");
     const std::string reload =
@@ -255,24 +231,25 @@ class StudyServer {
     std::string body = "<h1>Runs</h1><form method=\"get\" action=\"/runs\">";
     for (const char* column : {"study", "status", "R_over_d", "Cv"})
       body += std::string(column) + " <input name=\"" + column + "\" value=\"" +
-              escape(request.has_param(column) ? request.get_param_value(column) : "") +
+              html_escaped(request.has_param(column) ? request.get_param_value(column) : "") +
               "\" size=\"10\"> ";
     body +=
         "<input type=\"submit\" value=\"filter\"></form><p>Filter on any parameter column "
         "in the address: /runs?study=S&amp;status=done&amp;beta=0.01. <span id=\"row-count\">" +
-        std::to_string(rows.size()) + " runs</span>" + escape(filters) +
+        std::to_string(rows.size()) + " runs</span>" + html_escaped(filters) +
         "</p><table id=\"runs\"><tr>";
-    for (const std::string& column : rows.columns()) body += "<th>" + escape(column) + "</th>";
+    for (const std::string& column : rows.columns())
+      body += "<th>" + html_escaped(column) + "</th>";
     body += "</tr>";
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      body += "<tr class=\"run-row status-" + escape(rows.text(i, "status")) + "\">";
+      body += "<tr class=\"run-row status-" + html_escaped(rows.text(i, "status")) + "\">";
       for (const std::string& column : rows.columns()) {
         const std::string text = rows.text(i, column);
         if (column == "run_id")
-          body += "<td><a href=\"/run/" + url_part(text) + "\">" + escape(text.substr(0, 12)) +
-                  "</a></td>";
+          body += "<td><a href=\"/run/" + url_part(text) + "\">" +
+                  html_escaped(text.substr(0, 12)) + "</a></td>";
         else
-          body += "<td>" + escape(text) + "</td>";
+          body += "<td>" + html_escaped(text) + "</td>";
       }
       body += "</tr>";
     }
@@ -287,20 +264,20 @@ class StudyServer {
         "run_id = ?1",
         {id});
     if (rows.empty()) return "";
-    std::string body = "<h1>Run <span id=\"run-id\">" + escape(id) + "</span></h1><table>";
+    std::string body = "<h1>Run <span id=\"run-id\">" + html_escaped(id) + "</span></h1><table>";
     for (const std::string& column : rows.columns()) {
       if (column == "config_json") continue;
-      std::string text = escape(rows.text(0, column));
+      std::string text = html_escaped(rows.text(0, column));
       if (column == "parent_run_id" && !text.empty())
         text = "<a href=\"/run/" + url_part(rows.text(0, column)) + "\">" + text + "</a>";
-      body += "<tr><th>" + escape(column) + "</th><td>" + text + "</td></tr>";
+      body += "<tr><th>" + html_escaped(column) + "</th><td>" + text + "</td></tr>";
     }
     std::string config = rows.text(0, "config_json");
     try {
       config = json::parse(config).dump(2);
     } catch (const std::exception&) {
     }
-    body += "</table><h2>Parameters (config_json)</h2><pre id=\"config\">" + escape(config) +
+    body += "</table><h2>Parameters (config_json)</h2><pre id=\"config\">" + html_escaped(config) +
             "</pre><h2>Provenance</h2>";
     const SqlRows prov = db.query("SELECT * FROM run_provenance WHERE run_id = ?1", {id});
     if (prov.empty()) {
@@ -310,8 +287,8 @@ class StudyServer {
     } else {
       body += "<table id=\"provenance\">";
       for (const std::string& column : prov.columns())
-        body +=
-            "<tr><th>" + escape(column) + "</th><td>" + escape(prov.text(0, column)) + "</td></tr>";
+        body += "<tr><th>" + html_escaped(column) + "</th><td>" +
+                html_escaped(prov.text(0, column)) + "</td></tr>";
       body += "</table>";
     }
     return page("run " + id.substr(0, 12), body, "");

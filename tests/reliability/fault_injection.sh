@@ -5,32 +5,12 @@
 # (read-only storage) skip with a message where mounting is not possible.
 #   usage: fault_injection.sh path/to/sweep
 set -u
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 SWEEP=$(realpath "$1")
 WORK=$(mktemp -d)
 trap 'umount "$WORK/ro" 2>/dev/null; rm -rf "$WORK"' EXIT
 cd "$WORK"
-failed=0
-pass() { echo "ok   $1"; }
-fail() {
-  echo "FAIL $1"
-  failed=$((failed + 1))
-}
-
-# run_case NAME EXPECTED_CODE PATTERN CMD...: the command's exit code must be EXPECTED_CODE
-# and its stderr+stdout must match the extended regex PATTERN (empty: anything).
-run_case() {
-  local name=$1 code=$2 pattern=$3
-  shift 3
-  "$@" >"$WORK/out.txt" 2>&1
-  local got=$?
-  if [ "$got" -ne "$code" ]; then
-    fail "$name: exit $got, expected $code: $(head -c 400 "$WORK/out.txt")"
-  elif [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$WORK/out.txt"; then
-    fail "$name: output lacks /$pattern/: $(head -c 400 "$WORK/out.txt")"
-  else
-    pass "$name"
-  fi
-}
+source "$HERE/fault_cases.sh"
 
 cat >tiny.json <<'JSON'
 {"name": "tiny", "kind": "hysteresis", "model": {"R_over_d": 4, "crowd_interval": 1},

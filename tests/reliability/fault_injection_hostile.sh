@@ -6,30 +6,12 @@
 # need root (a device node, a bind mount) skip with a message elsewhere.
 #   usage: fault_injection_hostile.sh path/to/sweep
 set -u
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 SWEEP=$(realpath "$1")
 WORK=$(mktemp -d)
 trap 'umount "$WORK/bind" 2>/dev/null; rm -rf "$WORK"' EXIT
 cd "$WORK"
-failed=0
-pass() { echo "ok   $1"; }
-fail() {
-  echo "FAIL $1"
-  failed=$((failed + 1))
-}
-# run_case NAME EXPECTED_CODE PATTERN CMD...: as in fault_injection.sh.
-run_case() {
-  local name=$1 code=$2 pattern=$3
-  shift 3
-  "$@" >"$WORK/out.txt" 2>&1
-  local got=$?
-  if [ "$got" -ne "$code" ]; then
-    fail "$name: exit $got, expected $code: $(head -c 400 "$WORK/out.txt")"
-  elif [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$WORK/out.txt"; then
-    fail "$name: output lacks /$pattern/: $(head -c 400 "$WORK/out.txt")"
-  else
-    pass "$name"
-  fi
-}
+source "$HERE/fault_cases.sh"
 sum() { sha256sum "$1" | cut -d' ' -f1; }
 unchanged() {  # NAME FILE SUM
   if [ "$(sum "$2")" = "$3" ]; then pass "$1"; else fail "$1: $2 changed"; fi
