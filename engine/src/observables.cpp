@@ -139,25 +139,35 @@ BinderWithError binder_with_error(const std::vector<double>& V) {
   return out;
 }
 
-std::optional<StateChange> state_change(const std::vector<double>& t, const std::vector<double>& V,
-                                        double Vavg, double Vavg_err, double min_change, double z,
-                                        double smoothing_s) {
+SmoothedSeries centred_mean(const std::vector<double>& t, const std::vector<double>& V,
+                            double smoothing_s) {
   const std::size_t n = std::min(t.size(), V.size());
-  if (n < 2 || !std::isfinite(Vavg)) return std::nullopt;
+  SmoothedSeries out;
+  if (n == 0) return out;
   // Centred mean of V over [t_i - smoothing/2, t_i + smoothing/2], for the samples whose
   // window lies within the series (prefix sums; two pointers over the sorted times).
   std::vector<double> prefix(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + V[i];
   const double half = 0.5 * smoothing_s;
-  std::vector<double> times, smooth;
   std::size_t lo = 0, hi = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (t[i] - half < t.front() - 1e-9 || t[i] + half > t[n - 1] + 1e-9) continue;
     while (t[lo] < t[i] - half - 1e-9) ++lo;
     while (hi < n && t[hi] <= t[i] + half + 1e-9) ++hi;
-    times.push_back(t[i]);
-    smooth.push_back((prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo));
+    out.t.push_back(t[i]);
+    out.V.push_back((prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo));
   }
+  return out;
+}
+
+std::optional<StateChange> state_change(const std::vector<double>& t, const std::vector<double>& V,
+                                        double Vavg, double Vavg_err, double min_change, double z,
+                                        double smoothing_s) {
+  const std::size_t n = std::min(t.size(), V.size());
+  if (n < 2 || !std::isfinite(Vavg)) return std::nullopt;
+  const SmoothedSeries smoothed = centred_mean(t, V, smoothing_s);
+  const std::vector<double>& times = smoothed.t;
+  const std::vector<double>& smooth = smoothed.V;
   if (smooth.size() < 2) return std::nullopt;
   StateChange change;
   change.start_V = smooth.front();
@@ -174,6 +184,31 @@ std::optional<StateChange> state_change(const std::vector<double>& t, const std:
     return change;
   }
   return std::nullopt;
+}
+
+std::optional<WindowRange> window_range(const std::vector<Sample>& series, double measure_start,
+                                        double measure_end, double smoothing_s) {
+  std::vector<double> t, V;
+  for (const Sample& s : series) {
+    t.push_back(s.t);
+    V.push_back(s.V);
+  }
+  const SmoothedSeries smoothed = centred_mean(t, V, smoothing_s);
+  std::optional<WindowRange> range;
+  for (std::size_t k = 0; k < smoothed.t.size(); ++k) {
+    // The measurement window, as the engine's: the samples after its start, to its end.
+    if (!(smoothed.t[k] > measure_start && smoothed.t[k] <= measure_end)) continue;
+    if (!range) range = WindowRange{smoothed.V[k], smoothed.V[k], smoothed.t[k], smoothed.t[k]};
+    if (smoothed.V[k] < range->min_V) {
+      range->min_V = smoothed.V[k];
+      range->min_t = smoothed.t[k];
+    }
+    if (smoothed.V[k] > range->max_V) {
+      range->max_V = smoothed.V[k];
+      range->max_t = smoothed.t[k];
+    }
+  }
+  return range;
 }
 
 double Histogram::bin_centre(std::size_t k) const {

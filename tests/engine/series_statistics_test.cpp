@@ -139,4 +139,34 @@ TEST(StateChange, DisorderingRunAndRunsWithoutAChange) {
   EXPECT_FALSE(state_change(t, V, 0.02, 0.2, 0.05, 3));      // change within 3 errors
 }
 
+// The window range against a brute-force centred mean: the extremes of the 10 s means of
+// the samples inside (start, end] whose whole smoothing window lies in the series.
+TEST(WindowRange, IsTheExtremeOfTheCentredMeansInsideTheWindow) {
+  std::vector<double> t, V;
+  stepped_series(180, 0.04, 0.5, 1.0, 200, t, V);
+  std::vector<Sample> series;
+  for (std::size_t i = 0; i < t.size(); ++i) series.push_back({t[i], V[i], 0, 0, 0, 0});
+  const std::optional<WindowRange> range = window_range(series, 100, 200);
+  ASSERT_TRUE(range);
+  double lo = 1e9, hi = -1e9, lo_t = 0, hi_t = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] <= 100 || t[i] > 195 + 1e-9) continue;  // t + 5 s must lie in the series
+    double sum = 0;
+    int n = 0;
+    for (std::size_t j = 0; j < t.size(); ++j)
+      if (std::abs(t[j] - t[i]) <= 5 + 1e-9) sum += V[j], ++n;
+    if (sum / n < lo) lo = sum / n, lo_t = t[i];
+    if (sum / n > hi) hi = sum / n, hi_t = t[i];
+  }
+  EXPECT_NEAR(range->min_V, lo, 1e-12);
+  EXPECT_NEAR(range->max_V, hi, 1e-12);
+  EXPECT_EQ(range->min_t, lo_t);
+  EXPECT_EQ(range->max_t, hi_t);
+  EXPECT_GT(range->max_V, 0.45) << "the late order is seen, though the window's mean is low";
+  EXPECT_LT(range->min_V, 0.05);
+  // A window with no smoothed sample in it has no range.
+  EXPECT_FALSE(window_range(series, 196, 200));
+  EXPECT_FALSE(window_range({}, 0, 10));
+}
+
 }  // namespace

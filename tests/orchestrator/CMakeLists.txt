@@ -13,6 +13,7 @@ sweep_test_binary(orchestrator_tests
   store_test.cpp
   store_schema_test.cpp
   scheduler_test.cpp
+  impulse_base_test.cpp
   refinement_test.cpp
   engine_runs_test.cpp
   study_cli_test.cpp

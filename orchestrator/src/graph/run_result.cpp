@@ -23,16 +23,17 @@ AnyRunResult slurry_result(const engine::SlurryScenario& scenario, engine::Slurr
 
 RunSummary summary_of(const AnyRunResult& result) {
   return std::visit(
-      Overloaded{
-          [](const engine::RunResult& r) {
-            return RunSummary{r.Vavg, r.rotation_sense, engine::phase_name(r.phase), r.Vavg_err};
-          },
-          [](const DrumResult& r) {
-            return RunSummary{0, 0, engine::regime_name(r.slurry.regime)};
-          },
-          [](const InclineDamResult& r) {
-            return RunSummary{0, 0, r.slurry.scenario};
-          }},
+      Overloaded{[](const engine::RunResult& r) {
+                   return RunSummary{
+                       r.Vavg, r.rotation_sense, engine::phase_name(r.phase), r.Vavg_err,
+                       engine::window_range(r.series, r.measure_start, r.measure_end)};
+                 },
+                 [](const DrumResult& r) {
+                   return RunSummary{0, 0, engine::regime_name(r.slurry.regime), 0, std::nullopt};
+                 },
+                 [](const InclineDamResult& r) {
+                   return RunSummary{0, 0, r.slurry.scenario, 0, std::nullopt};
+                 }},
       result);
 }
 

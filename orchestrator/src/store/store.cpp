@@ -231,8 +231,29 @@ std::optional<RunSummary> Store::summary(const std::string& run_id) {
     SELECT 0, 0, COALESCE(regime, scenario), 0 FROM slurry_results WHERE run_id = ?1)sql");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
-  return RunSummary{q.is_null(0) ? 0.0 : q.column_double(0), static_cast<int>(q.column_int(1)),
-                    q.column_text(2), q.is_null(3) ? 0.0 : q.column_double(3)};
+  RunSummary summary{q.is_null(0) ? 0.0 : q.column_double(0), static_cast<int>(q.column_int(1)),
+                     q.column_text(2), q.is_null(3) ? 0.0 : q.column_double(3), std::nullopt};
+  // A crowd run's window range, from its stored samples as from the engine's series.
+  SqliteStatement window = impl_->db->prepare(
+      "SELECT measure_start_s, measure_end_s FROM results WHERE run_id = ?1 "
+      "AND measure_start_s IS NOT NULL AND measure_end_s IS NOT NULL");
+  window.bind(1, run_id);
+  if (window.step()) {
+    const double start = window.column_double(0), end = window.column_double(1);
+    std::vector<engine::Sample> series;
+    SqliteStatement samples = impl_->db->prepare(
+        "SELECT t_s, V FROM samples WHERE run_id = ?1 AND t_s IS NOT NULL AND V IS NOT NULL "
+        "ORDER BY sample");
+    samples.bind(1, run_id);
+    while (samples.step()) {
+      engine::Sample sample;
+      sample.t = samples.column_double(0);
+      sample.V = samples.column_double(1);
+      series.push_back(sample);
+    }
+    summary.window = engine::window_range(series, start, end);
+  }
+  return summary;
 }
 
 std::optional<RunConfig> Store::done_run_config(const std::string& run_id) {

@@ -14,7 +14,7 @@ namespace sweep::orchestrator::store_detail {
 /// A run's window is short when it spans fewer than this many autocorrelation times of V.
 inline constexpr double kMinWindowOverTau = 20;
 /// Width of the centred mean of V that the time to order reads [s].
-inline constexpr double kChangeSmoothing_s = 10;
+inline constexpr double kChangeSmoothing_s = engine::kPhaseSmoothing_s;
 
 struct ResultStatistics {
   std::optional<double> tau_V_s, window_over_tau;

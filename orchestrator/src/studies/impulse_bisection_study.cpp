@@ -426,6 +426,37 @@ ProbeOutcome ImpulseBisectionStudy::outcome(const Search& search, const RunSumma
   return o;
 }
 
+// The study's phase rule (Vavg >= ordered_V: ordered), applied to the base's mean and to
+// its smoothed V over the whole measurement window: a base that orders (or disorders)
+// inside its window is in neither phase, and a search from it would report a threshold
+// at f = 0 or 1 that measures the base, not the kick.
+std::string ImpulseBisectionStudy::wrong_phase(const std::string& direction,
+                                               const RunSummary& base) const {
+  const std::string rule = "ordered_V = " + format_value(ordered_V_);
+  const std::string move =
+      direction == "forward" ? "pick a Cv below the forward jump, where the crowd stays disordered"
+                             : "pick Cv and backward_from_Cv where the crowd keeps rotating";
+  const bool ordered = base.Vavg >= ordered_V_;
+  if (direction == "forward" && ordered)
+    return "the forward base state is already ordered (Vavg = " + three_digits(base.Vavg) +
+           " >= " + rule + "); " + move;
+  if (direction == "backward" && !ordered)
+    return "the backward base state is not rotating (Vavg = " + three_digits(base.Vavg) + " < " +
+           rule + "); " + move;
+  if (!base.window) return "";
+  if (direction == "forward" && base.window->max_V >= ordered_V_)
+    return "the forward base state orders inside its measurement window (Vavg = " +
+           three_digits(base.Vavg) + ", but its " + format_value(engine::kPhaseSmoothing_s) +
+           " s mean of V reaches " + three_digits(base.window->max_V) + " >= " + rule +
+           " at t = " + format_value(std::round(base.window->max_t)) + " s); " + move;
+  if (direction == "backward" && base.window->min_V < ordered_V_)
+    return "the backward base state stops rotating inside its measurement window (Vavg = " +
+           three_digits(base.Vavg) + ", but its " + format_value(engine::kPhaseSmoothing_s) +
+           " s mean of V falls to " + three_digits(base.window->min_V) + " < " + rule +
+           " at t = " + format_value(std::round(base.window->min_t)) + " s); " + move;
+  return "";
+}
+
 void ImpulseBisectionStudy::on_run_done(const RunGraph& graph, std::size_t index,
                                         const RunSummary& summary) {
   const RunNode& node = graph.node(index);
@@ -438,20 +469,9 @@ void ImpulseBisectionStudy::on_run_done(const RunGraph& graph, std::size_t index
   for (Search& search : searches_) {
     if (search.base_run_id != node.run_id || search.state != Search::State::waiting_for_base)
       continue;
-    const bool ordered = summary.Vavg >= ordered_V_;
     search.base_sense = summary.rotation_sense;
-    if (search.direction == "forward" && ordered) {
-      search.state = Search::State::skipped;
-      search.why =
-          "the forward base state is already ordered (Vavg = " + three_digits(summary.Vavg) +
-          "); pick a Cv where the crowd is disordered";
-    } else if (search.direction == "backward" && !ordered) {
-      search.state = Search::State::skipped;
-      search.why = "the backward base state is not rotating (Vavg = " + three_digits(summary.Vavg) +
-                   "); pick Cv and backward_from_Cv where the crowd rotates";
-    } else {
-      search.state = Search::State::searching;
-    }
+    search.why = wrong_phase(search.direction, summary);
+    search.state = search.why.empty() ? Search::State::searching : Search::State::skipped;
   }
 }
 

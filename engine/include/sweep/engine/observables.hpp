@@ -74,9 +74,30 @@ struct StateChange {
   double start_V = 0, level = 0;
   double time = 0;  ///< [s], in the samples' clock (a run's time starts at 0)
 };
+/// The smoothing of V that decides when a run changed state or left its phase: 10 s, long
+/// against a sample interval, short against a measurement window.
+inline constexpr double kPhaseSmoothing_s = 10;
 std::optional<StateChange> state_change(const std::vector<double>& t, const std::vector<double>& V,
                                         double Vavg, double Vavg_err, double min_change, double z,
-                                        double smoothing_s = 10);
+                                        double smoothing_s = kPhaseSmoothing_s);
+
+/// V smoothed by a centred mean over `smoothing_s`, at the sample times whose whole
+/// smoothing window lies within the series.
+struct SmoothedSeries {
+  std::vector<double> t, V;
+};
+SmoothedSeries centred_mean(const std::vector<double>& t, const std::vector<double>& V,
+                            double smoothing_s);
+
+/// The lowest and highest smoothed V (centred mean over `smoothing_s`) inside the
+/// measurement window (measure_start, measure_end], and when: whether a run stayed in one
+/// phase over its whole window. nullopt: no smoothed sample lies in the window.
+struct WindowRange {
+  double min_V = 0, max_V = 0;
+  double min_t = 0, max_t = 0;  ///< [s] sample times of the extremes
+};
+std::optional<WindowRange> window_range(const std::vector<Sample>& series, double measure_start,
+                                        double measure_end, double smoothing_s = kPhaseSmoothing_s);
 
 /// Radial profiles, time-averaged over samples, in bins of r/R.
 struct RadialProfile {

@@ -4,6 +4,7 @@
 // one of these without asking which kind it is; what differs (the summary a study reacts to, the
 // line the progress display prints, the rows the store writes) is decided here and in the store.
 
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -26,6 +27,8 @@ struct RunSummary {
   int rotation_sense = 0;
   std::string phase;
   double Vavg_err = 0;  ///< standard error of Vavg (0 for slurry runs)
+  /// The smoothed V's lowest and highest inside the measurement window (crowd runs).
+  std::optional<engine::WindowRange> window;
 };
 
 using AnyRunResult = std::variant<engine::RunResult, DrumResult, InclineDamResult>;

@@ -75,6 +75,8 @@ class ImpulseBisectionStudy : public Study {
   void plan_searches();
 
   ProbeOutcome outcome(const Search& search, const RunSummary& summary) const;
+  /// Why a base run cannot start the direction's searches ("": it is in the right phase).
+  std::string wrong_phase(const std::string& direction, const RunSummary& base) const;
   RunNode probe_node(const RunGraph& graph, const Search& search, double fraction) const;
   RunConfig base_config_at(double Cv, std::size_t seed_index, const std::string& path) const;
 
