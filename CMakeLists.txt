@@ -43,6 +43,7 @@ add_subdirectory(engine)
 add_subdirectory(orchestrator)
 add_subdirectory(results)
 add_subdirectory(apps)
+add_subdirectory(benchmarks)
 add_subdirectory(python)
 
 # Without GoogleTest (libgtest-dev) only `sweep` itself is built: the README's first command.

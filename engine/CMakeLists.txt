@@ -2,6 +2,7 @@ add_library(sweep_engine
   src/parameters.cpp
   src/circular_arena.cpp
   src/contact_list.cpp
+  src/held_step.cpp
   src/crowd_particles.cpp
   src/cell_grid.cpp
   src/crowd_kernel.cpp
