@@ -80,6 +80,8 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
   });
   for (std::size_t s = 0; s < n; ++s) start_[s + 1] += start_[s];
   partner_.resize(start_[n]);
+  above_.resize(n);
+  lowest_from_.resize(n + 1);
   team.run(n, [&](int thread, std::size_t begin, std::size_t end) {
     const auto first = static_cast<std::uint32_t>(begin), last = static_cast<std::uint32_t>(end);
     std::vector<std::uint32_t> next(start_.begin() + first, start_.begin() + last);
@@ -87,58 +89,16 @@ void ContactList::build(const CrowdParticles& p, const CellGrid& grid, double re
       if (s >= first) partner_[next[s - first]++] = j;
       if (j >= first && j < last) partner_[next[j - first]++] = s;
     }
+    for (std::uint32_t s = first; s < last; ++s)  // the partners above s follow those below
+      above_[s] = static_cast<std::uint32_t>(
+          std::upper_bound(partner_.begin() + start_[s], partner_.begin() + start_[s + 1], s) -
+          partner_.begin());
   });
-}
-
-namespace {
-
-// The per-particle part of accelerations(), branch-free and cloned like the pair loop so
-// that it vectorizes: thrust, drag toward the held v_c, the contact sums (reset to zero).
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void finish_held(
-    CrowdParticles& p, std::size_t begin, std::size_t end, const CrowdForceLaw& law_in) {
-  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
-  const double* __restrict vx = p.vx.data();
-  const double* __restrict vy = p.vy.data();
-  const double* __restrict vcx = p.vcx.data();
-  const double* __restrict vcy = p.vcy.data();
-  const double* __restrict mobile = p.mobile.data();
-  double* __restrict sfx = p.sum_fx.data();
-  double* __restrict sfy = p.sum_fy.data();
-  double* __restrict ax = p.ax.data();
-  double* __restrict ay = p.ay.data();
-#pragma omp simd
-  for (std::size_t s = begin; s < end; ++s) {
-    law.acceleration(vx[s], vy[s], vcx[s], vcy[s], sfx[s], sfy[s], mobile[s], ax[s], ay[s]);
-    sfx[s] = sfy[s] = 0;
+  lowest_from_[n] = static_cast<std::uint32_t>(n);
+  for (std::size_t s = n; s-- > 0;) {
+    const std::uint32_t lowest = start_[s] < start_[s + 1] ? partner_[start_[s]] : s;
+    lowest_from_[s] = std::min(lowest_from_[s + 1], lowest);
   }
-}
-
-}  // namespace
-
-void ContactList::accelerations(CrowdParticles& p, std::size_t begin, std::size_t end,
-                                const CrowdForceLaw& law_in, const double* __restrict x,
-                                const double* __restrict y) const {
-  const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
-  const double* __restrict mobile = p.mobile.data();
-  double* __restrict sfx = p.sum_fx.data();
-  double* __restrict sfy = p.sum_fy.data();
-  const std::uint32_t* __restrict partner = partner_.data();
-  for (std::size_t s = begin; s < end; ++s) {
-    if (mobile[s] == 0) continue;  // walls: the force law does not move them
-    const double xi = x[s], yi = y[s];
-    double fx = 0, fy = 0;
-    for (std::uint32_t q = start_[s]; q < start_[s + 1]; ++q) {
-      const std::uint32_t j = partner[q];
-      const double dx = xi - x[j], dy = yi - y[j];
-      const double r2 = dx * dx + dy * dy;
-      if (!law.in_contact(r2)) continue;
-      const double f = law.contact_over_r(r2);
-      fx += f * dx;
-      fy += f * dy;
-    }
-    sfx[s] = fx, sfy[s] = fy;
-  }
-  finish_held(p, begin, end, law);
 }
 
 std::size_t ContactList::slot_at_share(double share) const {

@@ -13,7 +13,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "crowd_force_law.hpp"
 #include "crowd_kernel.hpp"
 #include "worker_team.hpp"
 
@@ -28,12 +27,6 @@ class ContactList {
   /// is the same for any number of threads.
   void build(const CrowdParticles& particles, const CellGrid& grid, double reach, WorkerTeam& team);
 
-  /// Accelerations of slots [begin, end) from the positions (x, y), the velocities and the
-  /// crowd velocity of the last refresh (vcx, vcy): the force law of the steps between
-  /// refreshes. Walls get a = 0.
-  void accelerations(CrowdParticles& particles, std::size_t begin, std::size_t end,
-                     const CrowdForceLaw& law, const double* x, const double* y) const;
-
   /// Work of slots [0, s) in accelerations() and the kick and drift after it, to share
   /// slots among threads: their partners (walls' too, which accelerations() skips; the
   /// measured speeds correct for it) and a fixed cost per slot.
@@ -43,11 +36,19 @@ class ContactList {
   /// Partners of slot s, ascending: [partners_begin(s), partners_end(s)).
   const std::uint32_t* partners_begin(std::size_t s) const { return partner_.data() + start_[s]; }
   const std::uint32_t* partners_end(std::size_t s) const { return partner_.data() + start_[s + 1]; }
+  /// The partners of slot s above it (those below come first): [partners_above(s),
+  /// partners_end(s)). Each pair is one slot's partner above it in one list alone.
+  const std::uint32_t* partners_above(std::size_t s) const { return partner_.data() + above_[s]; }
+  /// The lowest partner of any slot from s on (n if none): slots from the first s with
+  /// lowest_partner_from(s) >= b have no partner below b.
+  std::uint32_t lowest_partner_from(std::size_t s) const { return lowest_from_[s]; }
 
  private:
   static constexpr double kPerSlot = 3;  ///< a slot's kick, drift, force law: ~3 contacts
   std::vector<std::uint32_t> start_;     ///< partners of slot s: partner_[start_[s], start_[s+1])
   std::vector<std::uint32_t> partner_;   ///< slots, ascending within each list
+  std::vector<std::uint32_t> above_;     ///< index in partner_ of slot s's first partner > s
+  std::vector<std::uint32_t> lowest_from_;  ///< the lowest partner of the slots from s on
   /// Pairs (s, j), s < j, found by each thread in the last build, in ascending s: those
   /// with s or j in its run (a pair across two runs is in both threads' vectors).
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;

@@ -24,10 +24,11 @@ struct HeldRun {
 };
 
 /// Accelerations of the run's slots (walls get 0), then, if `drift`, the second half kick
-/// of this step, the first of the next and the drift into (x_out, y_out), and the momenta
-/// m v; returns the largest squared distance from the binning positions (NaN if a position
-/// is NaN). Without `drift` (the last step of a call) only the second half kick; returns 0.
-/// Runs of different threads may be stepped at once: each writes only its own slots.
+/// of this step, the first of the next and the drift into (x_out, y_out) (the momenta m v
+/// are left to the caller); returns the largest squared distance from the binning positions (NaN if
+/// a position is NaN). Without `drift` (the last step of a call) only the second half kick; returns
+/// 0. Runs of different threads may be stepped at once, if together they cover every slot: each
+/// writes only its own slots, and adds the pairs with a slot below the run itself.
 double held_step(CrowdParticles& particles, const ContactList& contacts, const CrowdForceLaw& law,
                  const HeldRun& run, bool drift);
 

@@ -462,6 +462,9 @@ struct Simulation::Impl {
       for (;;) {
         ++step;
         const bool drift = !(step == steps && step == left);  // the call's last: no drift
+        // The momenta m v are read by the next refresh alone: set once, as the stretch's
+        // last drift leaves them.
+        if (!drift) particles.update_momenta(begin, end);
         const double moved_here =
             held_step(particles, contacts, law, {begin, end, dt, x, y, x_out, y_out}, drift);
         if (!drift) break;
@@ -470,7 +473,10 @@ struct Simulation::Impl {
         seconds += std::chrono::duration<double>(clock::now() - start).count();
         const double moved = team->largest_of_all(thread, most);
         start = clock::now();
-        if (step == steps || !(moved <= trigger)) break;  // also on NaN
+        if (step == steps || !(moved <= trigger)) {  // also on NaN
+          particles.update_momenta(begin, end);
+          break;
+        }
       }
       // Once: the threads' entries share a cache line.
       largest[t] = most;
