@@ -2,7 +2,7 @@
 // of the same loads and flops, and the rebuild of the bins, on one state of the thesis
 // configuration (`sweep bench`'s: density 4, Cv 0.34, after a warm-up at crowd_interval 20).
 //
-//   contact_step_bench [--N N] [--warmup STEPS] [--reps R] [--threads T]
+//   contact_step_bench [--N N] [--warmup STEPS] [--reps R] [--threads T] [--rebuild-reps R]
 //
 // Prints the CPU, then ns per agent-step (best of R repetitions of 19 steps, the steps
 // between two refreshes) of: the engine's held_step() on one thread; a stripped loop over
@@ -174,7 +174,7 @@ double best_of(int reps, int steps, const Reset& reset, const Step& step) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int N = 0, reps = 200, threads = 1;
+  int N = 0, reps = 200, threads = 1, rebuild_reps = 20;
   long warmup = 2000;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string flag = argv[a];
@@ -186,6 +186,8 @@ int main(int argc, char** argv) {
       reps = std::stoi(argv[a + 1]);
     else if (flag == "--threads")
       threads = std::stoi(argv[a + 1]);
+    else if (flag == "--rebuild-reps")
+      rebuild_reps = std::stoi(argv[a + 1]);
   }
   SimulationParams params;  // as `sweep bench`
   params.model.Cv = 0.34;
@@ -264,7 +266,6 @@ int main(int argc, char** argv) {
   p.bx = p.x, p.by = p.y;
   const CrowdParticles drifted = p;
   CrowdParticles work = drifted;
-  const int rebuild_reps = std::max(5, reps / 10);
   const double bins = best_of(
       rebuild_reps, 1, [&] { work = drifted; },
       [&](int) { grid.build(work, reach / 2, reach, team); });

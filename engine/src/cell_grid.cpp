@@ -96,22 +96,47 @@ void CellGrid::find_windows(const CrowdParticles& particles, double reach, Worke
   window.assign(kWindows * particles.size(), 0);
   const std::vector<double>&bx = particles.bx, &by = particles.by;
   const auto row_begin = [&](int row) { return start[static_cast<std::size_t>(row) * nx]; };
+  // A bound moves by a few slots from one particle to the next, back and forth (the
+  // half-widths vary with each particle's y): counted, branch-free, among the kNear slots
+  // around the last one, and walked only where it lies outside them.
+  constexpr std::uint32_t kNear = 16;
   const auto lower = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
+    if (p >= first + kNear / 2 && p + kNear / 2 <= last) {
+      const double* near = bx.data() + p - kNear / 2;
+      std::uint32_t below = 0;
+      for (std::uint32_t k = 0; k < kNear; ++k) below += near[k] < key ? 1 : 0;
+      if (below > 0 && below < kNear) return p - kNear / 2 + below;
+    }
     while (p > first && bx[p - 1] >= key) --p;  // first slot with bx >= key
     while (p < last && bx[p] < key) ++p;
     return p;
   };
   const auto upper = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
+    if (p >= first + kNear / 2 && p + kNear / 2 <= last) {
+      const double* near = bx.data() + p - kNear / 2;
+      std::uint32_t below = 0;
+      for (std::uint32_t k = 0; k < kNear; ++k) below += near[k] <= key ? 1 : 0;
+      if (below > 0 && below < kNear) return p - kNear / 2 + below;
+    }
     while (p > first && bx[p - 1] > key) --p;  // first slot with bx > key
     while (p < last && bx[p] <= key) ++p;
     return p;
   };
   team.run(static_cast<std::size_t>(ny), [&](int, std::size_t row_first, std::size_t row_end) {
+    std::vector<double> halves[2];  // of the row's slots, in the two rows above
     for (int row = static_cast<int>(row_first); row < static_cast<int>(row_end); ++row) {
       const std::uint32_t first = row_begin(row), last = row_begin(row + 1);
       std::uint32_t own = first, lo[2] = {0, 0}, hi[2] = {0, 0};
-      for (int q = 0; q < 2; ++q)
+      for (int q = 0; q < 2; ++q) {
         if (row + 1 + q < ny) lo[q] = hi[q] = row_begin(row + 1 + q);
+        // First, apart from the walks: their square roots are then off the walks' chain.
+        halves[q].resize(last - first);
+        const double edge = y0 + (row + 1 + q) * side;
+        for (std::uint32_t s = first; s < last; ++s) {
+          const double gap = std::max(0.0, edge - by[s]);
+          halves[q][s - first] = std::sqrt(std::max(0.0, reach * reach - gap * gap));
+        }
+      }
       for (std::uint32_t s = first; s < last; ++s) {
         std::uint32_t* w = window.data() + kWindows * s;
         own = upper(std::max(own, s + 1), s + 1, last, bx[s] + reach);
@@ -120,8 +145,7 @@ void CellGrid::find_windows(const CrowdParticles& particles, double reach, Worke
           const int above = row + 1 + q;
           if (above >= ny) continue;
           const std::uint32_t a = row_begin(above), b = row_begin(above + 1);
-          const double gap = std::max(0.0, y0 + above * side - by[s]);
-          const double half = std::sqrt(std::max(0.0, reach * reach - gap * gap));
+          const double half = halves[q][s - first];
           lo[q] = lower(lo[q], a, b, bx[s] - half);
           hi[q] = std::max(lo[q], upper(hi[q], a, b, bx[s] + half));
           w[1 + 2 * q] = lo[q];
