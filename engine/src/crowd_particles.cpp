@@ -16,6 +16,8 @@ void reorder(std::vector<T>& values, const std::vector<std::uint32_t>& order,
 void CrowdParticles::load(const ParticleState& state, const ModelParams& model) {
   const std::size_t n = state.size();
   n_agents = state.n_agents;
+  agent_weight = model.m;
+  wall_weight = model.walls_in_average ? model.m : 0.0;
   x.resize(n), y.resize(n), vx.resize(n), vy.resize(n), ax.resize(n), ay.resize(n);
   bx.resize(n), by.resize(n);
   for (auto* sums : {&sum_w, &sum_wvx, &sum_wvy, &sum_count, &sum_fx, &sum_fy})
@@ -29,7 +31,7 @@ void CrowdParticles::load(const ParticleState& state, const ModelParams& model) 
     const bool has_a = k < state.a.size();
     ax[k] = has_a ? state.a[k].x() : 0.0, ay[k] = has_a ? state.a[k].y() : 0.0;
     // Equal masses: walls weigh m in the average, or nothing if they are left out of it.
-    weight[k] = k < n_agents || model.walls_in_average ? model.m : 0.0;
+    weight[k] = k < n_agents ? agent_weight : wall_weight;
     counts[k] = weight[k] > 0 ? 1.0 : 0.0;
     mobile[k] = k < n_agents ? 1.0 : 0.0;
     id[k] = static_cast<std::uint32_t>(k);
@@ -72,8 +74,8 @@ ForceField CrowdParticles::force_field(std::size_t agents, double mass) const {
 }
 
 void CrowdParticles::permute(const std::vector<std::uint32_t>& order, WorkerTeam& team) {
-  const std::vector<std::vector<double>*> reals = {
-      &x, &y, &vx, &vy, &ax, &ay, &bx, &by, &weight, &counts, &mvx, &mvy, &mobile, &vcx, &vcy};
+  const std::vector<std::vector<double>*> reals = {&x,  &y,  &vx, &vy,  &ax,
+                                                   &ay, &bx, &by, &vcx, &vcy};
   // One task per array: the reals, then the two integer arrays.
   team.run(reals.size() + 2, [&](int, std::size_t begin, std::size_t end) {
     std::vector<double> scratch;
@@ -88,6 +90,17 @@ void CrowdParticles::permute(const std::vector<std::uint32_t>& order, WorkerTeam
         reorder(id, order, id_scratch);
       }
     }
+  });
+  // The rest follows from the ids and velocities, as load() and update_momenta() set it
+  // (the momenta are m v whenever the bins are rebuilt: after a drift).
+  team.run(size(), [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s) {
+      const bool agent = id[s] < n_agents;
+      weight[s] = agent ? agent_weight : wall_weight;
+      counts[s] = weight[s] > 0 ? 1.0 : 0.0;
+      mobile[s] = agent ? 1.0 : 0.0;
+    }
+    update_momenta(begin, end);
   });
 }
 

@@ -27,6 +27,7 @@ struct CrowdParticles {
   std::vector<double> sum_w, sum_wvx, sum_wvy, sum_count, sum_fx, sum_fy;
   std::vector<std::uint32_t> id;
   std::size_t n_agents = 0;
+  double agent_weight = 0, wall_weight = 0;  ///< weight of an agent, of a wall
 
   std::size_t size() const { return x.size(); }
   bool is_agent(std::size_t slot) const { return id[slot] < n_agents; }
@@ -36,7 +37,8 @@ struct CrowdParticles {
   void update_momenta(std::size_t begin, std::size_t end);
   ForceField force_field(std::size_t n_agents, double mass) const;
   /// Reorders every array by `order` (new slot k takes old slot order[k]), the arrays
-  /// shared among the team's threads.
+  /// shared among the team's threads; weight, counts and mobile are set from the ids, and
+  /// the momenta from the velocities (they must be m v).
   void permute(const std::vector<std::uint32_t>& order, WorkerTeam& team);
 };
 
