@@ -21,8 +21,10 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--db", options->db_path, "Results database")->capture_default_str();
   cmd->add_option("--out", options->out_dir, "Folder of the figures")->capture_default_str();
   auto format = std::make_shared<std::string>("svg");
-  cmd->add_option("--format", *format, "Image format")
-      ->check(CLI::IsMember({"svg", "png"}))
+  cmd->add_option("--format", *format,
+                  "Image format: svg, png (pngcairo) or pdf (pdfcairo, vector with embedded "
+                  "fonts, for a paper)")
+      ->check(CLI::IsMember({"svg", "png", "pdf"}))
       ->capture_default_str();
   cmd->add_option("--runs", options->runs,
                   "Runs for the profile, histogram, MSD and snapshot figures (run ids or unique "
@@ -31,7 +33,7 @@ void add_plot_command(CLI::App& app) {
                 "Also OUT/<study>/report.html: the README with every figure inline (SVG), its "
                 "tables and SQL, one file that opens in a browser without a server");
   cmd->callback([options, format] {
-    options->format = *format == "png" ? results::ImageFormat::png : results::ImageFormat::svg;
+    options->format = results::image_format(*format).value_or(results::ImageFormat::svg);
     try {
       orchestrator::check_database_path(options->db_path);
     } catch (const orchestrator::StoreError& error) {

@@ -12,6 +12,7 @@ add_library(sweep_results
   src/slurry_figures.cpp
   src/phase_map_figures.cpp
   src/impulse_figures.cpp
+  src/study_record.cpp
   src/study_readme.cpp
   src/study_plot.cpp
   src/trajectory_export.cpp

@@ -55,9 +55,10 @@ EnsembleFit fit_ensemble(const std::vector<EnsemblePoint>& points, const std::st
       err.push_back(p.se > 0 ? p.se : floor);
     }
   const std::string what = "Cv_crit," + direction + " (" + rule + " rule)";
-  if (x.size() < 2) {
-    out.note = "No power law of " + what + ": it needs points at two or more sizes (" +
-               std::to_string(x.size()) + " here).";
+  if (x.size() < kMinSizesForFit) {
+    out.note = "No power law of " + what + ": it needs points at " +
+               std::to_string(kMinSizesForFit) + " or more sizes (" + std::to_string(x.size()) +
+               " here; a line through two always fits, so it would test nothing).";
     return out;
   }
   out.fit = fit_power_law_weighted(x, y, err);
@@ -78,8 +79,6 @@ EnsembleFit fit_ensemble(const std::vector<EnsemblePoint>& points, const std::st
   }
   out.note = "Power law " + what + " = " + display_number(out.fit->prefactor) + " (R/d)^" +
              display_number(out.fit->exponent, 3) + ": " + describe_fit(*out.fit) + "." + how;
-  if (!out.fit->weighted && x.size() < 3)
-    out.note += " Fewer than 3 sizes: no test of the power law.";
   return out;
 }
 
@@ -97,7 +96,7 @@ std::optional<Figure> ensemble_critical_point_figure(const std::vector<EnsembleP
       "errors. The `critical_point_ensembles` view.";
   figure.sql = kEnsembleSql;
   figure.sql_parameters = {study};
-  std::vector<double> sizes;
+  std::vector<double> sizes, Cv;
   for (const char* direction : {"forward", "backward"}) {
     DataSeries s{
         direction,
@@ -108,6 +107,7 @@ std::optional<Figure> ensemble_critical_point_figure(const std::vector<EnsembleP
         s.rows.push_back({p.R_over_d, p.mean, std::isfinite(p.se) ? p.se : 0.0, p.min, p.max,
                           static_cast<double>(p.seeds_with_point), static_cast<double>(p.seeds)});
         sizes.push_back(p.R_over_d);
+        Cv.insert(Cv.end(), {p.min, p.max, p.mean - p.se, p.mean + p.se});
       }
     figure.add_series(std::move(s));
   }
@@ -115,9 +115,9 @@ std::optional<Figure> ensemble_critical_point_figure(const std::vector<EnsembleP
   const double lo = *std::min_element(sizes.begin(), sizes.end());
   const double hi = *std::max_element(sizes.begin(), sizes.end());
   std::ostringstream gp;
-  gp << "set logscale xy\nset xlabel 'R/d'\nset ylabel 'Cv_crit [Pa s]'\n"
+  gp << "set logscale xy\nset xlabel 'R/d'\nset ylabel 'C_{v,crit} [Pa s]'\n"
      << "set xrange [" << gnuplot_number(lo / 1.25) << ":" << gnuplot_number(hi * 1.25) << "]\n"
-     << tics_at("x", sizes) << "set key top right\n";
+     << tics_at("x", sizes) << fitted_log_axis("y", Cv) << "set key top right\n";
   // Only blocks with points: gnuplot fails on an empty `index`.
   std::string plot;
   for (int index = 0; index < 2; ++index) {
@@ -130,15 +130,15 @@ std::optional<Figure> ensemble_critical_point_figure(const std::vector<EnsembleP
     plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + block +
             " using 1:2:4:5 with yerrorbars lw 0.5 lc " + c + " pt 0 notitle, \\\n     " + block +
             " using 1:2:3 with yerrorbars lw 1.5 lc " + c + " pt " + (index ? "11" : "9") +
-            " ps 1.5 title " + gnuplot_quote("Cv_crit " + direction + " (mean +- SE)");
+            " ps 1.5 title " + gnuplot_quote("C_{v,crit} " + direction + " (mean ± SE)");
     if (!fit.fit) continue;
     const std::string name = "fit_" + direction;
     gp << name << "(x) = " << gnuplot_number(fit.fit->prefactor) << " * x**("
        << gnuplot_number(fit.fit->exponent) << ")\n";
-    std::string label = "(R/d)^" + display_number(fit.fit->exponent, 3) + " +- " +
-                        display_number(fit.fit->exponent_error, 2);
+    std::string label = "(R/d)^{" + display_number(fit.fit->exponent, 3) + " ± " +
+                        display_number(fit.fit->exponent_error, 2) + "}";
     if (fit.fit->weighted && fit.fit->dof > 0)
-      label += ", chi^2/dof = " + display_number(fit.fit->chi_squared, 3) + "/" +
+      label += ", χ^2/dof = " + display_number(fit.fit->chi_squared, 3) + "/" +
                std::to_string(fit.fit->dof) + ", p = " + display_number(fit.fit->p_value, 2);
     plot += ", \\\n     " + name + "(x) with lines dt 2 lc " + c + " title " +
             gnuplot_quote("fit: " + label);
@@ -225,7 +225,7 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
     Cv.push_back(rows.number_or_nan(i, "Cv"));
   }
   std::ostringstream gp;
-  gp << "set xlabel 'Cv [Pa s]'\nset ylabel 'time to change state [s]'\n"
+  gp << "set xlabel 'C_v [Pa s]'\nset ylabel 'time to change state [s]'\n"
      << "set offsets graph 0.05, graph 0.05, 0, 0\nset key top right\nset yrange [0:*]\nplot ";
   bool first = true;
   for (const auto& [key, index] : block) {
@@ -233,7 +233,7 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
     gp << (first ? "" : ", \\\n     ") << "data index " << index
        << " using 1:2:3 with yerrorlines lc " << colours.at(key.second)
        << (forward ? " dt 1 pt 7" : " dt 2 pt 6") << " title "
-       << gnuplot_quote(figure.series[index].title);
+       << gnuplot_text(figure.series[index].title);
     first = false;
   }
   gp << "\n";

@@ -48,9 +48,14 @@ CriticalPointAnalysis analyse_critical_points(std::vector<SizeCriticalPoints> si
     if (s.backward) x_b.push_back(s.R_over_d), y_b.push_back(s.backward->Cv);
     if (s.mean()) x_m.push_back(s.R_over_d), y_m.push_back(*s.mean());
   }
-  analysis.forward_fit = fit_power_law(x_f, y_f);
-  analysis.backward_fit = fit_power_law(x_b, y_b);
-  analysis.mean_fit = fit_power_law(x_m, y_m);
+  // Through two sizes a line always fits: no power law claimed there.
+  const auto fit = [](const std::vector<double>& x, const std::vector<double>& y) {
+    std::optional<PowerLawFit> f = fit_power_law(x, y);
+    return f && f->points >= kMinSizesForFit ? f : std::nullopt;
+  };
+  analysis.forward_fit = fit(x_f, y_f);
+  analysis.backward_fit = fit(x_b, y_b);
+  analysis.mean_fit = fit(x_m, y_m);
   return analysis;
 }
 
@@ -125,7 +130,7 @@ std::string plot_branches(const std::vector<LoopBranch>& branches, const Figure&
   for (std::size_t i = 0; i < branches.size(); ++i) {
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using " << columns
        << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
-       << gnuplot_quote(figure.series[i].title);
+       << gnuplot_text(figure.series[i].title);
   }
   return gp.str();
 }
@@ -144,8 +149,8 @@ std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& bran
       "ascending, each run from the previous run's final state), dashed lines and open "
       "circles: backward branch (Cv descending). One colour per R/d (thesis fig. 5.3).";
   std::ostringstream gp;
-  gp << "set xlabel 'Cv [Pa s]'\n"
-     << "set ylabel 'Vavg  (order parameter, units of sqrt(beta R))'\n"
+  gp << "set xlabel 'C_v [Pa s]'\n"
+     << "set ylabel 'V_{avg}  (order parameter, units of (βR)^{1/2})'\n"
      << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key top right\n"
      << "set yrange [0:*]\n"
      << plot_branches(branches, figure, "1:2:3 with yerrorlines") << "\n";
@@ -167,7 +172,7 @@ std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& bran
       "runs whose window spans fewer than 20 autocorrelation times of V (short_window), whose "
       "G and errors are not to be trusted.";
   std::ostringstream gp;
-  gp << "set xlabel 'Cv [Pa s]'\n"
+  gp << "set xlabel 'C_v [Pa s]'\n"
      << "set ylabel 'Binder cumulant G'\n"
      << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key bottom right\n"
      << plot_branches(branches, figure, "1:4:6 with yerrorlines");
@@ -182,7 +187,7 @@ std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& bran
         continue;  // a block without a valid point is a gnuplot warning
       gp << ", \\\n     data index " << i
          << " using 1:($7 > 0 ? $4 : 1/0) with points pt 4 ps 1.6 lc rgb 'black' "
-         << (titled ? "notitle" : "title 'window < 20 tau'");
+         << (titled ? "notitle" : "title 'window < 20 τ_V'");
       titled = true;
     }
     figure.notes.push_back(std::to_string(short_windows) +
@@ -197,14 +202,17 @@ std::optional<Figure> binder_cumulant_figure(const std::vector<LoopBranch>& bran
 
 namespace {
 
+// Markup: "C_{v,crit}^{forward} = 37.9 (R/d)^{-0.600 ± 0.03}".
 std::string fit_formula(const std::string& what, const PowerLawFit& fit) {
-  std::string text =
-      what + " = " + display_number(fit.prefactor) + " (R/d)^" + display_number(fit.exponent, 3);
-  if (fit.points > 2)
-    text += " +- " + display_number(fit.exponent_error, 2);
-  else
-    text += " (2 sizes: no error)";
-  return text;
+  return "C_{v,crit}^{" + what + "} = " + display_number(fit.prefactor) + " (R/d)^{" +
+         display_number(fit.exponent, 3) + " ± " + display_number(fit.exponent_error, 2) + "}";
+}
+
+std::string fit_note(const std::string& what, const PowerLawFit& fit) {
+  return "Power-law fit, Cv_crit," + what + " = " + display_number(fit.prefactor) + " (R/d)^" +
+         display_number(fit.exponent, 3) + " +- " + display_number(fit.exponent_error, 2) + " (" +
+         std::to_string(fit.points) +
+         " sizes, exponent +- its standard error, r^2 = " + display_number(fit.r_squared, 3) + ").";
 }
 
 }  // namespace
@@ -217,26 +225,33 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
   figure.title = study + ": critical points vs arena size";
   figure.caption =
       "Critical coordination Cv_crit of the forward branch, the backward branch and their "
-      "mean vs R/d on log-log axes; error bars: half the bracket (the two Cv of the jump, "
-      "refined where the study asks). Lines: "
-      "least-squares power laws in log-log (thesis fig. 5.5). How each point was located: "
-      "see 'Critical points' above.";
+      "mean vs R/d on log-log axes fitted to the points; error bars: half the bracket (the two "
+      "Cv of the jump, refined where the study asks). Lines: least-squares power laws in "
+      "log-log, drawn only through 3 sizes or more (thesis fig. 5.5). How each point was "
+      "located: see 'Critical points' above.";
   figure.sql = kCriticalPointSql;
   figure.sql_parameters = {study};
   DataSeries forward{"forward", {"R_over_d", "Cv_crit_forward", "half_spacing"}, {}};
   DataSeries backward{"backward", {"R_over_d", "Cv_crit_backward", "half_spacing"}, {}};
   DataSeries mean{"mean", {"R_over_d", "Cv_crit_mean", "half_spread"}, {}};
-  std::vector<double> sizes;
+  std::vector<double> sizes, Cv;
+  std::size_t sizes_with_mean = 0;
   for (const SizeCriticalPoints& s : analysis.sizes) {
     sizes.push_back(s.R_over_d);
-    if (s.forward)
-      forward.rows.push_back(
-          {s.R_over_d, s.forward->Cv, 0.5 * std::abs(s.forward->Cv_after - s.forward->Cv_before)});
-    if (s.backward)
-      backward.rows.push_back({s.R_over_d, s.backward->Cv,
-                               0.5 * std::abs(s.backward->Cv_after - s.backward->Cv_before)});
-    if (s.mean())
+    if (s.forward) {
+      const double half = 0.5 * std::abs(s.forward->Cv_after - s.forward->Cv_before);
+      forward.rows.push_back({s.R_over_d, s.forward->Cv, half});
+      Cv.insert(Cv.end(), {s.forward->Cv - half, s.forward->Cv + half});
+    }
+    if (s.backward) {
+      const double half = 0.5 * std::abs(s.backward->Cv_after - s.backward->Cv_before);
+      backward.rows.push_back({s.R_over_d, s.backward->Cv, half});
+      Cv.insert(Cv.end(), {s.backward->Cv - half, s.backward->Cv + half});
+    }
+    if (s.mean()) {
       mean.rows.push_back({s.R_over_d, *s.mean(), 0.5 * std::abs(s.forward->Cv - s.backward->Cv)});
+      ++sizes_with_mean;
+    }
   }
   const bool any_point = !forward.rows.empty() || !backward.rows.empty();
   figure.add_series(std::move(forward));
@@ -248,14 +263,15 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
   std::ostringstream gp;
   gp << "set logscale xy\n"
      << "set xlabel 'R/d'\n"
-     << "set ylabel 'Cv_crit [Pa s]'\n"
+     << "set ylabel 'C_{v,crit} [Pa s]'\n"
      << "set xrange [" << gnuplot_number(lo / 1.25) << ":" << gnuplot_number(hi * 1.25) << "]\n"
      << tics_at("x", sizes) << "set key top right\n";
   if (!any_point) {
-    gp << "set label 1 'no branch has a significant jump of Vavg' at graph 0.5, 0.5 center\n"
+    gp << "set label 1 'no branch has a significant jump of V_{avg}' at graph 0.5, 0.5 center\n"
        << "set yrange [0.1:10]\n";
+  } else {
+    gp << fitted_log_axis("y", Cv);  // not the decades around the points
   }
-  std::vector<std::string> labels;
   const auto fit_line = [&](const std::optional<PowerLawFit>& fit, const std::string& name,
                             const std::string& what, int colour, std::string& plot) {
     if (!fit) return;
@@ -263,35 +279,33 @@ std::optional<Figure> critical_point_figure(const CriticalPointAnalysis& analysi
        << gnuplot_number(fit->exponent) << ")\n";
     plot += ", \\\n     " + name + "(x) with lines lc " + std::to_string(colour) + " dt 2 title " +
             gnuplot_quote("fit: " + fit_formula(what, *fit));
-    labels.push_back(fit_formula(what, *fit));
-    // Two points always lie on a line: no residual, so no error and no r^2 worth printing.
-    figure.notes.push_back("Power-law fit, " + fit_formula(what, *fit) +
-                           (fit->points > 2
-                                ? " (" + std::to_string(fit->points) +
-                                      " sizes, exponent +- its standard error, r^2 = " +
-                                      display_number(fit->r_squared, 3) + ")."
-                                : ": a line through two sizes, no standard error and no r^2; "
-                                  "it needs 3 or more sizes to test the power law."));
+    figure.notes.push_back(fit_note(what, *fit));
   };
   std::string plot =
-      "plot data index 0 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'Cv_crit forward', "
-      "\\\n     data index 1 using 1:2:3 with yerrorbars pt 11 ps 1.5 lc 2 title 'Cv_crit "
-      "backward', \\\n     data index 2 using 1:2 with points pt 7 ps 1.5 lc 3 title 'Cv_crit "
-      "mean'";
-  fit_line(analysis.forward_fit, "fit_forward", "Cv_crit,forward", 1, plot);
-  fit_line(analysis.backward_fit, "fit_backward", "Cv_crit,backward", 2, plot);
-  fit_line(analysis.mean_fit, "fit_mean", "Cv_crit,mean", 3, plot);
+      "plot data index 0 using 1:2:3 with yerrorbars pt 9 ps 1.5 lc 1 title 'C_{v,crit} "
+      "forward', \\\n     data index 1 using 1:2:3 with yerrorbars pt 11 ps 1.5 lc 2 title "
+      "'C_{v,crit} backward', \\\n     data index 2 using 1:2 with points pt 7 ps 1.5 lc 3 title "
+      "'C_{v,crit} mean'";
+  fit_line(analysis.forward_fit, "fit_forward", "forward", 1, plot);
+  fit_line(analysis.backward_fit, "fit_backward", "backward", 2, plot);
+  fit_line(analysis.mean_fit, "fit_mean", "mean", 3, plot);
   if (analysis.mean_fit) {
     // The exponent on the figure itself, not only in the legend.
     gp << "set label 2 "
-       << gnuplot_quote("exponent (mean): " + display_number(analysis.mean_fit->exponent, 3))
+       << gnuplot_quote("exponent (mean): " + display_number(analysis.mean_fit->exponent, 3) +
+                        " ± " + display_number(analysis.mean_fit->exponent_error, 2))
        << " at graph 0.04, 0.08 font ',14'\n";
-  } else {
-    gp << "set label 2 'no power-law fit: needs critical points at two or more sizes' at graph "
-          "0.04, 0.08\n";
-    figure.notes.push_back(
-        "No power-law fit of Cv_crit,mean: it needs critical points on both "
-        "branches at two or more sizes.");
+  } else if (any_point) {
+    if (!analysis.forward_fit && !analysis.backward_fit)
+      gp << "set label 2 "
+         << gnuplot_quote("no power law: points at " + std::to_string(sizes.size()) +
+                          " size(s); a fit needs " + std::to_string(kMinSizesForFit) + " or more")
+         << " at graph 0.04, 0.08\n";
+    figure.notes.push_back("No power-law fit: critical points on both branches at " +
+                           std::to_string(sizes_with_mean) + " size(s); a fit needs " +
+                           std::to_string(kMinSizesForFit) +
+                           " or more (a line through two sizes always fits, so it tests "
+                           "nothing and its exponent has no error): the points only.");
   }
   gp << plot << "\n";
   figure.gnuplot = gp.str();

@@ -95,7 +95,7 @@ std::vector<Figure> impulse_figures(const ResultsDatabase& db, const std::string
         plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "data index " +
                 std::to_string(index) + " using 1:2 with linespoints lc " +
                 std::to_string(colour_of_mode[mode]) + " pt " + std::to_string(point) + " title " +
-                gnuplot_quote(title);
+                gnuplot_text(title);
       }
       figure.series[by_search[search]].rows.push_back({probes.number_or_nan(i, "fraction"),
                                                        probes.number_or_nan(i, "Vavg"),
@@ -105,13 +105,13 @@ std::vector<Figure> impulse_figures(const ResultsDatabase& db, const std::string
     for (DataSeries& s : figure.series)
       std::sort(s.rows.begin(), s.rows.end());  // a curve along f, not in probing order
     gp << "set xlabel 'fraction of agents kicked f'\n"
-       << "set ylabel 'Vavg after the impulse'\n"
+       << "set ylabel 'V_{avg} after the impulse'\n"
        << "set xrange [0:1]\n"
        << "set yrange [0:*]\n"
        << "set key outside right top font ',9'\n"
        << plot << ", \\\n     " << gnuplot_number(threshold)
        << " with lines lc rgb 'black' dt 3 title "
-       << gnuplot_quote("ordered_V = " + display_number(threshold)) << "\n";
+       << gnuplot_text("ordered_V = " + display_number(threshold)) << "\n";
     figure.gnuplot = gp.str();
     figures.push_back(std::move(figure));
   }
@@ -149,7 +149,7 @@ std::vector<Figure> impulse_figures(const ResultsDatabase& db, const std::string
       plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "data index " +
               std::to_string(index) + " using 1:2:3:4 with yerrorlines lc " +
               std::to_string(colour_of_mode[mode]) + (forward ? " dt 1 pt 7" : " dt 2 pt 6") +
-              " title " + gnuplot_quote(title);
+              " title " + gnuplot_text(title);
     }
     const double f_high = thresholds.number_or_nan(i, "f_high");
     const double f_low =
@@ -163,8 +163,8 @@ std::vector<Figure> impulse_figures(const ResultsDatabase& db, const std::string
           << thresholds.text(i, "probes") << " |\n";
   }
   std::ostringstream gp;
-  gp << "set xlabel 'impulse magnitude u [sqrt(beta R)]'\n"
-     << "set ylabel 'critical fraction f_crit'\n"
+  gp << "set xlabel 'impulse magnitude u [(βR)^{1/2}]'\n"
+     << "set ylabel 'critical fraction f_{crit}'\n"
      << "set yrange [0:1]\n"
      << "set offsets graph 0.05, graph 0.05, 0, 0\n"
      << "set key outside right top font ',9'\n"

@@ -24,8 +24,9 @@ struct Axis {
   const char* file_name;
 };
 
-constexpr Axis kAxes[] = {{"beta", "beta [m/s^2]", "beta"},
-                          {"kn", "kn [N/m]", "kn"},
+// Labels are enhanced-text markup.
+constexpr Axis kAxes[] = {{"beta", "β [m/s^2]", "beta"},
+                          {"kn", "k_n [N/m]", "kn"},
                           {"m", "m [kg]", "m"},
                           {"R_over_d", "R/d", "R_over_d"}};
 
@@ -40,9 +41,35 @@ std::vector<std::string> known_phases() {
 
 constexpr const char* kPhaseColours[] = {"#1f77b4", "#7f7f7f", "#d62728", "#ff7f0e", "#2ca02c"};
 
+// A grid made with "scale": "log" (detected from its values) or one spanning a decade gets
+// a logarithmic axis, with tics at the grid's values when there are few.
+std::string grid_scale(const std::string& axis, const std::vector<double>& values) {
+  if (!geometric(values)) return log_scale_if_wide(axis, values);
+  std::vector<double> distinct = values;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  return "set logscale " + axis + "\n" + (distinct.size() <= 12 ? tics_at(axis, distinct) : "");
+}
+
+bool ordered_phase(const std::string& phase) {
+  return phase == engine::phase_name(engine::Phase::rotary) ||
+         phase == engine::phase_name(engine::Phase::rotary_core);
+}
+
 struct Cell {
   std::vector<double> G;
   std::map<std::string, int> phases;
+  /// Runs of this point (seeds, other axes) and how many of them ordered (rotary, rotary core).
+  int runs() const {
+    int n = 0;
+    for (const auto& [name, count] : phases) n += count;
+    return n;
+  }
+  int ordered() const {
+    int n = 0;
+    for (const auto& [name, count] : phases) n += ordered_phase(name) ? count : 0;
+    return n;
+  }
   double mean_G() const {
     double sum = 0;
     int n = 0;
@@ -58,6 +85,18 @@ struct Cell {
     return best;
   }
 };
+
+}  // namespace
+
+namespace {
+
+// max - min of the finite values (1 when they do not differ).
+double x_spread(const std::vector<double>& values) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : values)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  return hi > lo ? hi - lo : 1.0;
+}
 
 }  // namespace
 
@@ -100,17 +139,24 @@ std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std:
       y_values.push_back(rows.number_or_nan(i, "Cv_crit"));
     }
     std::ostringstream gp;
-    gp << "set xlabel " << gnuplot_quote(axis.label) << "\nset ylabel 'Cv_crit [Pa s]'\n"
-       << log_scale_if_wide("x", x_values) << log_scale_if_wide("y", y_values)
+    gp << "set xlabel " << gnuplot_quote(axis.label) << "\nset ylabel 'C_{v,crit} [Pa s]'\n"
+       << grid_scale("x", x_values) << log_scale_if_wide("y", y_values)
        << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
        << "set key top left\nplot ";
-    bool first = true;
+    // Seeds side by side around their grid value (2% apart), not drawn on one spot.
+    const bool log_x = !grid_scale("x", x_values).empty();
+    std::size_t k = 0;
     for (auto& [seed, series] : by_seed) {
       const std::size_t index = figure.add_series(std::move(series));
-      gp << (first ? "" : ", \\\n     ") << "data index " << index
-         << " using 1:2:3:4 with yerrorlines pt 7 ps 1.2 title "
+      const double shift = 0.02 * (static_cast<double>(k) - 0.5 * (by_seed.size() - 1.0));
+      const std::string x = by_seed.size() < 2 ? "1"
+                            : log_x            ? "($1 * " + gnuplot_number(1 + shift) + ")"
+                                               : "($1 + " + gnuplot_number(shift) + " * " +
+                                          gnuplot_number(x_spread(x_values)) + ")";
+      gp << (k ? ", \\\n     " : "") << "data index " << index << " using " << x
+         << ":2:3:4 with yerrorlines pt 7 ps 1.2 title "
          << gnuplot_quote("seed " + std::to_string(seed));
-      first = false;
+      ++k;
     }
     gp << "\n";
     figure.gnuplot = gp.str();
@@ -146,43 +192,72 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
       Cv_values.push_back(Cv);
       y_values.push_back(y);
     }
-    for (const auto& [key, cell] : cells) pooled_across_seeds |= cell.G.size() > 1;
+    bool pooled = false;
+    for (const auto& [key, cell] : cells) pooled |= cell.G.size() > 1;
+    pooled_across_seeds |= pooled;
     const std::string axes_text = std::string("(Cv, ") + axis->file_name + ")";
-    const std::string scales = log_scale_if_wide("x", Cv_values) + log_scale_if_wide("y", y_values);
+    const std::string scales = grid_scale("x", Cv_values) + grid_scale("y", y_values);
     const std::string labels =
-        std::string("set xlabel 'Cv [Pa s]'\nset ylabel ") + gnuplot_quote(axis->label) +
+        std::string("set xlabel 'C_v [Pa s]'\nset ylabel ") + gnuplot_quote(axis->label) +
         "\nset autoscale fix\nset offsets graph 0.08, " + "graph 0.08, graph 0.08, graph 0.08\n";
 
     Figure phases;
     phases.name = std::string("phase_map_Cv_") + axis->file_name;
-    phases.title = study + ": phases over " + axes_text;
-    phases.caption = "Phase label of each run over " + axes_text +
-                     " (the engine's labels; their thresholds are in docs/model.md); thesis fig. "
-                     "5.26-5.28.";
     phases.sql = kPhaseMapSql;
     phases.sql_parameters = {study};
-    std::vector<std::string> order = known_phases();
-    for (const auto& [key, cell] : cells)
-      if (std::find(order.begin(), order.end(), cell.phase()) == order.end())
-        order.push_back(cell.phase());
     std::ostringstream gp;
-    gp << labels << scales << "set key outside right top\nplot ";
-    bool first = true;
-    for (std::size_t p = 0; p < order.size(); ++p) {
-      DataSeries s{order[p], {"Cv_Pa_s", axis->column, "G"}, {}};
+    if (pooled) {
+      // Several runs (seeds) per point: how many of them ordered, not one label for all.
+      phases.title = study + ": fraction of runs that ordered over " + axes_text;
+      phases.caption =
+          "Fraction of the runs at each point of " + axes_text +
+          " (its seeds, and the values of other swept axes) that ordered (phase rotary or "
+          "rotary-core), as colour and as k/n beside the point; thesis fig. 5.26-5.28.";
+      DataSeries s{"ordered fraction",
+                   {"Cv_Pa_s", axis->column, "ordered_fraction", "ordered", "runs", "G"},
+                   {}};
       for (const auto& [key, cell] : cells)
-        if (cell.phase() == order[p]) s.rows.push_back({key.first, key.second, cell.mean_G()});
-      if (s.rows.empty()) continue;
-      const std::string colour = p < std::size(kPhaseColours) ? kPhaseColours[p] : "#9467bd";
-      const std::size_t index = phases.add_series(std::move(s));
-      gp << (first ? "" : ", \\\n     ") << "data index " << index
-         << " using 1:2 with points pt 5 ps 3 lc rgb '" << colour << "' title "
-         << gnuplot_quote(order[p]);
-      first = false;
+        s.rows.push_back({key.first, key.second, static_cast<double>(cell.ordered()) / cell.runs(),
+                          static_cast<double>(cell.ordered()), static_cast<double>(cell.runs()),
+                          cell.mean_G()});
+      phases.add_series(std::move(s));
+      gp << labels << scales << "set palette defined (0 '#1f77b4', 0.5 '#f7f7f7', 1 '#d62728')\n"
+         << "set cbrange [0:1]\n"
+         << "set cblabel 'fraction of runs ordered (rotary)'\n"
+         << "set key outside right top\n"
+         << "plot data index 0 using 1:2:3 with points pt 5 ps 3 lc palette title 'ordered "
+            "fraction', \\\n"
+         << "     data index 0 using 1:2:(sprintf('%d/%d', $4, $5)) with labels offset 0, 1.6 "
+            "font ',8' notitle\n";
+      phases.gnuplot = gp.str();
+      figures.push_back(std::move(phases));
+    } else {
+      phases.title = study + ": phases over " + axes_text;
+      phases.caption = "Phase label of each run over " + axes_text +
+                       " (the engine's labels; their thresholds are in docs/model.md); thesis "
+                       "fig. 5.26-5.28.";
+      std::vector<std::string> order = known_phases();
+      for (const auto& [key, cell] : cells)
+        if (std::find(order.begin(), order.end(), cell.phase()) == order.end())
+          order.push_back(cell.phase());
+      gp << labels << scales << "set key outside right top\nplot ";
+      bool first = true;
+      for (std::size_t p = 0; p < order.size(); ++p) {
+        DataSeries s{order[p], {"Cv_Pa_s", axis->column, "G"}, {}};
+        for (const auto& [key, cell] : cells)
+          if (cell.phase() == order[p]) s.rows.push_back({key.first, key.second, cell.mean_G()});
+        if (s.rows.empty()) continue;
+        const std::string colour = p < std::size(kPhaseColours) ? kPhaseColours[p] : "#9467bd";
+        const std::size_t index = phases.add_series(std::move(s));
+        gp << (first ? "" : ", \\\n     ") << "data index " << index
+           << " using 1:2 with points pt 5 ps 3 lc rgb '" << colour << "' title "
+           << gnuplot_text(order[p]);
+        first = false;
+      }
+      gp << "\n";
+      phases.gnuplot = gp.str();
+      figures.push_back(std::move(phases));
     }
-    gp << "\n";
-    phases.gnuplot = gp.str();
-    figures.push_back(std::move(phases));
 
     Figure binder;
     binder.name = std::string("binder_map_Cv_") + axis->file_name;
@@ -210,8 +285,8 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
   if (pooled_across_seeds)
     for (Figure& f : figures)
       f.notes.push_back(
-          "Several runs share a point of this map (seeds or other axes): G is their mean, the "
-          "phase their most frequent label.");
+          "Several runs share a point of this map (seeds or other axes): G is their mean, and "
+          "the phase map shows the fraction of them that ordered.");
   return figures;
 }
 

@@ -8,7 +8,8 @@ namespace sweep::results {
 namespace {
 
 const char* const kDoneRunsSql = R"sql(SELECT r.run_id, r.R_over_d, r.Cv, r.beta, r.kn, r.m,
-       r.seed, sr.direction, res.Vavg, res.phase, p.mode AS impulse_mode, p.u AS impulse_u,
+       r.seed, sr.direction, res.Vavg, res.rotation_sense, res.phase, p.mode AS impulse_mode,
+       p.u AS impulse_u,
        p.fraction AS impulse_fraction,
        EXISTS (SELECT 1 FROM profiles pr WHERE pr.run_id = r.run_id) AS has_profile
 FROM study_runs sr
@@ -93,7 +94,8 @@ std::vector<ChosenRun> choose_runs(const ResultsDatabase& db, const std::string&
   }
   std::vector<ChosenRun> runs;
   for (std::size_t i : picked)
-    runs.push_back({rows.text(i, "run_id"), run_label(rows, i), rows.number_or_nan(i, "Vavg")});
+    runs.push_back({rows.text(i, "run_id"), run_label(rows, i), rows.number_or_nan(i, "Vavg"),
+                    static_cast<int>(rows.number(i, "rotation_sense").value_or(0))});
   add_varying_parameters(rows, picked, runs);
   return runs;
 }
@@ -126,7 +128,7 @@ std::optional<Figure> radial_profile_figure(const ResultsDatabase& db, const std
     figure.add_series(std::move(s));
   }
   std::ostringstream gp;
-  gp << "set multiplot layout 2,2 title " << gnuplot_quote(figure.title) << "\n"
+  gp << "set multiplot layout 2,2 title " << gnuplot_text(figure.title) << "\n"
      << "unset title\n"
      << "set xrange [0:1]\n"
      << "set xlabel 'r/R'\n"
@@ -134,9 +136,9 @@ std::optional<Figure> radial_profile_figure(const ResultsDatabase& db, const std
   const struct {
     int column;
     const char* label;
-  } panels[] = {{2, "v_r / sqrt(beta R)"},
-                {3, "v_theta / sqrt(beta R)"},
-                {4, "|v| / sqrt(beta R)"},
+  } panels[] = {{2, "v_r / (βR)^{1/2}"},
+                {3, "v_θ / (βR)^{1/2}"},
+                {4, "|v| / (βR)^{1/2}"},
                 {6, "panic factor P"}};
   for (const auto& panel : panels) {
     if (panel.column != 2) gp << "unset key\n";
@@ -147,7 +149,7 @@ std::optional<Figure> radial_profile_figure(const ResultsDatabase& db, const std
     for (std::size_t i = 0; i < runs.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:" << panel.column
          << " with linespoints lc " << i + 1 << " pt 7 ps 0.6 "
-         << (panel.column == 2 ? "title " + gnuplot_quote(figure.series[i].title) : "notitle");
+         << (panel.column == 2 ? "title " + gnuplot_text(figure.series[i].title) : "notitle");
     gp << "\n";
   }
   gp << "unset multiplot\n";
@@ -162,36 +164,62 @@ std::optional<Figure> velocity_histogram_figure(const ResultsDatabase& db, const
   figure.name = "velocity_histograms";
   figure.title = study + ": velocity histograms";
   figure.caption =
-      "Probability densities of the radial and tangential velocity components of the agents "
-      "over the measurement window, in units of U = sqrt(beta R) (thesis fig. 5.6). The "
+      "Probability densities of the radial velocity v_r and of the tangential velocity "
+      "v_theta times the run's rotation sense s (results.rotation_sense: +1 counter-clockwise, "
+      "-1 clockwise), so that ordered crowds turning either way overlay (a clockwise run's "
+      "histogram is mirrored, and its key says so), over the measurement window, in units of "
+      "U = sqrt(beta R) (thesis fig. 5.6); each axis spans the bins that hold samples. The "
       "fraction of samples outside the histogram's range is in results.hist_vr_outside and "
       "hist_vtheta_outside.";
   figure.sql = kHistogramSql;
   figure.sql_parameters = first_run(runs);
-  // Blocks: run 0 v_r, run 0 v_theta, run 1 v_r, ...
+  // Blocks: run 0 v_r, run 0 s v_theta, run 1 v_r, ...; per component the extent of the bins
+  // with samples, a bin beyond on either side.
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (const ChosenRun& run : runs) {
     const SqlRows rows = db.query(kHistogramSql, {run.run_id});
-    for (const char* component : {"vr", "vtheta"}) {
-      DataSeries s{run.label, {"centre", "density"}, {}};
+    for (int component = 0; component < 2; ++component) {
+      const double sign = component == 1 && run.rotation_sense < 0 ? -1.0 : 1.0;
+      DataSeries s{run.label, {component ? "sense_x_centre" : "centre", "density"}, {}};
       for (std::size_t i = 0; i < rows.size(); ++i)
-        if (rows.text(i, "component") == component)
-          s.rows.push_back({rows.number_or_nan(i, "centre"), rows.number_or_nan(i, "density")});
+        if (rows.text(i, "component") == (component ? "vtheta" : "vr"))
+          s.rows.push_back(
+              {sign * rows.number_or_nan(i, "centre"), rows.number_or_nan(i, "density")});
+      std::sort(s.rows.begin(), s.rows.end());
+      const double bin = s.rows.size() > 1 ? s.rows[1][0] - s.rows[0][0] : 0.0;
+      for (const std::vector<double>& row : s.rows)
+        if (row[1] > 0) {
+          lo[component] = std::min(lo[component], row[0] - bin);
+          hi[component] = std::max(hi[component], row[0] + bin);
+        }
       figure.add_series(std::move(s));
     }
   }
   std::ostringstream gp;
-  gp << "set multiplot layout 2,1 title " << gnuplot_quote(figure.title) << "\n"
+  gp << "set multiplot layout 2,1 title " << gnuplot_text(figure.title) << "\n"
      << "unset title\n"
      << "set ylabel 'probability density'\n"
      << "set key top right font ',9'\n";
   for (int component = 0; component < 2; ++component) {
     if (component == 1) gp << "unset key\n";
     gp << "set xlabel "
-       << gnuplot_quote(component ? "v_theta / sqrt(beta R)" : "v_r / sqrt(beta R)") << "\nplot ";
-    for (std::size_t i = 0; i < runs.size(); ++i)
+       << gnuplot_quote(component ? "s v_θ / (βR)^{1/2}  (s: the run's rotation sense, v_θ "
+                                    "flipped for clockwise runs)"
+                                  : "v_r / (βR)^{1/2}")
+       << "\n";
+    if (lo[component] < hi[component])
+      gp << "set xrange [" << gnuplot_number(lo[component]) << ":" << gnuplot_number(hi[component])
+         << "]\n";
+    gp << "plot ";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      // The key (the top panel's, shared by both) says which runs' v_theta is mirrored.
+      // The label literal, then the markup (before the closing quote).
+      std::string title = gnuplot_text(runs[i].label);
+      if (component == 0 && runs[i].rotation_sense < 0)
+        title.insert(title.size() - 1, ", v_θ flipped (clockwise)");
       gp << (i ? ", \\\n     " : "") << "data index " << 2 * i + component
-         << " using 1:2 with histeps lw 1.5 lc " << i + 1 << " title "
-         << gnuplot_quote(runs[i].label);
+         << " using 1:2 with histeps lw 1.5 lc " << i + 1 << " title " << title;
+    }
     gp << "\n";
   }
   gp << "unset multiplot\n";
@@ -207,23 +235,28 @@ std::optional<Figure> msd_figure(const ResultsDatabase& db, const std::string& s
   figure.title = study + ": mean square displacement";
   figure.caption =
       "Mean square displacement of the agents vs lag over the measurement window, log-log, "
-      "with guides of slope 1/2 (subdiffusive) and 1 (diffusive) through the middle of the "
-      "first run's curve (thesis fig. 5.9). Lag 0 is left out (no logarithm).";
+      "axes fitted to the curves, with a guide of slope 2 (ballistic: an ordered crowd moves "
+      "along its rotation at short lags) through the first run's shortest lag and one of "
+      "slope 1 (diffusive) through its longest lag (thesis fig. 5.9). Lag 0 is left out (no "
+      "logarithm).";
   figure.sql = kMsdSql;
   figure.sql_parameters = first_run(runs);
-  double anchor_lag = 0, anchor_msd = 0;
+  std::vector<double> first_point, last_point, lags, msds;
   for (const ChosenRun& run : runs) {
     const SqlRows rows = db.query(kMsdSql, {run.run_id});
     DataSeries s{run.label, {"lag_s", "msd_m2"}, {}};
-    for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t i = 0; i < rows.size(); ++i) {
       s.rows.push_back({rows.number_or_nan(i, "lag_s"), rows.number_or_nan(i, "msd_m2")});
-    if (anchor_lag == 0 && !s.rows.empty()) {
-      anchor_lag = s.rows[s.rows.size() / 2][0];
-      anchor_msd = s.rows[s.rows.size() / 2][1];
+      lags.push_back(s.rows.back()[0]);
+      msds.push_back(s.rows.back()[1]);
+    }
+    if (first_point.empty() && !s.rows.empty()) {
+      first_point = s.rows.front();
+      last_point = s.rows.back();
     }
     figure.add_series(std::move(s));
   }
-  if (anchor_lag == 0) {
+  if (first_point.empty()) {
     figure.notes.push_back("None of the chosen runs has MSD rows.");
     return std::nullopt;
   }
@@ -231,14 +264,18 @@ std::optional<Figure> msd_figure(const ResultsDatabase& db, const std::string& s
   gp << "set logscale xy\n"
      << "set xlabel 'lag [s]'\n"
      << "set ylabel 'MSD [m^2]'\n"
+     << fitted_log_axis("x", lags) << fitted_log_axis("y", msds)  // the guides do not widen them
      << "set key top left\n"
-     << "x0 = " << gnuplot_number(anchor_lag) << "; y0 = " << gnuplot_number(anchor_msd) << "\n"
+     << "x0 = " << gnuplot_number(first_point[0]) << "; y0 = " << gnuplot_number(first_point[1])
+     << "\n"
+     << "x1 = " << gnuplot_number(last_point[0]) << "; y1 = " << gnuplot_number(last_point[1])
+     << "\n"
      << "plot ";
   for (std::size_t i = 0; i < runs.size(); ++i)
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:2 with linespoints lc "
-       << i + 1 << " pt 7 ps 0.6 title " << gnuplot_quote(runs[i].label);
-  gp << ", \\\n     y0 * (x / x0)**0.5 with lines lc rgb 'gray30' dt 2 title 'slope 1/2'"
-     << ", \\\n     y0 * (x / x0) with lines lc rgb 'black' dt 4 title 'slope 1'\n";
+       << i + 1 << " pt 7 ps 0.6 title " << gnuplot_text(runs[i].label);
+  gp << ", \\\n     y0 * (x / x0)**2 with lines lc rgb 'gray30' dt 2 title 'slope 2 (ballistic)'"
+     << ", \\\n     y1 * (x / x1) with lines lc rgb 'black' dt 4 title 'slope 1 (diffusive)'\n";
   figure.gnuplot = gp.str();
   return figure;
 }

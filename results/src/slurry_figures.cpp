@@ -143,7 +143,7 @@ std::optional<Figure> drum_regime_map_figure(const ResultsDatabase& db, const st
       order.push_back(rows.text(i, "regime"));
   }
   std::ostringstream gp;
-  gp << "set xlabel 'Cv [Pa s]'\nset ylabel 'Fr = omega^2 R / g'\n"
+  gp << "set xlabel 'C_v [Pa s]'\nset ylabel 'Fr = ω^2 R / g'\n"
      << log_scale_if_wide("x", Cv) << log_scale_if_wide("y", Fr) << "set autoscale fix\n"
      << "set offsets graph 0.1, graph 0.25, graph 0.1, graph 0.1\n"
      << "set key outside right top\nplot ";
@@ -159,8 +159,8 @@ std::optional<Figure> drum_regime_map_figure(const ResultsDatabase& db, const st
     const std::size_t index = figure.add_series(std::move(s));
     gp << (first ? "" : ", \\\n     ") << "data index " << index
        << " using 1:2 with points pt 7 ps 2.5 lc rgb '" << colour << "' title "
-       << gnuplot_quote(order[k]) << ", \\\n     data index " << index << " using 1:2:("
-       << gnuplot_quote(order[k]) << ") with labels offset 0, 1.4 font ',8' tc rgb '" << colour
+       << gnuplot_text(order[k]) << ", \\\n     data index " << index << " using 1:2:("
+       << gnuplot_text(order[k]) << ") with labels offset 0, 1.4 font ',8' tc rgb '" << colour
        << "' notitle";
     first = false;
   }
@@ -203,13 +203,13 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
   }
   if (figure.series.empty()) return std::nullopt;
   std::ostringstream gp;
-  gp << "set multiplot layout 1,2 title " << gnuplot_quote(figure.title) << "\n"
+  gp << "set multiplot layout 1,2 title " << gnuplot_text(figure.title) << "\n"
      << "unset title\nset key bottom left font ',8'\nset yrange [0:3] reverse\n"
-     << "set xlabel 'V / V_s'\nset ylabel 'y / delta (depth below the surface)'\n"
+     << "set xlabel 'V / V_s'\nset ylabel 'y / δ (depth below the surface)'\n"
      << "set yzeroaxis\nset arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2\nplot ";
   for (std::size_t i = 0; i < figure.series.size(); ++i)
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using 1:2 with linespoints lc "
-       << i + 1 << " pt 7 ps 0.6 title " << gnuplot_quote(figure.series[i].title);
+       << i + 1 << " pt 7 ps 0.6 title " << gnuplot_text(figure.series[i].title);
   gp << "\nunset arrow\nunset key\nset yrange [*:*] reverse\n"
      << "set xlabel 'V [m/s]'\nset ylabel 'depth [m]'\n"
      << "plot ";
@@ -252,14 +252,14 @@ std::optional<Figure> drum_delta_figure(const ResultsDatabase& db, const std::st
     liao = liao || rows.number(i, "delta_thesis").has_value();
   }
   std::ostringstream gp;
-  gp << "set xlabel 'Cv [Pa s]'\nset ylabel 'delta [mm]'\n"
+  gp << "set xlabel 'C_v [Pa s]'\nset ylabel 'δ [mm]'\n"
      << log_scale_if_wide("x", Cv)
      << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\nset key outside right top\nplot ";
   std::size_t k = 0;
   for (auto& [title, series] : groups) {
     const std::size_t index = figure.add_series(std::move(series));
     gp << (k ? ", \\\n     " : "") << "data index " << index << " using 1:2:3 with yerrorlines lc "
-       << k + 1 << " pt 7 title " << gnuplot_quote(figure.series[index].title);
+       << k + 1 << " pt 7 title " << gnuplot_text(figure.series[index].title);
     ++k;
   }
   if (liao) gp << ", \\\n     27 with lines dt 2 lc rgb 'black' title 'thesis: 27 mm'";
@@ -302,7 +302,7 @@ std::optional<Figure> dam_froude_figure(const ResultsDatabase& db, const std::st
   for (auto& [Cv, series] : by_Cv) {
     const std::size_t index = figure.add_series(std::move(series));
     gp << (k ? ", \\\n     " : "") << "data index " << index << " using 1:2 with linespoints lc "
-       << k + 1 << " pt 7 title " << gnuplot_quote(figure.series[index].title);
+       << k + 1 << " pt 7 title " << gnuplot_text(figure.series[index].title);
     ++k;
   }
   if (!dead.rows.empty()) {
@@ -352,7 +352,7 @@ std::vector<Figure> free_surface_figures(const ResultsDatabase& db, const std::s
                           profile.number_or_nan(b, "local_froude")});
       const std::size_t index = figure.add_series(std::move(s));
       gp << (index ? ", \\\n     " : "") << "data index " << index
-         << " using 1:2 with lines lw 2 lc " << index + 1 << " title " << gnuplot_quote(title);
+         << " using 1:2 with lines lw 2 lc " << index + 1 << " title " << gnuplot_text(title);
     }
     if (figure.series.empty()) continue;
     gp << "\n";

@@ -97,7 +97,13 @@ std::optional<Figure> snapshot_figure(const ResultsDatabase& db, const ChosenRun
   const std::string short_id = run.run_id.substr(0, 8);
   const bool by_panic = colour == SnapshotColour::panic;
   figure.name = std::string(by_panic ? "snapshot_panic_" : "snapshot_") + short_id;
-  figure.title = "final state, " + run.label +
+  // Two snapshots of one crowd run (v_theta, panic): the colour in the title keeps their
+  // headings apart.
+  figure.title = std::string("final state") +
+                 (by_speed   ? ""
+                  : by_panic ? " (colour: panic factor)"
+                             : " (colour: v_theta)") +
+                 ", " + run.label +
                  ", t = " + display_number(rows.number_or_nan(0, "sim_time_s"), 4) + " s";
   figure.caption =
       std::string("The run's final state: agents as disks of diameter d coloured by ") +
@@ -169,13 +175,13 @@ std::optional<Figure> snapshot_figure(const ResultsDatabase& db, const ChosenRun
     const double range = largest > 0 ? largest : 1.0;
     gp << "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\n"
        << "set cbrange [" << gnuplot_number(-range) << ":" << gnuplot_number(range) << "]\n"
-       << "set cblabel 'v_theta / sqrt(beta R)'\n";
+       << "set cblabel 'v_θ / (βR)^{1/2}'\n";
   }
   gp << "plot data index 0 using 1:2:3:4 with circles lc palette fs solid 1.0 border lc rgb "
         "'gray40' title "
      << gnuplot_quote(by_speed   ? "grains (colour: speed)"
                       : by_panic ? "agents (colour: panic factor)"
-                                 : "agents (colour: v_theta)")
+                                 : "agents (colour: v_θ)")
      << ", \\\n     data index 1 using 1:2:3 with circles lc rgb 'gray20' fs solid 1.0 title "
         "'wall', \\\n     data index 2 using 1:2:3:4 with vectors head filled size screen "
         "0.008,20 lc rgb 'black' lw 1.5 title 'coarse-grained velocity'\n";

@@ -93,6 +93,7 @@ StudyPlotReport plot_study(const ResultsDatabase& db, const StudyRow& study,
   const std::filesystem::path db_file(options.db_path);
   readme.db_path = db_file.is_absolute() ? db_file.filename().string() : options.db_path;
   readme.runs_by_status = runs_by_status(db, study.name);
+  readme.record = read_study_record(db, study.name);
 
   StudyPlotReport report;
   report.folder = writer.folder();

@@ -35,17 +35,14 @@ void critical_point_section(std::ostringstream& md, const StudyReadme& readme) {
     std::ostringstream out;
     out << "- " << what << ": ";
     if (!fit) {
-      out << "no fit (needs points at two or more sizes)\n";
+      out << "no fit: it needs points at " << kMinSizesForFit
+          << " or more sizes (a line through two always fits, so it would test nothing)\n";
     } else {
       out << "Cv_crit = " << display_number(fit->prefactor) << " (R/d)^"
-          << display_number(fit->exponent);
-      if (fit->points > 2)  // two points always lie on a line: no residual, no error
-        out << " +- " << display_number(fit->exponent_error, 2) << " (standard error) over "
-            << fit->points << " sizes (least squares on log Cv_crit vs log R/d, r^2 = "
-            << display_number(fit->r_squared) << ")\n";
-      else
-        out << " through 2 sizes: no standard error and no test of the power law (that "
-               "needs 3 or more sizes)\n";
+          << display_number(fit->exponent) << " +- " << display_number(fit->exponent_error, 2)
+          << " (standard error) over " << fit->points
+          << " sizes (least squares on log Cv_crit vs log R/d, r^2 = "
+          << display_number(fit->r_squared) << ")\n";
     }
     return out.str();
   };
@@ -80,6 +77,7 @@ std::string StudyReadme::markdown() const {
   else if (done < total)
     md << "Not every run has finished: the figures show the " << done << " that have.\n\n";
 
+  if (record) md << provenance_markdown(*record);
   if (critical_points) critical_point_section(md, *this);
 
   if (!chosen_runs.empty()) {
@@ -121,6 +119,7 @@ std::string StudyReadme::markdown() const {
       md << " (per run; shown for the first)";
     md << ":\n\n```sql\n" << sql_with_literals(figure.sql, figure.sql_parameters) << ";\n```\n\n";
   }
+  if (record) md << runs_markdown(*record);
   return md.str();
 }
 

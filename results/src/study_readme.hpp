@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "study_record.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
 #include "sweep/results/figure.hpp"
 #include "sweep/results/hysteresis_figures.hpp"
@@ -26,6 +27,7 @@ struct StudyReadme {
   std::vector<ChosenRun> chosen_runs;
   std::vector<std::string> skipped_runs;
   std::vector<ReadmeFigure> figures;
+  std::optional<StudyRecord> record;  ///< provenance, parameters, every run and its runtime
 
   std::string markdown() const;
 };

@@ -10,6 +10,7 @@ sweep_test_binary(results_tests
   plot_command_test.cpp
   slurry_figures_test.cpp
   hysteresis_figures_test.cpp
+  run_figures_test.cpp
   ensemble_test.cpp
   export_test.cpp
   gsd_file_test.cpp

@@ -1,7 +1,7 @@
 // Critical points over seeds on a synthetic 3-seed study with known numbers: the ensemble
 // views' mean and standard error against an independent computation from the per-seed
 // rows, the half-height crossing and its error, loop widths, times to order, the
-// short-window flag, the weighted fit's "fewer than 3 sizes", and the figures.
+// short-window flag, no fit through fewer than 3 sizes, and the figures.
 
 #include <gtest/gtest.h>
 
@@ -200,21 +200,39 @@ TEST_F(Ensemble, ShortWindowFlagFollowsTheAutocorrelationTime) {
   EXPECT_GT(*rows.number(1, "G_err"), 0);
 }
 
-TEST_F(Ensemble, FitWithTwoSizesSaysSoAndFiguresShowSeedErrors) {
+TEST_F(Ensemble, TwoSizesAreNotFittedAndFiguresShowSeedErrors) {
   const std::vector<EnsemblePoint> points = read_critical_point_ensembles(db(), "ens");
   const EnsembleFit fit = fit_ensemble(points, "forward", "jump");
-  ASSERT_TRUE(fit.fit);
-  EXPECT_TRUE(fit.fit->weighted);
-  EXPECT_EQ(fit.fit->points, 2u);
-  EXPECT_NE(fit.note.find("fewer than 3 sizes"), std::string::npos) << fit.note;
+  EXPECT_FALSE(fit.fit) << "a line through two sizes is no test of a power law";
+  EXPECT_NE(fit.note.find("it needs points at 3 or more sizes (2 here"), std::string::npos)
+      << fit.note;
   const auto figure = ensemble_critical_point_figure(points, "ens", "jump");
   ASSERT_TRUE(figure);
   ASSERT_EQ(figure->series.size(), 2u);
   ASSERT_EQ(figure->series[0].rows.size(), 2u);
   EXPECT_NEAR(figure->series[0].rows[0][2], 0.25 / std::sqrt(3.0), 1e-12);  // the SE column
   EXPECT_NE(figure->gnuplot.find("with yerrorbars"), std::string::npos);
+  EXPECT_EQ(figure->gnuplot.find("fit_"), std::string::npos) << "points only:\n" << figure->gnuplot;
+  EXPECT_NE(figure->gnuplot.find("set yrange ["), std::string::npos) << "fitted to the points";
   EXPECT_TRUE(ordering_time_figure(db(), "ens"));
   EXPECT_TRUE(loop_width_figure(db(), "ens"));
+}
+
+TEST(EnsembleFit, ThreeSizesAreFittedWeighted) {
+  // Cv = 10 / (R/d) at R/d 5, 10, 20, SE 5% of the point, 3 seeds each.
+  std::vector<EnsemblePoint> points;
+  for (double size : {5.0, 10.0, 20.0})
+    points.push_back(
+        {size, "forward", "jump", 3, 3, 10 / size, 0.5 / size, 9 / size, 11 / size, 0.1});
+  const EnsembleFit fit = fit_ensemble(points, "forward", "jump");
+  ASSERT_TRUE(fit.fit) << fit.note;
+  EXPECT_TRUE(fit.fit->weighted);
+  EXPECT_EQ(fit.fit->points, 3u);
+  EXPECT_NEAR(fit.fit->exponent, -1, 1e-9);
+  const auto figure = ensemble_critical_point_figure(points, "s", "jump");
+  ASSERT_TRUE(figure);
+  EXPECT_NE(figure->gnuplot.find("fit_forward(x) with lines"), std::string::npos)
+      << figure->gnuplot;
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ TEST_F(QuickStudyFigures, PerRunProfilesHistogramsMsdAndSnapshots) {
   const auto msd = msd_figure(db(), "tiny-hysteresis", runs);
   ASSERT_TRUE(msd);
   EXPECT_GT(msd->series[0].rows.size(), 3u);
-  EXPECT_NE(msd->gnuplot.find("**0.5"), std::string::npos);
+  EXPECT_NE(msd->gnuplot.find("(x / x0)**2"), std::string::npos) << msd->gnuplot;
 
   const std::size_t agents =
       count("SELECT N AS n FROM runs WHERE run_id = '" + runs[0].run_id + "'");

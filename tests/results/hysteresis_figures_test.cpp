@@ -115,11 +115,17 @@ std::string all_notes(const Figure& figure) {
   return text;
 }
 
-TEST(HysteresisFigures, PowerLawFitGivesItsErrorOnlyWithThreeSizesOrMore) {
+TEST(HysteresisFigures, PowerLawIsFittedOnlyThroughThreeSizesOrMore) {
   const std::optional<Figure> two =
       critical_point_figure(analyse_critical_points(sizes_on_a_power_law({10, 20}, 0)), "s");
   ASSERT_TRUE(two);
-  EXPECT_NE(all_notes(*two).find("no standard error"), std::string::npos) << all_notes(*two);
+  // Points only: no fitted curve, no exponent on the figure, and the note says why.
+  EXPECT_EQ(two->gnuplot.find("fit_"), std::string::npos) << two->gnuplot;
+  EXPECT_EQ(two->gnuplot.find("exponent"), std::string::npos) << two->gnuplot;
+  EXPECT_NE(two->gnuplot.find("no power law: points at 2 size(s); a fit needs 3 or more"),
+            std::string::npos)
+      << two->gnuplot;
+  EXPECT_NE(all_notes(*two).find("No power-law fit"), std::string::npos) << all_notes(*two);
   EXPECT_EQ(all_notes(*two).find("r^2 ="), std::string::npos) << all_notes(*two);
 
   const std::optional<Figure> four = critical_point_figure(
@@ -127,8 +133,38 @@ TEST(HysteresisFigures, PowerLawFitGivesItsErrorOnlyWithThreeSizesOrMore) {
   ASSERT_TRUE(four);
   const std::string notes = all_notes(*four);
   EXPECT_NE(notes.find("4 sizes, exponent +- its standard error"), std::string::npos) << notes;
-  EXPECT_NE(notes.find(" +- "), std::string::npos) << notes;
-  EXPECT_EQ(notes.find("no standard error"), std::string::npos) << notes;
+  EXPECT_NE(four->gnuplot.find("fit_mean(x) with lines"), std::string::npos) << four->gnuplot;
+  // Typeset: the exponent as a superscript with its error.
+  const std::regex superscript(R"(\(R/d\)\^\{-[0-9.]+ ± [0-9.e-]+\})");
+  EXPECT_TRUE(std::regex_search(four->gnuplot, superscript)) << four->gnuplot;
+  EXPECT_NE(four->gnuplot.find("set ylabel 'C_{v,crit} [Pa s]'"), std::string::npos);
+}
+
+TEST(HysteresisFigures, CriticalPointAxisIsFittedToThePoints) {
+  // Cv_crit 100 / R/d at R/d 20 .. 40: forward 2.5 .. 5, backward 0.7 of that, +- 0.05.
+  const std::optional<Figure> figure =
+      critical_point_figure(analyse_critical_points(sizes_on_a_power_law({20, 30, 40}, 0)), "s");
+  ASSERT_TRUE(figure);
+  const std::regex range(R"(set yrange \[([0-9.e+-]+):([0-9.e+-]+)\])");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(figure->gnuplot, m, range)) << figure->gnuplot;
+  const double lo = std::stod(m[1]), hi = std::stod(m[2]);
+  // From 1.25 below the lowest bar (0.7 * 2.5 - 0.05) to 1.25 above the highest (5.05),
+  // not the decades 1 .. 10 around them.
+  EXPECT_NEAR(lo, (0.7 * 2.5 - 0.05) / 1.25, 1e-9);
+  EXPECT_NEAR(hi, 5.05 * 1.25, 1e-9);
+  // Less than a decade: tics at round values inside (a log axis would label none).
+  EXPECT_NE(figure->gnuplot.find("set ytics (2, 3, 4, 5, 6)"), std::string::npos)
+      << figure->gnuplot;
+}
+
+TEST(HysteresisFigures, NamesFromTheDatabaseAreNotTypeset) {
+  std::vector<LoopBranch> branches = known_branches();
+  const auto figure = hysteresis_loop_figure(branches, "s");
+  ASSERT_TRUE(figure);
+  EXPECT_EQ(gnuplot_text("a_b^c{d}@e&f~g\\h"), "'a\\_b\\^c\\{d\\}\\@e\\&f\\~g\\\\h'");
+  EXPECT_EQ(gnuplot_text("it's"), "'it''s'");
+  EXPECT_NE(figure->gnuplot.find("set xlabel 'C_v [Pa s]'"), std::string::npos);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // A hysteresis study whose loops are known exactly, written through the orchestrator's
 // public Store the way `sweep run` writes one, with made-up results: R/d 4 and 8, Cv 0.25
 // .. 3 in steps of 0.25, ordered (Vavg 0.35) below the critical point and disordered
-// (0.05) above it on each branch.
+// (0.05) above it on each branch. The ordered runs turn counter-clockwise at R/d 4 and
+// clockwise at R/d 8, their v_theta histograms mirror images (mass at +0.75 and -0.75 U);
+// v_r's bins at +-0.75 are empty.
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -66,11 +68,16 @@ inline void write_synthetic_loop_db(const std::string& path, const std::string& 
         result.profile.density.push_back(1.0);
         result.profile.panic.push_back(0.9);
       }
+      const int sense = ordered ? (R_over_d == 4 ? 1 : -1) : 0;
+      result.vtheta = 0.3 * sense;
+      result.rotation_sense = sense;
       for (engine::Histogram* h : {&result.hist_vr, &result.hist_vtheta}) {
         h->lo = -1;
         h->hi = 1;
-        h->density.assign(4, 0.5);
+        h->density = {0, 1, 1, 0};
       }
+      if (sense > 0) result.hist_vtheta.density = {0, 0, 0.5, 1.5};
+      if (sense < 0) result.hist_vtheta.density = {1.5, 0.5, 0, 0};
       for (int k = 1; k <= 5; ++k) {
         result.msd.lag.push_back(0.1 * k);
         result.msd.msd.push_back(0.01 * k);

@@ -8,6 +8,10 @@
 
 namespace sweep::results {
 
+/// The fewest sizes a figure fits a power law through: a line through two points always
+/// fits, so with two sizes the figures show the points only and say why.
+inline constexpr std::size_t kMinSizesForFit = 3;
+
 struct PowerLawFit {
   double prefactor = 0;       ///< A
   double exponent = 0;        ///< k

@@ -17,6 +17,9 @@ struct ChosenRun {
   std::string run_id;
   std::string label;  ///< e.g. "R/d 6, Cv 0.5, forward, Vavg 0.31 (3d57ccb8)"
   double Vavg = 0;
+  /// Sign of the run's mean v_theta (results.rotation_sense): +1 counter-clockwise, -1
+  /// clockwise, 0 none or unknown. The histograms flip v_theta by it.
+  int rotation_sense = 0;
 };
 
 /// The done runs of the study with a radial profile: those in `requested` (run ids or
@@ -30,10 +33,13 @@ std::vector<ChosenRun> choose_runs(const ResultsDatabase& db, const std::string&
 /// v_r, v_theta, |v| (all in units of sqrt(beta R)) and the panic factor vs r/R.
 std::optional<Figure> radial_profile_figure(const ResultsDatabase& db, const std::string& study,
                                             const std::vector<ChosenRun>& runs);
-/// Probability densities of v_r and v_theta.
+/// Probability densities of v_r and of v_theta times the run's rotation sense (a clockwise
+/// crowd's histogram mirrored, so that ordered crowds of both senses overlay), each axis
+/// fitted to the bins that hold samples.
 std::optional<Figure> velocity_histogram_figure(const ResultsDatabase& db, const std::string& study,
                                                 const std::vector<ChosenRun>& runs);
-/// MSD vs lag, log-log, with slope-1/2 and slope-1 guides.
+/// MSD vs lag, log-log, axes fitted to the curves, with a slope-2 (ballistic) guide through
+/// the first run's shortest lag and a slope-1 (diffusive) one through its longest.
 std::optional<Figure> msd_figure(const ResultsDatabase& db, const std::string& study,
                                  const std::vector<ChosenRun>& runs);
 
