@@ -215,8 +215,10 @@ TEST(CriticalPoint, LoopsOfSeveralSizesGiveTheScalingExponent) {
       FigureWriter(dir.file("f"), ImageFormat::svg, gnuplot).write(*figure);
   ASSERT_TRUE(outcome.rendered) << outcome.message;
   const std::string svg = testing::slurp(dir.file("f/critical_points.svg"));
-  for (const char* text : {"Cv_crit forward", "Cv_crit backward", "Cv_crit mean",
-                           "fit: Cv_crit,mean = ", "exponent (mean): -", ">R/d<"})
+  // Enhanced text: C_{v,crit} is C, then "v,crit" lowered in its own <tspan>.
+  for (const char* text :
+       {">v,crit</tspan>", "> forward</tspan>", "> backward</tspan>", "> mean</tspan>",
+        ">mean</tspan>", ">fit: C</tspan>", "exponent (mean): -", ">R/d<"})
     EXPECT_NE(svg.find(text), std::string::npos) << text;
 }
 

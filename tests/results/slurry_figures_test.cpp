@@ -152,9 +152,10 @@ TEST_F(SlurryFigures, SweepPlotWritesTheSlurryFiguresAndReadme) {
   EXPECT_TRUE(contains(dam, "FROM dam_froude"));
   EXPECT_TRUE(contains(dam, "nfs_Cv_0.2"));
   if (find_gnuplot().empty()) return;
+  // Typeset: C_v with a subscript, omega^2 with a superscript (enhanced text's <tspan>s).
   const std::string svg = testing::slurp(drum + "drum_regimes.svg");
-  EXPECT_TRUE(contains(svg, "Cv [Pa s]"));
-  EXPECT_TRUE(contains(svg, "Fr = omega^2 R / g"));
+  EXPECT_TRUE(contains(svg, ">C</tspan>")) << "C_v";
+  EXPECT_TRUE(contains(svg, ">Fr = ω</tspan>")) << "Fr = ω^2 R / g";
   EXPECT_TRUE(contains(testing::slurp(dir.file("figures/tiny-dam/dam_froude.svg")), "H / h"));
 }
 
