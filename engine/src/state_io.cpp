@@ -143,6 +143,50 @@ ParticleState read_state_csv(const std::string& path, std::vector<int>& file_lin
   return state;
 }
 
+namespace {
+
+std::string metres(double x) {
+  std::ostringstream out;
+  out.precision(6);
+  out << x << " m";
+  return out.str();
+}
+
+// The walls are particles of the model's diameter d, as the engine builds them: no two
+// neighbours on the ring further apart than d (an agent would pass between them), and no
+// agent's centre nearer to the ring than d/2 (half an agent inside the wall). A state
+// written with another d breaks one or the other.
+template <typename Line>
+void check_walls_fit_d(const ParticleState& state, double ring, double d, const Line& line) {
+  std::vector<std::size_t> walls;
+  for (std::size_t k = state.n_agents; k < state.size(); ++k) walls.push_back(k);
+  const auto angle = [&](std::size_t k) { return std::atan2(state.r[k].y(), state.r[k].x()); };
+  std::sort(walls.begin(), walls.end(),
+            [&](std::size_t a, std::size_t b) { return angle(a) < angle(b); });
+  double widest = -1;
+  std::size_t from = 0, to = 0;
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const std::size_t a = walls[i], b = walls[(i + 1) % walls.size()];
+    if (const double gap = (state.r[b] - state.r[a]).norm(); gap > widest)
+      widest = gap, from = std::min(a, b), to = std::max(a, b);
+  }
+  if (widest > d * (1 + 1e-9))
+    throw StateFileError(line(from) + " and " + line(to) + ": neighbouring wall particles " +
+                         metres(widest) + " apart, more than the model's d = " + metres(d) +
+                         ": an agent would pass between them; wall particles have the "
+                         "diameter d and must be at most d apart (was the state written "
+                         "with another d?)");
+  for (std::size_t k = 0; k < state.n_agents; ++k)
+    if (state.r[k].norm() > ring - d / 2)
+      throw StateFileError(line(k) + ": agent at distance " + metres(state.r[k].norm()) +
+                           " from the origin, less than d/2 = " + metres(d / 2) +
+                           " from the wall ring (radius " + metres(ring) +
+                           "): it would overlap the walls by more than half the model's d = " +
+                           metres(d) + " (was the state written with another d?)");
+}
+
+}  // namespace
+
 void check_arena_state(const ParticleState& state, const std::vector<int>& file_lines, double d,
                        const std::string& path) {
   const auto line = [&](std::size_t k) {
@@ -184,6 +228,7 @@ void check_arena_state(const ParticleState& state, const std::vector<int>& file_
       throw StateFileError(line(a) + " and " + line(b) +
                            ": two particles at the same position; each needs its own place");
     }
+  check_walls_fit_d(state, ring, d, line);
 }
 
 void BinaryWriter::u32(std::uint32_t x) {

@@ -1,6 +1,7 @@
 #include "worker_team.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace sweep::engine {
 namespace {
@@ -13,6 +14,9 @@ void await_change(const std::atomic<std::uint32_t>& value, std::uint32_t old) {
   }
   while (value.load(std::memory_order_acquire) == old) value.wait(old, std::memory_order_acquire);
 }
+
+// Thrown in the chunks that leave a run because another one threw.
+struct RunAbandoned {};
 
 }  // namespace
 
@@ -31,7 +35,27 @@ void WorkerTeam::run_chunk(int index) {
   const std::size_t parts = static_cast<std::size_t>(size());
   const std::size_t begin = n_ * static_cast<std::size_t>(index) / parts;
   const std::size_t end = n_ * static_cast<std::size_t>(index + 1) / parts;
-  (*body_)(index, begin, end);
+  try {
+    (*body_)(index, begin, end);
+  } catch (const RunAbandoned&) {
+    fail(index, nullptr);
+  } catch (...) {
+    fail(index, std::current_exception());
+  }
+}
+
+// Keeps the run's first exception, then lets every chunk waiting for this one in
+// largest_of_all go on: its rounds jump far ahead (and wake the waiters), and they see
+// failed_ and leave as well.
+void WorkerTeam::fail(int index, std::exception_ptr error) {
+  if (error) {
+    std::lock_guard lock(failure_mutex_);
+    if (!failure_) failure_ = std::move(error);
+  }
+  failed_.store(true, std::memory_order_release);
+  Round& own = rounds_[static_cast<std::size_t>(index)];
+  own.passed.fetch_add(std::uint32_t{1} << 30, std::memory_order_acq_rel);
+  own.passed.notify_all();
 }
 
 void WorkerTeam::run(std::size_t n,
@@ -49,6 +73,16 @@ void WorkerTeam::run(std::size_t n,
   for (std::uint32_t left = pending_.load(std::memory_order_acquire); left > 0;
        left = pending_.load(std::memory_order_acquire))
     await_change(pending_, left);
+  if (!failed_.load(std::memory_order_acquire)) return;
+  // Every chunk has ended: start the rounds afresh for the next run, and hand the error on.
+  for (Round& round : rounds_) round.passed.store(0, std::memory_order_relaxed);
+  failed_.store(false, std::memory_order_relaxed);
+  std::exception_ptr error;
+  {
+    std::lock_guard lock(failure_mutex_);
+    error = std::exchange(failure_, nullptr);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 double WorkerTeam::largest_of_all(int chunk, double value) {
@@ -64,6 +98,7 @@ double WorkerTeam::largest_of_all(int chunk, double value) {
          static_cast<std::int32_t>(seen - round) < 0;
          seen = other.passed.load(std::memory_order_acquire))
       await_change(other.passed, seen);
+    if (failed_.load(std::memory_order_acquire)) throw RunAbandoned{};
     const double v = other.value[round & 1];
     largest = max_or_nan(largest, v);
   }

@@ -82,7 +82,7 @@ std::optional<Figure> snapshot_figure(const ResultsDatabase& db, const ChosenRun
   if (colour == SnapshotColour::panic) {
     // The crowd velocity v_c is not stored: recompute it from the state with the run's own
     // force law (one force evaluation).
-    const orchestrator::RunConfig config = orchestrator::parse_run_config(
+    const orchestrator::RunConfig config = orchestrator::parse_canonical_config(
         nlohmann::json::parse(rows.text(0, "config_json")), "run " + run.run_id);
     const engine::ModelParams& model = config.sim.model;
     const engine::ForceField forces = engine::compute_forces(model, state);

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "sweep/engine/circular_arena.hpp"
 #include "sweep/engine/state_io.hpp"
 
 namespace {
@@ -24,6 +26,22 @@ ParticleState small_state() {
   s.a.assign(s.r.size(), Vec2::Zero());
   s.time = 1.5;
   s.step = 42;
+  return s;
+}
+
+// small_state's agents in a ring of 30 wall particles on radius 2.25 m (0.47 m apart: fits
+// d = 0.5 m), on lines 2, 3, ... of its file.
+ParticleState ring_state(std::vector<int>& lines) {
+  ParticleState s = small_state();
+  s.r.resize(2), s.v.resize(2);
+  for (int k = 0; k < 30; ++k) {
+    const double phi = 2 * 3.141592653589793 * k / 30;
+    s.r.push_back(2.25 * Vec2(std::cos(phi), std::sin(phi)));
+    s.v.push_back(Vec2::Zero());
+  }
+  s.a.assign(s.r.size(), Vec2::Zero());
+  lines.clear();
+  for (std::size_t k = 0; k < s.r.size(); ++k) lines.push_back(static_cast<int>(k) + 2);
   return s;
 }
 
@@ -80,29 +98,56 @@ TEST(InputFile, FoldersDevicesAndOversizeAreRefusedByName) {
 }
 
 TEST(ArenaState, RefusesMissingWallsTwinsAndAgentsOutsideNamingTheRows) {
-  const std::vector<int> lines = {2, 3, 4, 5, 6, 7};
-  EXPECT_EQ(error_of([&] { check_arena_state(small_state(), lines, 0.5, "s.csv"); }), "");
-  ParticleState no_walls = small_state();
+  std::vector<int> lines;
+  const ParticleState ring = ring_state(lines);
+  EXPECT_EQ(error_of([&] { check_arena_state(ring, lines, 0.5, "s.csv"); }), "");
+  ParticleState no_walls = ring;
   no_walls.r.resize(2), no_walls.v.resize(2), no_walls.a.resize(2);
   EXPECT_NE(error_of([&] { check_arena_state(no_walls, lines, 0.5, "s.csv"); }).find("0 wall rows"),
             std::string::npos);
-  ParticleState twins = small_state();
+  ParticleState twins = ring;
   twins.r[1] = twins.r[0];
   EXPECT_NE(error_of([&] {
               check_arena_state(twins, lines, 0.5, "s.csv");
             }).find("s.csv:2 and s.csv:3: two particles at the same position"),
             std::string::npos);
-  ParticleState outside = small_state();
+  ParticleState outside = ring;
   outside.r[1] = Vec2(3, 0);
   EXPECT_NE(error_of([&] {
               check_arena_state(outside, lines, 0.5, "s.csv");
             }).find("s.csv:3: agent at distance 3"),
             std::string::npos);
-  ParticleState far_wall = small_state();
+  ParticleState far_wall = ring;
   far_wall.r[5] = Vec2(0, -1e6);
   EXPECT_NE(
       error_of([&] { check_arena_state(far_wall, lines, 0.5, "s.csv"); }).find("s.csv:7: wall"),
       std::string::npos);
+}
+
+// Walls are particles of the model's d: a state written with another d is refused, naming
+// the rows, both ways (walls too far apart for a smaller d, agents half in the wall for a
+// larger one); the state as written with its own d passes.
+TEST(ArenaState, RefusesWallsThatContradictTheModelsDiameter) {
+  SimulationParams params;  // d = 0.5 m, walls d/2 apart
+  params.arena.R = 4 * params.model.d;
+  const ParticleState state = initial_state(params);
+  std::vector<int> lines;
+  for (std::size_t k = 0; k < state.size(); ++k) lines.push_back(static_cast<int>(k) + 2);
+  EXPECT_EQ(error_of([&] { check_arena_state(state, lines, 0.5, "s.csv"); }), "");
+  EXPECT_EQ(error_of([&] { check_arena_state(state, lines, 0.25, "s.csv"); }), "")
+      << "walls exactly d apart are the engine's widest spacing";
+  const std::string thin = error_of([&] { check_arena_state(state, lines, 0.1, "s.csv"); });
+  EXPECT_NE(thin.find("neighbouring wall particles 0.24"), std::string::npos) << thin;
+  EXPECT_NE(thin.find("more than the model's d = 0.1 m"), std::string::npos) << thin;
+  EXPECT_EQ(thin.rfind("s.csv:", 0), 0u) << "names the rows: " << thin;
+  const std::string thick = error_of([&] { check_arena_state(state, lines, 2, "s.csv"); });
+  EXPECT_NE(thick.find("less than d/2 = 1 m from the wall ring"), std::string::npos) << thick;
+  // One wall row missing opens a gap of two spacings.
+  ParticleState gap = state;
+  gap.r.erase(gap.r.begin() + static_cast<std::ptrdiff_t>(state.n_agents) + 3);
+  gap.v.pop_back(), gap.a.pop_back();
+  EXPECT_EQ(error_of([&] { check_arena_state(gap, lines, 0.4, "s.csv"); }).find("s.csv:"), 0u);
+  EXPECT_EQ(error_of([&] { check_arena_state(gap, lines, 0.5, "s.csv"); }), "");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The engine's thread team: each chunk gets its share of [0, n), and largest_of_all gives
-// every chunk the same largest value (NaN if any is), round after round and across runs.
+// every chunk the same largest value (NaN if any is), round after round and across runs; an
+// exception in a chunk reaches the caller of run() and the team goes on working.
 
 #include "worker_team.hpp"
 
@@ -7,6 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace {
@@ -46,6 +51,60 @@ TEST(WorkerTeam, LargestOfAllIsEveryChunksLargestInEveryRound) {
           EXPECT_EQ(chunk[static_cast<std::size_t>(r)], r + 0.5) << "round " << r;
       }
   }
+}
+
+// A run in which `thrower` throws in round `at` of largest_of_all (the others waiting in it),
+// then a clean run whose rounds must be every chunk's largest again. Returns "" or what went
+// wrong; without the carrying of exceptions, the throw on a worker thread calls
+// std::terminate (the death test below sees the abort).
+std::string throw_in_chunk(WorkerTeam& team, int thrower, int at) {
+  const int chunks = team.size();
+  std::string caught;
+  try {
+    team.run(static_cast<std::size_t>(chunks), [&](int chunk, std::size_t, std::size_t) {
+      for (int r = 0; r < 100; ++r) {
+        if (chunk == thrower && r == at) throw std::runtime_error("chunk " + std::to_string(chunk));
+        team.largest_of_all(chunk, r);
+      }
+    });
+  } catch (const std::runtime_error& error) {
+    caught = error.what();
+  }
+  if (caught != "chunk " + std::to_string(thrower)) return "caught '" + caught + "'";
+  std::vector<double> last(static_cast<std::size_t>(chunks), -1);
+  team.run(static_cast<std::size_t>(chunks), [&](int chunk, std::size_t, std::size_t) {
+    for (int r = 0; r < 50; ++r)
+      last[static_cast<std::size_t>(chunk)] = team.largest_of_all(chunk, r + 0.25 * chunk);
+  });
+  for (double v : last)
+    if (v != 49 + 0.25 * (chunks - 1)) return "after the failure a round gave " + std::to_string(v);
+  return "";
+}
+
+int exceptions_reach_the_caller() {
+  WorkerTeam team(4);
+  for (const auto& [thrower, at] : {std::pair{2, 0}, {3, 57}, {0, 10}, {1, 99}}) {
+    const std::string wrong = throw_in_chunk(team, thrower, at);
+    if (!wrong.empty()) {
+      std::fprintf(stderr, "chunk %d throwing in round %d: %s\n", thrower, at, wrong.c_str());
+      return 1;
+    }
+  }
+  // A throw outside largest_of_all, in a chunk whose others never wait for it.
+  try {
+    team.run(1000, [](int chunk, std::size_t, std::size_t) {
+      if (chunk == 3) throw std::range_error("no largest_of_all");
+    });
+    return 2;
+  } catch (const std::range_error&) {
+  }
+  return 0;
+}
+
+// In a child process: without the fix the first throw on a worker thread aborts it.
+TEST(WorkerTeamDeathTest, AnExceptionInAChunkReachesTheCallerAndTheTeamGoesOn) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(exceptions_reach_the_caller()), ::testing::ExitedWithCode(0), "");
 }
 
 }  // namespace

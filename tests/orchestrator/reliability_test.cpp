@@ -12,6 +12,7 @@
 
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/config/run_config.hpp"
+#include "sweep/orchestrator/execution/dispatcher.hpp"
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/mpi/task_identity.hpp"
 #include "sweep/orchestrator/store/database_path.hpp"
@@ -224,6 +225,42 @@ TEST(RunConfigBounds, BinsAreBounded) {
         error_of<ConfigError>([&] { parse_run_config(document, "c.json"); });
     EXPECT_NE(message.find(key), std::string::npos) << message;
   }
+}
+
+// An executor that breaks its promise never to throw, with a std::exception and with
+// something else: the pool's thread turns both into a failed outcome instead of calling
+// std::terminate (in a child process, which an escaped exception would abort).
+class ThrowingExecutor : public RunExecutor {
+ public:
+  RunOutcome execute(const RunTask& task, RunActivity&, std::stop_token) override {
+    if (task.parent_run_id == "std") throw std::runtime_error("a std::exception");
+    throw 42;
+  }
+};
+
+int pool_turns_throws_into_failures() {
+  ThrowingExecutor executor;
+  ThreadPoolDispatcher pool(2, executor);
+  for (std::size_t index : {0u, 1u, 2u}) {
+    RunTask task;
+    task.parent_run_id = index == 1 ? "std" : "other";
+    pool.submit(index, task, std::make_shared<RunActivity>(), {});
+  }
+  std::vector<RunCompletion> done;
+  for (int wait = 0; wait < 100 && done.size() < 3; ++wait)
+    for (RunCompletion& c : pool.collect(std::chrono::milliseconds(100))) done.push_back(c);
+  if (done.size() != 3) return 1;
+  for (const RunCompletion& c : done) {
+    const std::string expected =
+        c.index == 1 ? "a std::exception" : "the run threw an exception that is no std::exception";
+    if (c.outcome.kind != RunOutcome::Kind::failed || c.outcome.error != expected) return 2;
+  }
+  return 0;
+}
+
+TEST(ThreadPoolDeathTest, AnExecutorsExceptionIsAFailedRunNotATerminate) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(std::exit(pool_turns_throws_into_failures()), ::testing::ExitedWithCode(0), "");
 }
 
 }  // namespace

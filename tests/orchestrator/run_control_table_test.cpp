@@ -82,7 +82,7 @@ TEST(RunControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
       }
     }
     const json canonical = canonical_json(first);
-    const RunConfig second = parse_run_config(canonical, "t.json");
+    const RunConfig second = parse_canonical_config(canonical, "t.json");
     expect_same(first.control(), second.control(), run.dump().c_str());
     EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
   }
@@ -198,7 +198,7 @@ TEST(SlurryControlTable, EveryKeyRoundTripsThroughTheCanonicalJson) {
           EXPECT_NE(p.get(c), p.get(engine::SlurryControl{})) << p.key;
         }
       const json canonical = canonical_json(first);
-      const RunConfig second = parse_run_config(canonical, "t.json");
+      const RunConfig second = parse_canonical_config(canonical, "t.json");
       for (const SlurryControlParameter& p : slurry_control_table())
         if (p.key != "dt" && !p.canonical(first).is_null()) {  // dt: the time step below
           EXPECT_EQ(p.get(second.slurry()->control), p.get(c)) << p.key << " in " << run.dump();
@@ -265,14 +265,20 @@ void check_scenario_table(const std::vector<ScenarioParameter<Scenario>>& table,
     const RunConfig first = parse_run_config(json{{"scenario", scenario}}, "t.json");
     const Scenario& a = std::get<Scenario>(first.slurry()->scenario);
     const json canonical = canonical_json(first);
-    const RunConfig second = parse_run_config(canonical, "t.json");
+    const RunConfig second = parse_canonical_config(canonical, "t.json");
     const Scenario& b = std::get<Scenario>(second.slurry()->scenario);
     for (const ScenarioParameter<Scenario>& p : table) {
       if (scenario.contains(p.key)) {
         EXPECT_NE(p.get(a), p.get(Scenario{})) << p.key;
       }
+      // What the canonical JSON holds parses back to itself (a drum's N derived from fill
+      // comes back as that count); a key given comes back as given.
       if (!p.canonical(a, first.sim.model).is_null()) {
-        EXPECT_EQ(p.get(b), p.get(a)) << p.key << " in " << scenario.dump();
+        EXPECT_EQ(p.canonical(b, second.sim.model), p.canonical(a, first.sim.model))
+            << p.key << " in " << scenario.dump();
+        if (scenario.contains(p.key)) {
+          EXPECT_EQ(p.get(b), p.get(a)) << p.key << " in " << scenario.dump();
+        }
       }
     }
     EXPECT_EQ(canonical_json(second).dump(), canonical.dump());
@@ -298,16 +304,20 @@ void check_scenario_table(const std::vector<ScenarioParameter<Scenario>>& table,
 
 TEST(ScenarioTables, DrumKeysRoundTripAndAreRefusedOutOfRange) {
   json by_rpm = json::parse(
-      R"({"kind": "drum", "D": 0.1, "fill": 0.4, "packing": 0.7, "N": 120, "rpm": 3,
+      R"({"kind": "drum", "D": 0.1, "fill": 0.4, "packing": 0.7, "rpm": 3,
           "wall_spacing": 0.002, "seed": 7})");
   json by_Fr = by_rpm;
   by_Fr.erase("rpm");
   by_Fr["Fr"] = 0.1;
-  check_scenario_table(drum_table(), {by_rpm, by_Fr}, json::parse(kDrum),
+  json by_N = by_rpm;  // the grains as a count: without fill and packing
+  by_N.erase("fill");
+  by_N.erase("packing");
+  by_N["N"] = 120;
+  check_scenario_table(drum_table(), {by_rpm, by_Fr, by_N}, json::parse(kDrum),
                        {{"D", {{"D", 0.01}}},
                         {"fill", {{"fill", 0.95}}},
                         {"packing", {{"packing", 0.95}}},
-                        {"N", {{"N", 0}}},
+                        {"N", {{"fill", nullptr}, {"N", 0}}},
                         {"rpm", {{"rpm", 700}}},
                         {"Fr", {{"rpm", nullptr}, {"Fr", 60}}},
                         {"wall_spacing", {{"wall_spacing", 1}}},

@@ -80,13 +80,18 @@ TEST(SlurryConfig, CanonicalJsonHoldsTheScenarioAndParsesBack) {
   const json canonical = canonical_json(config);
   EXPECT_EQ(canonical.at("scenario").at("kind"), "drum");
   EXPECT_EQ(canonical.at("scenario").at("N"), config.particle_count());
-  EXPECT_EQ(canonical_json(parse_run_config(canonical, "again")), canonical);
+  EXPECT_EQ(canonical_json(parse_canonical_config(canonical, "again")), canonical);
   const json dam = canonical_json(parse_run_config(json::parse(kDam), "dam.json"));
-  EXPECT_EQ(canonical_json(parse_run_config(dam, "again")), dam);
+  EXPECT_EQ(canonical_json(parse_canonical_config(dam, "again")), dam);
+  // The canonical drum keeps fill and packing beside the count it resolved (the run ids
+  // hash all three), which user input may not combine.
+  ASSERT_TRUE(canonical.at("scenario").contains("fill"));
+  EXPECT_THROW(parse_run_config(canonical, "again"), ConfigError);
   EXPECT_FALSE(dam.at("model").contains("g")) << "the incline's gravity comes from its angle";
 
   // The grain count given or derived is one run; another speed is another run.
   json explicit_N = json::parse(kDrum);
+  explicit_N["scenario"].erase("fill");  // kDrum's fill is the default one
   explicit_N["scenario"]["N"] = config.particle_count();
   const std::string id = run_identity(config, "", std::nullopt);
   EXPECT_EQ(run_identity(parse_run_config(explicit_N, "n"), "", std::nullopt), id);
@@ -225,8 +230,16 @@ TEST(SlurryConfig, BadScenarioInputNamesThePathAndWhatIsAllowed) {
                  "/scenario/Fr: give either 'rpm' or 'Fr', not both");
   EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"rpm": null}})"),
                  "/scenario/rpm: missing: give the drum's speed as 'rpm'");
-  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"N": 2.5}})"),
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"fill": null, "N": 2.5}})"),
                  "/scenario/N: expected a whole number");
+  // The grains as N or as fill (with packing), as the speed is rpm or Fr: N would win.
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"N": 100}})"),
+                 "studies/s.json: /scenario/N: give the grains either as 'N' (a count >= 1) or "
+                 "as 'fill' (with 'packing'), not both: N = 100 would set the count and fill = "
+                 "0.5 be ignored");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"fill": null, "packing": 0.8, "N": 100}})"),
+                 "/scenario/N: give the grains either as 'N'", "packing = 0.8 be ignored");
+  EXPECT_EQ(error_of(kDrum, R"({"scenario": {"fill": null, "N": 100}})"), "");
   EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"seed": -1}})"),
                  "/scenario/seed: = -1: must be >= 0");
   EXPECT_MESSAGE(error_of(kDrum, R"({"scenario": {"fill": 5}})"), "/scenario/fill: fill = 5");
@@ -262,6 +275,12 @@ TEST(SlurryConfig, BadSlurryStudies) {
   EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"fill": [0.5, 1.5]}})"),
                  "/axes/fill: fill = 1.5");
   EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"Fr": [0.1, -1]}})"), "/axes/Fr: = -1");
+  // A swept N over a base fill, or a swept fill over a base N: refused, not N winning.
+  EXPECT_MESSAGE(error_of(kDrumGrid, R"({"axes": {"N": [100, 200]}})"), "studies/s.json: /axes/N",
+                 "give the grains either as 'N'");
+  EXPECT_MESSAGE(
+      error_of(kDrumGrid, R"({"scenario": {"fill": null, "N": 100}, "axes": {"fill": [0.3]}})"),
+      "studies/s.json: /scenario/N: give the grains either as 'N'", "fill = 0.3");
   EXPECT_MESSAGE(error_of(kDrumGrid, R"({"chain_along": "Cv"})"), "/chain_along: slurry runs");
   EXPECT_MESSAGE(
       error_of(kDrumGrid, R"({"kind": "hysteresis", "axes": null, "R_over_d": [4], "Cv": [1]})"),

@@ -243,5 +243,23 @@ assert rows and all(tuple(float(x) for x in r[1:]) == stored[r[0]] for r in rows
 PY
 then pass "query --csv REALs read back exactly"; else fail "query --csv REALs do not read back as stored: $(head -3 csv.txt)"; fi
 
+echo "== a drum's grains: N or fill, not both"
+printf '{"scenario": {"kind": "drum", "D": 0.1, "fill": 0.4, "N": 50, "rpm": 2}, "run": {"max_turns": 0.1, "measurement_turns": 1}}' >fillN.json
+run_case "a drum with fill and N is refused, naming both" 2 "fillN.json: /scenario/N: give the grains either as 'N' .* or as 'fill' .*N = 50 would set the count and fill = 0.4 be ignored" "$SWEEP" simulate fillN.json --out fillN
+[ ! -e fillN ] && pass "  ... and nothing is written" || fail "simulate wrote $(ls fillN) for a refused drum"
+printf '{"name": "fillN", "kind": "grid", "scenario": {"kind": "drum", "D": 0.1, "fill": 0.4, "rpm": 2}, "axes": {"N": [50, 60]}}' >fillN-grid.json
+run_case "a grid sweeping N over a base fill is refused" 2 "fillN-grid.json: /axes/N.*give the grains either as 'N'" "$SWEEP" run fillN-grid.json --db fillN.db
+[ ! -e fillN.db ] && pass "  ... and no database is made" || fail "sweep run made fillN.db for a refused grid"
+
+echo "== state files whose walls contradict d"
+printf '{"model": {"R_over_d": 4}, "run": {"steady_state": false, "equilibration_time": 0.05, "measurement_time": 0.05, "sample_interval": 0.05}}' >d05.json
+"$SWEEP" simulate d05.json --out d05 >/dev/null 2>&1
+printf '{"model": {"d": 0.1}}' >d01.json
+printf '{"model": {"d": 2, "N": 10}}' >d2.json
+run_case "sweep forces: walls d/2 = 0.25 m apart against d = 0.1 m are refused" 2 "state.csv:[0-9]+ and .*state.csv:[0-9]+: neighbouring wall particles 0.2[0-9]* m apart, more than the model's d = 0.1 m" "$SWEEP" forces d01.json --state d05/state.csv
+run_case "sweep forces: agents half inside walls of d = 2 m are refused" 2 "state.csv:[0-9]+: agent at distance .* less than d/2 = 1 m from the wall ring" "$SWEEP" forces d2.json --state d05/state.csv
+run_case "sweep simulate --initial refuses them too" 2 "neighbouring wall particles" "$SWEEP" simulate d01.json --initial d05/state.csv --out d01
+run_case "sweep forces takes the state with its own d" 0 "^index,fx,fy" "$SWEEP" forces d05.json --state d05/state.csv
+
 echo "== $failed failed"
 [ $failed -eq 0 ]

@@ -233,12 +233,23 @@ Scenario parse_scenario(const std::vector<ScenarioParameter<Scenario>>& table, c
   return scenario;
 }
 
-// The drum's table, and the one rule beside it: its speed is given, as rpm or as Fr.
-engine::DrumParams parse_drum(const json& j, const std::string& file, const std::string& path) {
+// The drum's table, and the two rules beside it: its speed is given, as rpm or as Fr; its
+// grains as N or as fill (with packing), not both (N would win and fill say nothing). A
+// canonical config keeps fill and packing beside the resolved N (run ids hash them).
+engine::DrumParams parse_drum(const json& j, const std::string& file, const std::string& path,
+                              bool canonical) {
   if (!j.contains("rpm") && !j.contains("Fr"))
     fail(file, join_path(path, "rpm"),
          "missing: give the drum's speed as 'rpm' [rev/min] or as the Froude number 'Fr' = "
          "omega^2 (D/2) / |g|");
+  if (!canonical && j.contains("N"))
+    for (const char* other : {"fill", "packing"})
+      if (j.contains(other))
+        fail(file, join_path(path, "N"),
+             "give the grains either as 'N' (a count >= 1) or as 'fill' (with 'packing'), not "
+             "both: N = " +
+                 j.at("N").dump() + " would set the count and " + other + " = " +
+                 j.at(other).dump() + " be ignored");
   return parse_scenario(drum_table(), j, file, path);
 }
 
@@ -302,7 +313,8 @@ std::string slurry_key_path(std::string parameter, const std::string& kind,
 }
 
 RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json& scenario_j,
-                              const std::string& file, const std::string& json_path) {
+                              const std::string& file, const std::string& json_path,
+                              bool canonical) {
   const std::string model_path = join_path(json_path, "model");
   const std::string run_path = join_path(json_path, "run");
   const std::string scenario_path = join_path(json_path, "scenario");
@@ -320,7 +332,7 @@ RunConfig parse_slurry_config(const json& model_j, const json& run_j, const json
   try {
     engine::validate(model);
     if (drum) {
-      const engine::DrumParams params = parse_drum(scenario_j, file, scenario_path);
+      const engine::DrumParams params = parse_drum(scenario_j, file, scenario_path, canonical);
       engine::validate(params, model);
       slurry.scenario = params;
     } else {
@@ -464,8 +476,10 @@ std::uint64_t RunConfig::seed() const {
   return std::visit([](const auto& scenario) { return scenario.seed; }, s->scenario);
 }
 
-RunConfig parse_run_config(const json& config, const std::string& file,
-                           const std::string& json_path) {
+namespace {
+
+RunConfig parse_config(const json& config, const std::string& file, const std::string& json_path,
+                       bool canonical) {
   require_object(config, file, json_path);
   reject_unknown_keys(config, {"model", "run", "scenario", "description"}, file, json_path);
   RunConfig result;
@@ -477,7 +491,7 @@ RunConfig parse_run_config(const json& config, const std::string& file,
   require_object(model, file, model_path);
   require_object(run, file, run_path);
   if (config.contains("scenario"))
-    return parse_slurry_config(model, run, config.at("scenario"), file, json_path);
+    return parse_slurry_config(model, run, config.at("scenario"), file, json_path, canonical);
   reject_unknown_keys(model, model_keys(), file, model_path);
   reject_unknown_keys(run, run_keys(), file, run_path);
   parse_parameters(model, false, result.sim, file, model_path);
@@ -490,6 +504,18 @@ RunConfig parse_run_config(const json& config, const std::string& file,
                       ": " + error.what());
   }
   return result;
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const json& config, const std::string& file,
+                           const std::string& json_path) {
+  return parse_config(config, file, json_path, false);
+}
+
+RunConfig parse_canonical_config(const json& config, const std::string& file,
+                                 const std::string& json_path) {
+  return parse_config(config, file, json_path, true);
 }
 
 RunConfig load_run_config(const std::string& file) {

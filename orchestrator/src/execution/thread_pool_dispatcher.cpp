@@ -51,6 +51,9 @@ void ThreadPoolDispatcher::work() {
     } catch (const std::exception& error) {  // executors should not throw; be safe anyway
       outcome.kind = RunOutcome::Kind::failed;
       outcome.error = error.what();
+    } catch (...) {  // nor anything else: no exception may leave the thread (std::terminate)
+      outcome.kind = RunOutcome::Kind::failed;
+      outcome.error = "the run threw an exception that is no std::exception";
     }
     {
       std::lock_guard lock(mutex_);

@@ -114,7 +114,7 @@ std::unique_ptr<CurrentRun> start(const nlohmann::json& body, bool stop_at_once)
     run->index = index;
     RunNode& node = run->task.node;
     node.run_id = body.at("run_id").get<std::string>();
-    node.config = parse_run_config(body.at("config"), "the task rank 0 sent", "/config");
+    node.config = parse_canonical_config(body.at("config"), "the task rank 0 sent", "/config");
     if (body.contains("impulse")) node.impulse = mpi_wire::impulse_from_message(body["impulse"]);
     run->task.parent_run_id = body.at("parent_run_id").get<std::string>();
     // Same id from what arrived, or this rank would compute other numbers.
@@ -139,6 +139,10 @@ std::unique_ptr<CurrentRun> start(const nlohmann::json& body, bool stop_at_once)
         r->outcome = RunOutcome{};             // leave a thread either way
         r->outcome.kind = RunOutcome::Kind::failed;
         r->outcome.error = error.what();
+      } catch (...) {
+        r->outcome = RunOutcome{};
+        r->outcome.kind = RunOutcome::Kind::failed;
+        r->outcome.error = "the run threw an exception that is no std::exception";
       }
       r->busy_s = std::chrono::duration<double>(clock::now() - started).count();
       r->done = true;

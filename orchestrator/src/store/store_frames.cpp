@@ -86,8 +86,8 @@ std::optional<RunConfig> Store::run_config(const std::string& run_id) {
     if (!q.step()) return std::nullopt;
     config_json = q.column_text(0);
   }
-  return parse_run_config(nlohmann::json::parse(config_json),
-                          impl_->path + " (run " + run_id + ")");
+  return parse_canonical_config(nlohmann::json::parse(config_json),
+                                impl_->path + " (run " + run_id + ")");
 }
 
 std::optional<Provenance> Store::provenance(const std::string& run_id) {

@@ -23,7 +23,10 @@ ParticleState read_state_csv(const std::string& path, std::vector<int>& file_lin
 
 /// Refuses (StateFileError naming the rows) a state that no arena run can start from: fewer
 /// than 3 wall rows, walls that do not form one ring about the origin (within d), an agent
-/// outside the ring, two particles at the same position.
+/// outside the ring, two particles at the same position; and one whose walls contradict the
+/// model's diameter d: two neighbouring wall particles more than d apart (an agent passes
+/// between them: the engine's wall_spacing is in (0, d]), an agent's centre nearer than d/2
+/// to the ring (half of it inside the wall).
 void check_arena_state(const ParticleState& state, const std::vector<int>& file_lines, double d,
                        const std::string& path);
 

@@ -83,6 +83,11 @@ int slurry_grain_count(const engine::ModelParams& model, const SlurryConfig& slu
 /// defaults of the engine's structs; engine validation errors become ConfigErrors.
 RunConfig parse_run_config(const nlohmann::json& config, const std::string& file,
                            const std::string& json_path = "");
+/// Parses a canonical config as stored or sent (runs.config_json, an MPI task): the same
+/// rules, except that a drum's may hold fill and packing beside the resolved grain count N,
+/// as canonical_json writes it; user input giving N with fill or packing is refused.
+RunConfig parse_canonical_config(const nlohmann::json& config, const std::string& file,
+                                 const std::string& json_path = "");
 /// Reads and parses a run config file.
 RunConfig load_run_config(const std::string& file);
 
