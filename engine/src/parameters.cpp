@@ -68,7 +68,8 @@ void validate(const SimulationParams& p) {
                 format_parameter_value(gigabytes) + " GB of memory; at most " +
                 format_parameter_value(kMaxParticles) + " particles are allowed");
   }
-  require(a.agent_count() >= 1, "N", a.agent_count(), "must be >= 1 agent");
+  require(a.agent_count() >= 1, a.N > 0 ? "N" : "density", a.N > 0 ? a.N : a.density,
+          "gives " + std::to_string(a.agent_count()) + " agents; must give >= 1 agent");
   const double phi = a.area_fraction(p.model.d);
   require(phi <= 0.9, a.N > 0 ? "N" : "density", a.N > 0 ? a.N : a.density,
           "area fraction " + format_parameter_value(phi) +

@@ -1,12 +1,17 @@
 """Validates study files against the committed JSON Schema with python3-jsonschema (an
 independent validator), and checks that the schema refuses what the parser refuses:
     validate_studies.py STUDY_SCHEMA RUN_CONFIG_SCHEMA STUDY.json...
-Each study's blocks are also validated as a run config ({"model", "run", "scenario"})."""
+Each study's blocks are also validated as a run config ({"model", "run", "scenario"}), and
+against the schema's relative bounds (x-sweep-relative-bound, relative_bounds.py)."""
 import copy
 import json
+import os
 import sys
 
 import jsonschema
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import relative_bounds  # noqa: E402
 
 study_schema = json.load(open(sys.argv[1]))
 run_schema = json.load(open(sys.argv[2]))
@@ -26,6 +31,8 @@ for path in sys.argv[3:]:
     for error in run_validator.iter_errors(config):
         failures.append(f"{path} as a run config: "
                         f"{'/'.join(map(str, error.absolute_path))}: {error.message}")
+    for pointer, message in relative_bounds.errors(run_schema, config):
+        failures.append(f"{path}: {pointer}: {message}")
 
 # What the parser refuses, the schema refuses too (else it would accept anything).
 base = next(s for s in studies if s.get("kind") == "hysteresis")
@@ -44,6 +51,11 @@ for what, change in refused.items():
     change(bad)
     if study_validator.is_valid(bad):
         failures.append(f"the schema accepts {what}")
+# ... and a relative bound broken (h below d), which only the annotation says.
+bad = copy.deepcopy(base)
+bad.setdefault("model", {}).update({"d": 0.5, "h": 0.4})
+if not any(p == "/model/h" for p, _ in relative_bounds.errors(study_schema, bad)):
+    failures.append("the relative bounds accept h = 0.4 below d = 0.5")
 
 if failures:
     print("\n".join(failures))

@@ -39,7 +39,53 @@ KeySchema words(std::string description) {  // no number bound (booleans, vector
   return k;
 }
 
+KeySchema relative(KeySchema k, std::vector<std::pair<std::string, std::string>> bounds) {
+  k.relative = std::move(bounds);
+  return k;
+}
+
 using Block = std::map<std::string, KeySchema>;
+
+// The engine's relative bounds (parameters.cpp, run_protocol.cpp, slurry_run.cpp,
+// slurry_scenarios.cpp), as relative() expressions. A count rounded by lround (agents from
+// density, grains from fill) is >= 1 from x = 0.5 on, and at most c while x < floor(c) + 0.5.
+void add_relative_bounds(std::map<std::string, Block>& b) {
+  const auto add = [&](const std::string& block, const std::string& key,
+                       std::vector<std::pair<std::string, std::string>> bounds) {
+    KeySchema& k = b.at(block).at(key);
+    k = relative(k, std::move(bounds));
+  };
+  add("model", "h", {{"minimum", "d"}});
+  add("model", "R", {{"minimum", "d"}});
+  add("model", "N", {{"maximum", "0.9 * R**2 / (d / 2)**2"}});
+  add("model", "density",
+      {{"minimum", "0.5 / (pi * R**2)"},
+       {"exclusiveMaximum", "(floor(0.9 * R**2 / (d / 2)**2) + 0.5) / (pi * R**2)"}});
+  add("model", "wall_spacing", {{"maximum", "d"}});
+  add("model", "dt", {{"maximum", "t_contact / 10"}});
+  add("model", "skin", {{"maximum", "h"}});
+  add("run", "measurement_time", {{"minimum", "sample_interval"}});
+  add("steady_state", "window", {{"minimum", "4 * run.sample_interval"}});
+  add("steady_state", "max_time", {{"minimum", "min_time"}});
+  add("slurry_run", "dt", {{"maximum", "t_contact / 10"}});
+  add("slurry_run", "sample_interval", {{"minimum", "time_step"}});
+  add("slurry_run", "measurement_time", {{"minimum", "sample_interval"}});
+  add("slurry_run", "window_turns", {{"minimum", "4 / samples_per_turn"}});
+  add("slurry_run", "max_turns", {{"minimum", "min_turns"}});
+  add("drum", "D", {{"minimum", "10 * model.d"}});
+  add("drum", "fill",
+      {{"minimum", "0.5 * model.d**2 / (packing * D**2)"},
+       {"exclusiveMaximum",
+        "(floor(0.72 * D**2 / model.d**2) + 0.5) * model.d**2 / (packing * D**2)"}});
+  add("drum", "N", {{"maximum", "0.72 * D**2 / model.d**2"}});
+  add("drum", "wall_spacing", {{"maximum", "model.d"}});
+  add("incline_dam", "flow_height", {{"minimum", "2 * model.d"}});
+  for (const char* key : {"release_length", "run_length", "runout_length"})
+    add("incline_dam", key, {{"minimum", "4 * model.d"}});
+  add("incline_dam", "H_over_h", {{"minimum", "model.d / flow_height"}});
+  add("incline_dam", "wall_spacing", {{"maximum", "model.d"}});
+  add("incline_dam", "feed_length", {{"maximum", "release_length"}});
+}
 
 std::map<std::string, Block> build() {
   std::map<std::string, Block> b;
@@ -144,6 +190,7 @@ std::map<std::string, Block> build() {
       {"wall_spacing", wall_spacing},
       {"seed", at_least(0, "seed of the initial placement")},
   };
+  add_relative_bounds(b);
   return b;
 }
 

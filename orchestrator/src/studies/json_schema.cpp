@@ -72,6 +72,11 @@ json typed(ParameterType type, std::int64_t min_whole, std::int64_t max_whole,
     }
     if (inside) s["default"] = default_value;
   }
+  if (key && !key->relative.empty()) {
+    json bounds = json::object();
+    for (const auto& [keyword, expression] : key->relative) bounds[keyword] = expression;
+    s["x-sweep-relative-bound"] = std::move(bounds);
+  }
   std::string text = key ? key->description : "";
   if (!unit.empty()) text += (text.empty() ? "[" : " [") + unit + "]";
   const std::string range = key && !key->range.empty() ? key->range : allowed;
@@ -97,10 +102,22 @@ json model_schema() {
           typed(p.type, p.min_whole, p.max_whole, "", "", key_schema("model", p.per_d),
                 value.is_number() ? json(value.get<double>() / defaults.model.d) : json());
   }
+  // What the relative bounds resolve a key left out to: h follows d; a slurry's defaults.
+  for (const Parameter& p : parameter_table())
+    if (p.default_scales_with_d)
+      properties[p.name]["x-sweep-default-per-d"] =
+          p.get(defaults).get<double>() / defaults.model.d;
+  engine::SimulationParams slurry;
+  slurry.model = engine::slurry_model();
+  json slurry_defaults = json::object();
+  for (const Parameter& p : parameter_table())
+    if (p.slurry && p.type == ParameterType::real && !p.default_scales_with_d)
+      slurry_defaults[p.name] = p.get(slurry);
   json s = closed_object(std::move(properties));
   s["description"] =
       "The model's parameters (docs/model.md, \"Notation and units\"); defaults are a crowd "
-      "run's (a slurry run's differ: the same table).";
+      "run's (a slurry run's differ: the same table, x-sweep-slurry-defaults).";
+  s["x-sweep-slurry-defaults"] = std::move(slurry_defaults);
   return s;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "sweep/orchestrator/studies/json_schema.hpp"
 
@@ -57,6 +58,14 @@ std::string allowed_of(const json& s) {
   add("exclusiveMinimum", ">");
   add("maximum", "<=");
   add("exclusiveMaximum", "<");
+  // The relative bounds (x-sweep-relative-bound), as the schema's expressions.
+  const std::pair<const char*, const char*> words[] = {
+      {"minimum", ">="}, {"exclusiveMinimum", ">"}, {"maximum", "<="}, {"exclusiveMaximum", "<"}};
+  if (s.contains("x-sweep-relative-bound"))
+    for (const auto& [keyword, word] : words)
+      if (s["x-sweep-relative-bound"].contains(keyword))
+        out += (out.empty() ? "" : ", ") + std::string(word) + " `" +
+               s["x-sweep-relative-bound"][keyword].get<std::string>() + "`";
   return out.empty() ? "-" : out;
 }
 

@@ -3,12 +3,17 @@
 // its type: a sentence on what it is, and the engine's absolute bounds as JSON Schema
 // numbers (minimum/maximum, exclusive or not), the same the engine's validate() checks.
 // Bounds relative to another key (h >= d, dt <= t_contact/10, window >= 4 sample intervals)
-// cannot be said in a schema: they stay in words (the table's `allowed`), and the schema
-// keeps their absolute part (h > 0). tests/schema/schema_bounds.py checks, for every bound,
-// that a value just outside it is refused by the schema and by `sweep`.
+// cannot be said in JSON Schema (draft 2020-12 compares no two fields): the schema keeps
+// their absolute part (h > 0) and states the relative part as an annotation,
+// "x-sweep-relative-bound": {"minimum": "d"}, an expression over the resolved keys that
+// tests/schema/relative_bounds.py evaluates (docs/studies.md, "Relative bounds").
+// tests/schema/schema_bounds.py checks, for every bound, absolute and relative, that a value
+// just outside it is refused by the schema (and the annotation) and by `sweep`, and that a
+// value just inside is taken by both.
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sweep::orchestrator {
@@ -20,6 +25,11 @@ struct KeySchema {
   /// The whole allowed range in words where the table's `allowed` is only the start of the
   /// engine's message (packing: "in (0, "): "in (0, 0.9069] (hexagonal packing)"; else "".
   std::string range;
+  /// Bounds relative to other keys: JSON Schema's keyword ("minimum", "exclusiveMaximum",
+  /// ...) -> an expression in Python syntax over the keys of the same block (a scenario's
+  /// and a run's may name the model's as model.d), t_contact = pi sqrt(m/(2 kn)),
+  /// time_step (dt, or t_contact/dt_per_contact), pi, floor.
+  std::vector<std::pair<std::string, std::string>> relative;
 };
 
 /// The blocks of the tables: "model" (parameter_table, per_d spellings included), "run" and
