@@ -53,7 +53,8 @@ for what, change in refused.items():
         failures.append(f"the schema accepts {what}")
 # ... and a relative bound broken (h below d), which only the annotation says.
 bad = copy.deepcopy(base)
-bad.setdefault("model", {}).update({"d": 0.5, "h": 0.4})
+bad.setdefault("model", {}).pop("h_over_d", None)
+bad["model"].update({"d": 0.5, "h": 0.4})
 if not any(p == "/model/h" for p, _ in relative_bounds.errors(study_schema, bad)):
     failures.append("the relative bounds accept h = 0.4 below d = 0.5")
 
