@@ -73,6 +73,12 @@ set_tests_properties(kernel_variants_and_run_ids PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(reliability)
 add_subdirectory(python)
 
+# scripts/steady_state_audit.py re-applies the engine's steady-state rule to the samples of a
+# study it runs: the same sample passes first (none spent after the rule could pass).
+add_test(NAME steady_state_audit_matches_the_engine
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/steady_state_audit_test.sh $<TARGET_FILE:sweep>
+          ${SWEEP_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/steady_state_audit.py)
+
 # The include order of the layers and of the orchestrator's parts, and the file-size bound.
 add_test(NAME includes_point_one_way
   COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layers.py
