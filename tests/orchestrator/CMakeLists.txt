@@ -10,6 +10,7 @@ sweep_test_binary(orchestrator_tests
   study_errors_test.cpp
   fraction_bisection_test.cpp
   cost_estimate_test.cpp
+  schedule_estimate_test.cpp
   store_test.cpp
   store_schema_test.cpp
   scheduler_test.cpp

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <thread>
@@ -14,6 +15,7 @@
 
 #include "sweep/orchestrator/config/text_format.hpp"
 #include "sweep/orchestrator/graph/cost_estimate.hpp"
+#include "sweep/orchestrator/graph/schedule_estimate.hpp"
 #include "sweep/orchestrator/store/store.hpp"
 #include "sweep/orchestrator/studies/study.hpp"
 
@@ -63,25 +65,34 @@ void print_summary(const Study& study, const RunGraph& graph, std::ostream& out)
 }
 
 // The engine's speed per system size, with `concurrent` runs at once: a run's cost is its
-// agent-steps over the rate measured at its own size.
+// agent-steps over the rate measured at its own size, and at the threads it holds.
 struct MeasuredRates {
   int concurrent = 1;
-  std::map<int, double> rate;  ///< agent-steps/s per thread, by N
+  std::map<int, double> rate;   ///< agent-steps/s per thread, `concurrent` runs at once, by N
+  std::map<int, double> alone;  ///< agent-steps/s of one run alone on `concurrent` threads
 
-  /// Seconds per agent-step at `n` agents: the rate of the nearest timed size.
-  double seconds_per_step(int n) const {
+  /// Seconds per agent-step at `n` agents on `threads` threads: the rates of the nearest
+  /// timed size; between one thread and all `concurrent`, the speed taken as linear in the
+  /// threads (measured at both ends).
+  double seconds_per_step(int n, int threads) const {
     auto it = rate.lower_bound(n);
     if (it == rate.end()) --it;
     if (it != rate.begin() && it->first != n) {
       const auto below = std::prev(it);
       if (n - below->first < it->first - n) it = below;
     }
-    return 1.0 / it->second;
+    const auto lone = alone.find(it->first);
+    if (threads <= 1 || concurrent <= 1 || lone == alone.end()) return 1.0 / it->second;
+    // A run given more threads is not taken as slower than on one (a busy machine's timing).
+    const double all = std::max(lone->second, it->second);
+    const double share = std::min(1.0, (threads - 1.0) / (concurrent - 1.0));
+    return 1.0 / (it->second + share * (all - it->second));
   }
 };
 
-// At most 8 sizes are timed (0.3 s each); the others take the nearest timed size's rate.
-// Throws what the engine throws while timing.
+// At most 8 sizes are timed (0.3 s each, and as long again for a run alone on every
+// thread); the others take the nearest timed size's rates. Throws what the engine throws
+// while timing.
 MeasuredRates measure_rates(const std::vector<const RunConfig*>& configs, int jobs) {
   MeasuredRates rates;
   rates.concurrent =
@@ -94,6 +105,8 @@ MeasuredRates measure_rates(const std::vector<const RunConfig*>& configs, int jo
     if (k++ % stride == 0 || n == sizes.rbegin()->first) {
       try {
         rates.rate[n] = measure_throughput(*config, rates.concurrent);
+        if (rates.concurrent > 1)
+          rates.alone[n] = measure_lone_throughput(*config, rates.concurrent);
       } catch (const std::exception& error) {
         throw std::runtime_error("timing a run of " + std::to_string(n) +
                                  " particles: " + error.what());
@@ -132,54 +145,103 @@ SteadyStateFactor learn_steady_factor(Store* store, const std::string& study,
   return steady;
 }
 
-// Agent-steps and seconds on one thread, expected and at most.
+// Agent-steps, expected and at most.
 struct WorkCost {
-  double steps = 0, steps_most = 0, seconds = 0, seconds_most = 0;
-
-  void add(const WorkCost& c) {
-    steps += c.steps, steps_most += c.steps_most;
-    seconds += c.seconds, seconds_most += c.seconds_most;
-  }
+  double steps = 0, steps_most = 0;
 };
 
 struct StudyEstimate {
   WorkCost total;
-  double critical_path = 0, critical_path_most = 0;  ///< the longest chain's seconds
+  double seconds = 0, seconds_most = 0;  ///< on one thread, the runs side by side
+  double wall = 0, wall_most = 0;        ///< the simulated schedule
+  double critical_path = 0;              ///< the longest chain alone, on all threads
 };
 
-StudyEstimate estimate(const RunGraph& graph, const Study::DynamicEstimate& dynamic,
-                       const MeasuredRates& rates, const SteadyStateFactor& steady) {
-  const auto cost_of = [&](const RunConfig& config) {
-    const RunCost cost = run_cost(config);
-    const bool waits = !config.slurry() && config.control().wait_for_steady;
-    const double per_step = rates.seconds_per_step(config.particle_count());
-    return WorkCost{cost.expected_particle_steps(), cost.max_particle_steps(),
-                    cost.expected_particle_steps() * (waits ? steady.factor : 1.0) * per_step,
-                    cost.max_particle_steps() * per_step};
-  };
-  StudyEstimate e;
-  // Time of the chain ending at each node: chained runs cannot overlap.
-  std::vector<double> path(graph.size(), 0), path_most(graph.size(), 0);
+// A run of the simulated schedule: its agent-steps at the steady state's first chance, the
+// expected ones (scaled by its lateness), at most, and its agents.
+struct PlannedRun {
+  double first_chance = 0, steps = 0, steps_most = 0;
+  int agents = 0;
+};
+
+PlannedRun plan(const RunConfig& config, const SteadyStateFactor& steady) {
+  const RunCost cost = run_cost(config);
+  const bool waits = !config.slurry() && config.control().wait_for_steady;
+  return {.first_chance = cost.expected_particle_steps(),
+          .steps = cost.expected_particle_steps() * (waits ? steady.factor : 1.0),
+          .steps_most = cost.max_particle_steps(),
+          .agents = config.particle_count()};
+}
+
+// The graph's runs, then the dynamic ones: in `rounds` (refinement), chains of that many
+// after the graph's chains that end last, longest first; without rounds (probes), runs that
+// wait for nothing.
+void add_runs(const RunGraph& graph, const Study::DynamicEstimate& dynamic,
+              const SteadyStateFactor& steady, std::vector<ScheduledRun>& runs,
+              std::vector<PlannedRun>& planned) {
+  std::vector<std::optional<std::size_t>> index(graph.size());
+  std::vector<double> path;
+  std::vector<bool> leaf;
   for (std::size_t i = 0; i < graph.size(); ++i) {
     const RunNode& node = graph.node(i);
     if (node.external) continue;
-    const WorkCost c = cost_of(node.config);
-    e.total.add(c);
-    path[i] = c.seconds + (node.parent ? path[*node.parent] : 0);
-    path_most[i] = c.seconds_most + (node.parent ? path_most[*node.parent] : 0);
-    e.critical_path = std::max(e.critical_path, path[i]);
-    e.critical_path_most = std::max(e.critical_path_most, path_most[i]);
+    ScheduledRun run;
+    if (node.parent && index[*node.parent]) {
+      run.parent = index[*node.parent];
+      leaf[*run.parent] = false;
+    }
+    index[i] = runs.size();
+    planned.push_back(plan(node.config, steady));
+    path.push_back(planned.back().steps + (run.parent ? path[*run.parent] : 0));
+    leaf.push_back(true);
+    runs.push_back(run);
   }
-  double longest_run = 0, longest_run_most = 0;
-  for (const RunConfig& probe : dynamic.configs) {
-    const WorkCost c = cost_of(probe);
-    e.total.add(c);
-    longest_run = std::max(longest_run, c.seconds);
-    longest_run_most = std::max(longest_run_most, c.seconds_most);
+  std::vector<std::size_t> ends;
+  for (std::size_t i = 0; i < leaf.size(); ++i)
+    if (leaf[i]) ends.push_back(i);
+  std::stable_sort(ends.begin(), ends.end(),
+                   [&](std::size_t a, std::size_t b) { return path[a] > path[b]; });
+  for (std::size_t k = 0; k < dynamic.configs.size(); ++k) {
+    ScheduledRun run;
+    if (dynamic.rounds > 0 && k % dynamic.rounds != 0)
+      run.parent = runs.size() - 1;
+    else if (dynamic.rounds > 0 && !ends.empty())
+      run.parent = ends[(k / dynamic.rounds) % ends.size()];
+    planned.push_back(plan(dynamic.configs[k], steady));
+    runs.push_back(run);
   }
-  // Rounds that wait for one another after a branch's chain lengthen the critical path.
-  e.critical_path += static_cast<double>(dynamic.rounds) * longest_run;
-  e.critical_path_most += static_cast<double>(dynamic.rounds) * longest_run_most;
+}
+
+StudyEstimate estimate(const RunGraph& graph, const Study::DynamicEstimate& dynamic,
+                       const MeasuredRates& rates, const SteadyStateFactor& steady, int jobs,
+                       bool remote) {
+  std::vector<ScheduledRun> runs;
+  std::vector<PlannedRun> planned;
+  add_runs(graph, dynamic, steady, runs, planned);
+  StudyEstimate e;
+  for (const PlannedRun& run : planned) {
+    e.total.steps += run.first_chance, e.total.steps_most += run.steps_most;
+    e.seconds += run.steps * rates.seconds_per_step(run.agents, 1);
+    e.seconds_most += run.steps_most * rates.seconds_per_step(run.agents, 1);
+  }
+  // Locally, more jobs than CPUs share them: the runs at once are the CPUs, and the thread
+  // pool lends idle ones; MPI worker slots hold one run each, on other machines' CPUs.
+  const ScheduleOptions options = remote ? ScheduleOptions{.jobs = jobs, .threads_per_run = 1}
+                                         : ScheduleOptions{.jobs = rates.concurrent};
+  const int alone = remote ? 1 : rates.concurrent;
+  for (bool most : {false, true}) {
+    const RunSeconds seconds = [&](std::size_t i, int threads) {
+      const PlannedRun& run = planned[i];
+      return (most ? run.steps_most : run.steps) * rates.seconds_per_step(run.agents, threads);
+    };
+    (most ? e.wall_most : e.wall) = simulate_schedule(runs, options, seconds);
+    if (most) continue;
+    std::vector<double> path(runs.size(), 0);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      path[i] = seconds(i, alone) + (runs[i].parent ? path[*runs[i].parent] : 0);
+      e.critical_path = std::max(e.critical_path, path[i]);
+    }
+  }
   return e;
 }
 
@@ -194,18 +256,25 @@ void print_estimate(const StudyEstimate& e, const MeasuredRates& rates,
         << " at N = " << it->first;
   out << " agent-steps/s per thread, " << rates.concurrent << " run"
       << (rates.concurrent == 1 ? "" : "s") << " at a time (measured now)\n";
+  if (!rates.alone.empty()) {
+    out << "alone: a run on all " << rates.concurrent
+        << " threads (a last chain, lent the idle ones) ";
+    for (auto it = rates.alone.begin(); it != rates.alone.end(); ++it) {
+      char ratio[32];
+      std::snprintf(ratio, sizeof ratio, " (%.2fx)", it->second / rates.rate.at(it->first));
+      out << (it == rates.alone.begin() ? "" : ", ") << format_scientific(it->second) << ratio
+          << " at N = " << it->first;
+    }
+    out << " agent-steps/s, x a thread's of runs side by side, taken as >= 1x (measured now)\n";
+  }
   out << "steady state: " << steady.note << "\n";
-  // Locally, more jobs than CPUs share them: the runs at once are the CPUs.
-  const int slots = remote ? jobs : rates.concurrent;
-  const double wall = std::max(e.total.seconds / slots, e.critical_path);
-  const double wall_most = std::max(e.total.seconds_most / slots, e.critical_path_most);
-  out << "work: " << format_duration(e.total.seconds) << " on one thread (at most "
-      << format_duration(e.total.seconds_most) << ")\n";
+  out << "work: " << format_duration(e.seconds) << " on one thread (at most "
+      << format_duration(e.seconds_most) << ")\n";
   out << "estimate with "
       << (remote ? std::to_string(jobs) + " worker slots" : "--jobs " + std::to_string(jobs))
       << (!remote && jobs > rates.concurrent ? " on " + std::to_string(rates.concurrent) + " CPUs"
                                              : "")
-      << ": " << format_duration(wall) << " (at most " << format_duration(wall_most)
+      << ": " << format_duration(e.wall) << " (at most " << format_duration(e.wall_most)
       << "; the longest chain alone takes " << format_duration(e.critical_path) << ")\n";
 }
 
@@ -259,7 +328,8 @@ void print_dry_run(const Study& study, const RunGraph& graph, int jobs, bool rem
   if (dynamic.runs > 0)
     out << "  + " << dynamic.runs << " " << dynamic.noun << " " << dynamic.bound << ": "
         << dynamic.explanation << "\n";
-  print_estimate(estimate(graph, dynamic, rates, steady), rates, steady, jobs, remote, out);
+  print_estimate(estimate(graph, dynamic, rates, steady, jobs, remote), rates, steady, jobs, remote,
+                 out);
   print_already_done(store.get(), graph, db_path, out);
 }
 

@@ -38,7 +38,7 @@ RunCost run_cost(const RunConfig& config) {
 
 namespace {
 
-// One engine thread's agent-steps/s on `simulation`, run for about `seconds`.
+// The agent-steps/s of `simulation` on its threads, run for about `seconds`.
 double time_one(engine::Simulation& simulation, double seconds) {
   using clock = std::chrono::steady_clock;
   simulation.advance(5);  // first force evaluation and cell build out of the timing
@@ -67,7 +67,11 @@ engine::ParticleState crowd_timing_state(const RunConfig& config) {
   return state;
 }
 
-double measure_throughput(const RunConfig& config, int concurrent, double seconds) {
+namespace {
+
+// Agent-steps/s of each of `copies` runs of `config` at once, on `threads` threads each,
+// averaged over the copies.
+double timed_rate(const RunConfig& config, int copies, int threads, double seconds) {
   engine::ModelParams model = config.sim.model;
   engine::ParticleState initial;
   double skin = config.sim.skin;
@@ -80,18 +84,18 @@ double measure_throughput(const RunConfig& config, int concurrent, double second
   }
   // Slurry runs refresh v_c every step (SlurryRun); crowd runs on their own interval.
   const int crowd_interval = config.slurry() ? 1 : config.sim.crowd_interval;
-  const int copies = std::max(1, concurrent);
+  copies = std::max(1, copies);
   std::vector<double> rates(static_cast<std::size_t>(copies), 0.0);
   // What a copy threw (a blow-up, bad_alloc), rethrown here: nothing may leave a thread.
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(copies));
   {
-    std::vector<std::jthread> threads;
+    std::vector<std::jthread> workers;
     for (int k = 0; k < copies; ++k)
-      threads.emplace_back([&, k] {
+      workers.emplace_back([&, k] {
         const auto i = static_cast<std::size_t>(k);
         try {
-          engine::Simulation simulation(model, config.sim.time_step(), initial, 1, skin,
-                                        crowd_interval);
+          engine::Simulation simulation(model, config.sim.time_step(), initial,
+                                        std::max(1, threads), skin, crowd_interval);
           rates[i] = time_one(simulation, seconds);
         } catch (...) {
           errors[i] = std::current_exception();
@@ -103,6 +107,16 @@ double measure_throughput(const RunConfig& config, int concurrent, double second
   double sum = 0;
   for (double r : rates) sum += r;
   return sum / copies;
+}
+
+}  // namespace
+
+double measure_throughput(const RunConfig& config, int concurrent, double seconds) {
+  return timed_rate(config, concurrent, 1, seconds);
+}
+
+double measure_lone_throughput(const RunConfig& config, int threads, double seconds) {
+  return timed_rate(config, 1, threads, seconds);
 }
 
 }  // namespace sweep::orchestrator

@@ -26,6 +26,11 @@ RunCost run_cost(const RunConfig& config);
 /// (a particle moved skin/2) follows the speed, while the initial v0 is slower.
 double measure_throughput(const RunConfig& config, int concurrent = 1, double seconds = 0.3);
 
+/// Agent-steps per second of one run of `config` alone on `threads` threads (the engine's
+/// own speed-up, at most one thread per 1000 particles), measured as measure_throughput is:
+/// what a study's last chain gets when the thread pool lends it the idle threads.
+double measure_lone_throughput(const RunConfig& config, int threads, double seconds = 0.3);
+
 /// The crowd state measure_throughput times: `config`'s initial positions, every agent at
 /// speed U = sqrt(beta R) in its initial direction.
 engine::ParticleState crowd_timing_state(const RunConfig& config);

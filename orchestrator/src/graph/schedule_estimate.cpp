@@ -1,0 +1,134 @@
+#include "sweep/orchestrator/graph/schedule_estimate.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace sweep::orchestrator {
+namespace {
+
+enum class Stage { pending, in_flight, done };
+
+// One simulated session: the scheduler's dispatch (Scheduler::dispatch) on simulated time.
+class ScheduleSimulation {
+ public:
+  ScheduleSimulation(const std::vector<ScheduledRun>& runs, const ScheduleOptions& options,
+                     const RunSeconds& seconds)
+      : runs_(runs),
+        options_(options),
+        seconds_(seconds),
+        stage_(runs.size(), Stage::pending),
+        left_(runs.size(), 1.0),
+        held_(runs.size(), 0),
+        chain_(runs.size(), 0.0) {
+    if (options.jobs < 1) throw std::invalid_argument("simulate_schedule: jobs must be >= 1");
+    // Remaining chain cost, as the scheduler ranks ready runs: a run's one-thread time plus
+    // its costliest line of dependants (a child comes after its parent).
+    for (std::size_t i = runs.size(); i-- > 0;) {
+      chain_[i] += seconds_(i, 1);
+      if (const auto parent = runs[i].parent) {
+        if (*parent >= i) throw std::invalid_argument("simulate_schedule: parent after its run");
+        chain_[*parent] = std::max(chain_[*parent], chain_[i]);
+      }
+    }
+  }
+
+  double run() {
+    double now = 0;
+    for (;;) {
+      dispatch();
+      std::size_t next = runs_.size();
+      double soonest = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < runs_.size(); ++i)
+        if (stage_[i] == Stage::in_flight && left_[i] * time_of(i) < soonest)
+          soonest = left_[i] * time_of(i), next = i;
+      if (next == runs_.size()) return now;  // nothing in flight: all done
+      for (std::size_t i = 0; i < runs_.size(); ++i)
+        if (stage_[i] == Stage::in_flight) left_[i] -= soonest / time_of(i);
+      now += soonest;
+      for (std::size_t i = 0; i < runs_.size(); ++i)
+        if (stage_[i] == Stage::in_flight && (i == next || left_[i] <= 1e-12)) finish(i);
+    }
+  }
+
+ private:
+  double time_of(std::size_t i) const { return seconds_(i, held_[i]); }
+
+  std::vector<std::size_t> ready() const {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < runs_.size(); ++i)
+      if (stage_[i] == Stage::pending &&
+          (!runs_[i].parent || stage_[*runs_[i].parent] == Stage::done))
+        out.push_back(i);
+    std::stable_sort(out.begin(), out.end(),
+                     [&](std::size_t a, std::size_t b) { return chain_[a] > chain_[b]; });
+    return out;
+  }
+
+  void start(std::size_t i, int threads) {
+    stage_[i] = Stage::in_flight;
+    held_[i] = threads;
+    used_ += threads;
+  }
+
+  void finish(std::size_t i) {
+    stage_[i] = Stage::done;
+    used_ -= held_[i];
+  }
+
+  // The in-flight run holding the most threads (more than one), or the fewest: the first
+  // such among equals, as the scheduler's map of threads by run finds it.
+  std::size_t pick(bool widest) const {
+    std::size_t best = runs_.size();
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      if (stage_[i] != Stage::in_flight || (widest && held_[i] <= 1)) continue;
+      if (best == runs_.size() || (widest ? held_[i] > held_[best] : held_[i] < held_[best]))
+        best = i;
+    }
+    return best;
+  }
+
+  void dispatch() {
+    const std::vector<std::size_t> waiting = ready();
+    int free = options_.jobs - used_;
+    const int per_run = options_.threads_per_run;
+    if (per_run > 0) {
+      const int n = std::min(static_cast<int>(waiting.size()), free / per_run);
+      for (int k = 0; k < n; ++k) start(waiting[static_cast<std::size_t>(k)], per_run);
+      return;
+    }
+    while (static_cast<std::size_t>(free) < waiting.size()) {  // reclaim_threads
+      const std::size_t widest = pick(true);
+      if (widest == runs_.size()) break;
+      --held_[widest], --used_, ++free;
+    }
+    if (waiting.empty()) {  // lend_idle_threads
+      for (std::size_t narrowest = pick(false); free > 0 && narrowest != runs_.size();
+           narrowest = pick(false))
+        ++held_[narrowest], ++used_, --free;
+      return;
+    }
+    if (free <= 0) return;
+    const int n = std::min(static_cast<int>(waiting.size()), free);
+    for (int k = 0; k < n; ++k)
+      start(waiting[static_cast<std::size_t>(k)], free / n + (k < free % n ? 1 : 0));
+  }
+
+  const std::vector<ScheduledRun>& runs_;
+  const ScheduleOptions& options_;
+  const RunSeconds& seconds_;
+  std::vector<Stage> stage_;
+  std::vector<double> left_;  ///< fraction of each run still to do
+  std::vector<int> held_;     ///< threads each run in flight holds
+  std::vector<double> chain_;
+  int used_ = 0;
+};
+
+}  // namespace
+
+double simulate_schedule(const std::vector<ScheduledRun>& runs, const ScheduleOptions& options,
+                         const RunSeconds& seconds) {
+  return ScheduleSimulation(runs, options, seconds).run();
+}
+
+}  // namespace sweep::orchestrator
