@@ -102,64 +102,51 @@ std::string thresholds_of(Store& store, const std::string& direction) {
   return *t.rows.at(0).at(0);
 }
 
-TEST(ImpulseBase, BasesInTheirPhasesOverTheWholeWindowAreSearched) {
+// One session of the study in a fresh database, with the bases' outcomes given.
+struct Session {
   ScratchDir dir;
-  Store store(dir.file("s.db"), Store::Access::read_write);
-  FakeExecutor executor = executor_with(steady_disorder, steady_rotation);
+  Store store{dir.file("s.db"), Store::Access::read_write};
   std::unique_ptr<Study> study;
-  session(json::parse(kImpulse), store, executor, 2, false, &study);
-  EXPECT_NE(line_of(*study, "forward").find("f_crit = "), std::string::npos);
-  EXPECT_NE(line_of(*study, "backward").find("f_crit = "), std::string::npos);
-  EXPECT_EQ(thresholds_of(store, "forward"), "1");
-  EXPECT_EQ(thresholds_of(store, "backward"), "1");
+  Session(BaseOutcome forward_base, BaseOutcome backward_base) {
+    FakeExecutor executor = executor_with(std::move(forward_base), std::move(backward_base));
+    session(json::parse(kImpulse), store, executor, 2, false, &study);
+  }
+};
+
+// `stopped`'s searches ended with `message` before any probe; the other direction's ran.
+void expect_stopped(Session& s, const std::string& stopped, const std::string& message) {
+  const std::string other = stopped == "forward" ? "backward" : "forward";
+  const std::string line = line_of(*s.study, stopped);
+  EXPECT_NE(line.find("skipped: the " + stopped + " base state " + message), std::string::npos)
+      << line;
+  EXPECT_EQ(probes_of(s.store, stopped), "0");
+  EXPECT_EQ(thresholds_of(s.store, stopped), "0") << "no threshold at f = 0 or 1 reported";
+  EXPECT_EQ(thresholds_of(s.store, other), "1") << "the other direction is searched";
+}
+
+TEST(ImpulseBase, BasesInTheirPhasesOverTheWholeWindowAreSearched) {
+  Session s(steady_disorder, steady_rotation);
+  EXPECT_NE(line_of(*s.study, "forward").find("f_crit = "), std::string::npos);
+  EXPECT_NE(line_of(*s.study, "backward").find("f_crit = "), std::string::npos);
+  EXPECT_EQ(thresholds_of(s.store, "forward"), "1");
+  EXPECT_EQ(thresholds_of(s.store, "backward"), "1");
 }
 
 TEST(ImpulseBase, AnOrderedForwardBaseStopsItsSearches) {
-  ScratchDir dir;
-  Store store(dir.file("s.db"), Store::Access::read_write);
-  FakeExecutor executor = executor_with(steady_rotation, steady_rotation);
-  std::unique_ptr<Study> study;
-  session(json::parse(kImpulse), store, executor, 2, false, &study);
-  const std::string line = line_of(*study, "forward");
-  EXPECT_NE(line.find("skipped: the forward base state is already ordered (Vavg = 0.600"),
-            std::string::npos)
-      << line;
-  EXPECT_EQ(probes_of(store, "forward"), "0");
-  EXPECT_EQ(thresholds_of(store, "forward"), "0") << "no threshold at f = 0 reported";
-  EXPECT_EQ(thresholds_of(store, "backward"), "1") << "the other direction is searched";
+  Session s(steady_rotation, steady_rotation);
+  expect_stopped(s, "forward", "is already ordered (Vavg = 0.600");
 }
 
 TEST(ImpulseBase, AForwardBaseThatOrdersInsideItsWindowStopsItsSearches) {
-  ScratchDir dir;
-  Store store(dir.file("s.db"), Store::Access::read_write);
-  FakeExecutor executor = executor_with(orders_late, steady_rotation);
-  std::unique_ptr<Study> study;
-  session(json::parse(kImpulse), store, executor, 2, false, &study);
-  const std::string line = line_of(*study, "forward");
-  EXPECT_NE(line.find("skipped: the forward base state orders inside its measurement window "
-                      "(Vavg = 0.170"),
-            std::string::npos)
-      << line;
-  EXPECT_NE(line.find(">= ordered_V = 0.2 at t = 35 s"), std::string::npos) << line;
-  EXPECT_EQ(probes_of(store, "forward"), "0");
-  EXPECT_EQ(thresholds_of(store, "forward"), "0");
-  EXPECT_EQ(thresholds_of(store, "backward"), "1");
+  Session s(orders_late, steady_rotation);
+  expect_stopped(s, "forward", "orders inside its measurement window (Vavg = 0.170");
+  EXPECT_NE(line_of(*s.study, "forward").find(">= ordered_V = 0.2 at t = 35 s"), std::string::npos);
 }
 
 TEST(ImpulseBase, ABackwardBaseThatStopsRotatingInsideItsWindowStopsItsSearches) {
-  ScratchDir dir;
-  Store store(dir.file("s.db"), Store::Access::read_write);
-  FakeExecutor executor = executor_with(steady_disorder, stops_rotating_late);
-  std::unique_ptr<Study> study;
-  session(json::parse(kImpulse), store, executor, 2, false, &study);
-  const std::string line = line_of(*study, "backward");
-  EXPECT_NE(line.find("skipped: the backward base state stops rotating inside its measurement "
-                      "window (Vavg = 0.368"),
-            std::string::npos)
-      << line;
-  EXPECT_EQ(probes_of(store, "backward"), "0");
-  EXPECT_EQ(thresholds_of(store, "backward"), "0");
-  EXPECT_EQ(thresholds_of(store, "forward"), "1");
+  Session s(steady_disorder, stops_rotating_late);
+  expect_stopped(s, "backward", "stops rotating inside its measurement window (Vavg = 0.368");
+  EXPECT_NE(line_of(*s.study, "backward").find("< ordered_V = 0.2 at t = 35 s"), std::string::npos);
 }
 
 TEST(ImpulseBase, AResumedStudyChecksItsStoredBasesTheSameWay) {
