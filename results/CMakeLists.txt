@@ -10,6 +10,9 @@ add_library(sweep_results
   src/run_figures.cpp
   src/snapshot_figure.cpp
   src/slurry_figures.cpp
+  src/drum_figures.cpp
+  src/depth_profile_figure.cpp
+  src/dam_figures.cpp
   src/phase_map_figures.cpp
   src/impulse_figures.cpp
   src/study_record.cpp

@@ -9,6 +9,7 @@ sweep_test_binary(results_tests
   figure_queries_test.cpp
   plot_command_test.cpp
   slurry_figures_test.cpp
+  slurry_seeds_test.cpp
   hysteresis_figures_test.cpp
   run_figures_test.cpp
   ensemble_test.cpp

@@ -20,7 +20,8 @@ namespace sweep::results {
 orchestrator::ScenarioKind study_scenario(const ResultsDatabase& db, const std::string& study);
 
 /// Done slurry runs for the per-run figures: those in `requested` (ids or unique prefixes),
-/// else for a drum the first run of each regime (by Cv, then Fr), for an incline the first,
+/// else for a drum the first run of each regime (by Cv, then Fr; with seeds, the first seed of
+/// the first grid point most of whose seeds gave it), for an incline the first,
 /// middle and last by (Cv, H/h). Requested runs that are not done runs of the study are
 /// listed in `skipped`.
 std::vector<ChosenRun> choose_slurry_runs(const ResultsDatabase& db, const std::string& study,
