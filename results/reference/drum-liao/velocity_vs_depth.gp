@@ -17,12 +17,12 @@ set xlabel 'V / V_s'
 set ylabel 'y / δ (depth below the surface)'
 set yzeroaxis
 set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2
-plot data index 0 using 1:2 with linespoints lc 1 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), rolling (cd012269)'
+plot data index 0 using 1:2:5 with xerrorlines lc 1 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), rolling, mean ± sd of 5 seeds'
 unset arrow
 unset key
 set yrange [*:*] reverse
 set xlabel 'V [m/s]'
 set ylabel 'depth [m]'
-plot data index 0 using 3:4 with linespoints lc 1 pt 7 ps 0.6 notitle
+plot data index 0 using 3:4:6 with xerrorlines lc 1 pt 7 ps 0.6 notitle
 unset multiplot
 unset output

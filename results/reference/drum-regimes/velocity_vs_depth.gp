@@ -17,18 +17,16 @@ set xlabel 'V / V_s'
 set ylabel 'y / δ (depth below the surface)'
 set yzeroaxis
 set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2
-plot data index 0 using 1:2 with linespoints lc 1 pt 7 ps 0.6 title 'Cv 0.2 Pa s, Fr 0.003 (5.18 rpm), slipping (82eaca07)', \
-     data index 1 using 1:2 with linespoints lc 2 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.003 (5.18 rpm), rolling (02127960)', \
-     data index 2 using 1:2 with linespoints lc 3 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.03 (16.4 rpm), cataracting (9ed433f1)', \
-     data index 3 using 1:2 with linespoints lc 4 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 3 (164 rpm), centrifuging (ebc5b701)'
+plot data index 0 using 1:2:5 with xerrorlines lc 1 pt 7 ps 0.6 title 'Cv 2 Pa s, Fr 0.003 (5.18 rpm), slipping, mean ± sd of 3 seeds', \
+     data index 1 using 1:2:5 with xerrorlines lc 2 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.003 (5.18 rpm), rolling, mean ± sd of 3 seeds', \
+     data index 2 using 1:2:5 with xerrorlines lc 3 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.03 (16.4 rpm), cataracting, mean ± sd of 3 seeds'
 unset arrow
 unset key
 set yrange [*:*] reverse
 set xlabel 'V [m/s]'
 set ylabel 'depth [m]'
-plot data index 0 using 3:4 with linespoints lc 1 pt 7 ps 0.6 notitle, \
-     data index 1 using 3:4 with linespoints lc 2 pt 7 ps 0.6 notitle, \
-     data index 2 using 3:4 with linespoints lc 3 pt 7 ps 0.6 notitle, \
-     data index 3 using 3:4 with linespoints lc 4 pt 7 ps 0.6 notitle
+plot data index 0 using 3:4:6 with xerrorlines lc 1 pt 7 ps 0.6 notitle, \
+     data index 1 using 3:4:6 with xerrorlines lc 2 pt 7 ps 0.6 notitle, \
+     data index 2 using 3:4:6 with xerrorlines lc 3 pt 7 ps 0.6 notitle
 unset multiplot
 unset output
