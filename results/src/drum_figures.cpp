@@ -62,7 +62,7 @@ std::optional<Figure> pooled_regime_map(const SqlRows& rows, const std::string& 
                    " Several runs share a point (its seeds, and the values of other swept "
                    "axes): the colour is the regime most of them gave (a tie goes to the "
                    "slower regime), k/n beside it how many of the n gave it; ringed where they "
-                   "disagree.";
+                   "disagree, with a dot and k/n below for each regime fewer of them gave.";
   figure.sql = kDrumRegimeSql;
   figure.sql_parameters = {study};
   std::ostringstream gp;
@@ -94,6 +94,28 @@ std::optional<Figure> pooled_regime_map(const SqlRows& rows, const std::string& 
        << gnuplot_text(order[k] + " %d/%d")
        << ", $6, $7)) with labels offset 0, 1.4 font ',8' tc rgb '" << colour << "' notitle";
     first = false;
+  }
+  // The regimes fewer seeds gave: a dot of their colour inside the ring and "name k/n"
+  // below, so that a regime no point's majority gave still shows on the map.
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    DataSeries minority{order[k] + " (fewer seeds)", {"Cv_Pa_s", "Fr", "count", "runs"}, {}};
+    bool has_majority = false;
+    for (const auto& [point, cell] : cells) {
+      const Majority m = majority_of(cell.regimes, order);
+      has_majority = has_majority || m.label == order[k];
+      const auto count = std::count(cell.regimes.begin(), cell.regimes.end(), order[k]);
+      if (m.label != order[k] && count > 0)
+        minority.rows.push_back(
+            {point.first, point.second, static_cast<double>(count), static_cast<double>(m.runs)});
+    }
+    if (minority.rows.empty()) continue;
+    const std::string colour = regime_colour(k);
+    const std::size_t index = figure.add_series(std::move(minority));
+    gp << ", \\\n     data index " << index << " using 1:2 with points pt 7 ps 1.1 lc rgb '"
+       << colour << "' " << (has_majority ? "notitle" : "title " + gnuplot_text(order[k]))
+       << ", \\\n     data index " << index << " using 1:2:(sprintf("
+       << gnuplot_text(order[k] + " %d/%d")
+       << ", $3, $4)) with labels offset 0, -1.6 font ',8' tc rgb '" << colour << "' notitle";
   }
   if (!split.rows.empty()) {
     const std::size_t index = figure.add_series(std::move(split));

@@ -49,7 +49,7 @@ const DataSeries* series_titled(const Figure& figure, const std::string& title) 
 TEST_F(SlurrySeeds, RegimeMapDrawsTheMajorityWithKOfN) {
   const auto map = drum_regime_map_figure(db(), "seeds-drum");
   ASSERT_TRUE(map);
-  // Each point once, under its majority: no centrifuging series (1 seed of 3 at one point).
+  // Each point once, under its majority: no centrifuging majority (1 seed of 3 at one point).
   std::set<std::pair<double, double>> points;
   for (const char* regime : {"slipping", "rolling", "cataracting"}) {
     const DataSeries* s = series_titled(*map, regime);
@@ -71,6 +71,15 @@ TEST_F(SlurrySeeds, RegimeMapDrawsTheMajorityWithKOfN) {
   EXPECT_EQ(split->rows[0], (std::vector<double>{20, 3, 2, 3}));
   EXPECT_TRUE(contains(map->gnuplot, "sprintf('cataracting %d/%d', $6, $7)")) << map->gnuplot;
   EXPECT_TRUE(contains(map->gnuplot, "title 'seeds disagree'"));
+  // The regime fewer seeds gave is still on the map: a dot, "centrifuging 1/3" below it, and
+  // a key entry (no point's majority gave it).
+  const DataSeries* fewer = series_titled(*map, "centrifuging (fewer seeds)");
+  ASSERT_TRUE(fewer);
+  ASSERT_EQ(fewer->rows.size(), 1u);
+  EXPECT_EQ(fewer->rows[0], (std::vector<double>{20, 3, 1, 3}));
+  EXPECT_TRUE(contains(map->gnuplot, "sprintf('centrifuging %d/%d', $3, $4)")) << map->gnuplot;
+  EXPECT_TRUE(contains(map->gnuplot, "title 'centrifuging'")) << map->gnuplot;
+  EXPECT_FALSE(series_titled(*map, "cataracting (fewer seeds)")) << "no point's minority";
 }
 
 // Default choice: a point per majority regime (slipping, rolling, cataracting); each curve

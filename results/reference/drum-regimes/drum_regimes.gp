@@ -24,5 +24,11 @@ plot data index 0 using 1:2 with points pt 7 ps 2.5 lc rgb '#7f7f7f' title 'slip
      data index 1 using 1:2:(sprintf('rolling %d/%d', $6, $7)) with labels offset 0, 1.4 font ',8' tc rgb '#1f77b4' notitle, \
      data index 2 using 1:2 with points pt 7 ps 2.5 lc rgb '#ff7f0e' title 'cataracting', \
      data index 2 using 1:2:(sprintf('cataracting %d/%d', $6, $7)) with labels offset 0, 1.4 font ',8' tc rgb '#ff7f0e' notitle, \
-     data index 3 using 1:2 with points pt 6 ps 3.4 lc rgb 'black' title 'seeds disagree'
+     data index 3 using 1:2 with points pt 7 ps 1.1 lc rgb '#7f7f7f' notitle, \
+     data index 3 using 1:2:(sprintf('slipping %d/%d', $3, $4)) with labels offset 0, -1.6 font ',8' tc rgb '#7f7f7f' notitle, \
+     data index 4 using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' notitle, \
+     data index 4 using 1:2:(sprintf('rolling %d/%d', $3, $4)) with labels offset 0, -1.6 font ',8' tc rgb '#1f77b4' notitle, \
+     data index 5 using 1:2 with points pt 7 ps 1.1 lc rgb '#d62728' title 'centrifuging', \
+     data index 5 using 1:2:(sprintf('centrifuging %d/%d', $3, $4)) with labels offset 0, -1.6 font ',8' tc rgb '#d62728' notitle, \
+     data index 6 using 1:2 with points pt 6 ps 3.4 lc rgb 'black' title 'seeds disagree'
 unset output
