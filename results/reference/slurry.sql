@@ -7,7 +7,8 @@ SELECT s.study, COUNT(*) AS runs, SUM(r.status = 'done') AS done,
        ROUND(SUM(r.wall_s) / 60, 1) AS run_minutes,
        ROUND(MAX(julianday(r.finished)) * 1440 - MIN(julianday(r.started)) * 1440, 1) AS span_minutes
 FROM runs r JOIN study_runs s ON s.run_id = r.run_id
-WHERE s.study IN ('drum-liao', 'drum-regimes', 'dam') GROUP BY s.study;
+WHERE s.study IN ('drum-liao', 'drum-regimes', 'dam', 'drum-delta-walls', 'drum-delta-friction')
+GROUP BY s.study;
 
 -- Liao's drum per seed: regime, wall follow, bed angle, V_s and delta with their block errors.
 SELECT d.seed, d.regime, ROUND(d.wall_follow, 3) AS wall_follow,
@@ -37,3 +38,10 @@ SELECT Cv, H_over_h, ROUND(Fr, 2) AS Fr, ROUND(incoming_height * 1000, 1) AS h_i
 FROM dam_froude WHERE study = 'dam' ORDER BY Cv, H_over_h;
 SELECT Cv, ROUND(AVG(Fr), 2) AS Fr_mean, ROUND(MIN(Fr), 2) AS Fr_min, ROUND(MAX(Fr), 2) AS Fr_max
 FROM dam_froude WHERE study = 'dam' GROUP BY Cv ORDER BY Cv;
+
+-- What carries a wet bed: delta and wall follow over (Cv, wall spacing) and over (Cv, mu).
+SELECT study, Cv, wall_spacing, COALESCE(friction, 0) AS mu, seeds, ROUND(delta * 1000, 1) AS delta_mm,
+       ROUND(delta_spread * 1000, 1) AS spread_mm, ROUND(wall_follow, 3) AS wall_follow,
+       ROUND(wall_follow_spread, 3) AS wall_follow_spread, regimes
+FROM drum_depth_summary WHERE study IN ('drum-delta-walls', 'drum-delta-friction')
+ORDER BY study, Cv, wall_spacing, mu;
