@@ -7,7 +7,7 @@ SELECT s.study, COUNT(*) AS runs, SUM(r.status = 'done') AS done,
        ROUND(SUM(r.wall_s) / 60, 1) AS run_minutes,
        ROUND(MAX(julianday(r.finished)) * 1440 - MIN(julianday(r.started)) * 1440, 1) AS span_minutes
 FROM runs r JOIN study_runs s ON s.run_id = r.run_id
-WHERE s.study IN ('drum-liao', 'drum-regimes', 'dam', 'drum-delta-walls', 'drum-delta-friction')
+WHERE s.study IN ('drum-liao', 'drum-regimes', 'dam', 'drum-delta-cv', 'drum-delta-walls', 'drum-delta-friction')
 GROUP BY s.study;
 
 -- Liao's drum per seed: regime, wall follow, bed angle, V_s and delta with their block errors.
@@ -43,5 +43,5 @@ FROM dam_froude WHERE study = 'dam' GROUP BY Cv ORDER BY Cv;
 SELECT study, Cv, wall_spacing, COALESCE(friction, 0) AS mu, seeds, ROUND(delta * 1000, 1) AS delta_mm,
        ROUND(delta_spread * 1000, 1) AS spread_mm, ROUND(wall_follow, 3) AS wall_follow,
        ROUND(wall_follow_spread, 3) AS wall_follow_spread, regimes
-FROM drum_depth_summary WHERE study IN ('drum-delta-walls', 'drum-delta-friction')
+FROM drum_depth_summary WHERE study IN ('drum-delta-cv', 'drum-delta-walls', 'drum-delta-friction')
 ORDER BY study, Cv, wall_spacing, mu;
