@@ -14,10 +14,16 @@ set ylabel 'NFS'
 set xrange [0:1]
 set yrange [0:*]
 set key top left
-plot data index 0 using 1:2 with lines lw 2 lc 1 title 'H/h = 0.75', \
-     data index 1 using 1:2 with lines lw 2 lc 2 title 'H/h = 1', \
-     data index 2 using 1:2 with lines lw 2 lc 3 title 'H/h = 1.25', \
-     data index 3 using 1:2 with lines lw 2 lc 4 title 'H/h = 1.5', \
-     data index 4 using 1:2 with lines lw 2 lc 5 title 'H/h = 2', \
-     data index 5 using 1:2 with lines lw 2 lc 6 title 'H/h = 2.5'
+plot data index 0 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 1 notitle, \
+     data index 0 using 1:2 with lines lw 2 lc 1 title 'H/h = 0.75, mean ± sd of 3 seeds', \
+     data index 1 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 2 notitle, \
+     data index 1 using 1:2 with lines lw 2 lc 2 title 'H/h = 1, mean ± sd of 3 seeds', \
+     data index 2 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 3 notitle, \
+     data index 2 using 1:2 with lines lw 2 lc 3 title 'H/h = 1.25, mean ± sd of 3 seeds', \
+     data index 3 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 4 notitle, \
+     data index 3 using 1:2 with lines lw 2 lc 4 title 'H/h = 1.5, mean ± sd of 3 seeds', \
+     data index 4 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 5 notitle, \
+     data index 4 using 1:2 with lines lw 2 lc 5 title 'H/h = 2, mean ± sd of 3 seeds', \
+     data index 5 using 1:($2 - $3):($2 + $3) with filledcurves fs transparent solid 0.25 noborder lc 6 notitle, \
+     data index 5 using 1:2 with lines lw 2 lc 6 title 'H/h = 2.5, mean ± sd of 3 seeds'
 unset output
