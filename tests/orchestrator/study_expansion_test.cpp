@@ -228,7 +228,7 @@ TEST(ShippedStudies, AllParseAndExpand) {
     EXPECT_FALSE(study->definition().description.empty()) << entry.path();
     EXPECT_GT(study->expand({}).run_count(), 0u) << entry.path();
   }
-  EXPECT_EQ(files, 16u);  // 8 crowd studies, 8 slurry ones
+  EXPECT_EQ(files, 17u);  // 8 crowd studies, 9 slurry ones
   const auto full = load_study(SWEEP_SOURCE_DIR "/studies/hysteresis.json");
   const RunGraph graph = full->expand({});
   EXPECT_EQ(graph.run_count(), 4u * 2u * 10u);  // 4 sizes, 2 coarse branches of 10 Cv each
