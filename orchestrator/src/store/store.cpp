@@ -226,20 +226,17 @@ std::optional<RunSummary> Store::summary(const std::string& run_id) {
   std::lock_guard lock(impl_->mutex);
   // A slurry run's regime (or its scenario, on the incline) stands for the phase.
   SqliteStatement q = impl_->db->prepare(R"sql(
-    SELECT Vavg, rotation_sense, phase, Vavg_err FROM results WHERE run_id = ?1
+    SELECT Vavg, rotation_sense, phase, Vavg_err, measure_start_s, measure_end_s
+    FROM results WHERE run_id = ?1
     UNION ALL
-    SELECT 0, 0, COALESCE(regime, scenario), 0 FROM slurry_results WHERE run_id = ?1)sql");
+    SELECT 0, 0, COALESCE(regime, scenario), 0, NULL, NULL FROM slurry_results WHERE run_id = ?1)sql");
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
   RunSummary summary{q.is_null(0) ? 0.0 : q.column_double(0), static_cast<int>(q.column_int(1)),
                      q.column_text(2), q.is_null(3) ? 0.0 : q.column_double(3), std::nullopt};
   // A crowd run's window range, from its stored samples as from the engine's series.
-  SqliteStatement window = impl_->db->prepare(
-      "SELECT measure_start_s, measure_end_s FROM results WHERE run_id = ?1 "
-      "AND measure_start_s IS NOT NULL AND measure_end_s IS NOT NULL");
-  window.bind(1, run_id);
-  if (window.step()) {
-    const double start = window.column_double(0), end = window.column_double(1);
+  if (!q.is_null(4) && !q.is_null(5)) {
+    const double start = q.column_double(4), end = q.column_double(5);
     std::vector<engine::Sample> series;
     SqliteStatement samples = impl_->db->prepare(
         "SELECT t_s, V FROM samples WHERE run_id = ?1 AND t_s IS NOT NULL AND V IS NOT NULL "
