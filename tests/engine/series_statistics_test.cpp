@@ -164,6 +164,11 @@ TEST(WindowRange, IsTheExtremeOfTheCentredMeansInsideTheWindow) {
   EXPECT_EQ(range->max_t, hi_t);
   EXPECT_GT(range->max_V, 0.45) << "the late order is seen, though the window's mean is low";
   EXPECT_LT(range->min_V, 0.05);
+  // The window opens after its start: across the step the lowest mean is the earliest one
+  // inside (t = 176), not the one at the start itself.
+  const std::optional<WindowRange> tail = window_range(series, 175, 200);
+  ASSERT_TRUE(tail);
+  EXPECT_EQ(tail->min_t, 176);
   // A window with no smoothed sample in it has no range.
   EXPECT_FALSE(window_range(series, 196, 200));
   EXPECT_FALSE(window_range({}, 0, 10));
