@@ -12,6 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SWEEP_NATIVE "Tune for this machine's CPU (-march=native); the default build runs on any x86-64" OFF)
+option(SWEEP_AVX2_ONLY "Leave the AVX-512 clone of the vectorized loops out (to measure AVX2 code on an AVX-512 machine)" OFF)
 option(SWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWEEP_MPI "Run studies on MPI ranks (mpirun/srun) when MPI is found" ON)
 
@@ -19,6 +20,9 @@ add_compile_options(-Wall -Wextra)
 if(SWEEP_NATIVE)
   add_compile_options(-march=native)
   add_compile_definitions(SWEEP_NATIVE_BUILD)  # named in the kernel variant (kernel_variant.hpp)
+endif()
+if(SWEEP_AVX2_ONLY)
+  add_compile_definitions(SWEEP_WITHOUT_AVX512_CLONE)  # engine/src/kernel_clones.hpp
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -4,13 +4,13 @@
 # round by round on this machine, plus two one-thread sweep benches side by side (one per
 # CPU: what the machine gives two independent runs). Prints every round and the medians.
 #
-# Usage: scripts/bench_side_by_side.sh [ROUNDS=3] [LAMMPS_INPUTS=../shared/bench/lammps]
+# Usage: [SWEEP_BIN=build/sweep] scripts/bench_side_by_side.sh [ROUNDS=3] [LAMMPS_INPUTS=../shared/bench/lammps]
 # Needs build/sweep, lmp (Debian package lammps), mpirun and python3. Minutes per round.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROUNDS=${1:-3}
 INPUTS=$(realpath "${2:-../shared/bench/lammps}")
-SWEEP=$(realpath build/sweep)
+SWEEP=$(realpath "${SWEEP_BIN:-build/sweep}")  # SWEEP_BIN: another build, e.g. -DSWEEP_AVX2_ONLY=ON
 STEPS=4000                                          # sweep: timed steps (2000 warm-up first)
 # Inner steps of each workload; `respa` is the peer of the second clock: workload `overlay`
 # (contact and the Gaussian pair term as two styles of one hybrid) under run_style respa,

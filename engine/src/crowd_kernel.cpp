@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "kernel_clones.hpp"
 #include "sweep/engine/errors.hpp"
 #include "sweep/engine/kernel_variant.hpp"
 
@@ -197,9 +198,8 @@ template <bool kUnitRange>
 // reaches particles farther than h + skin in binned distance (more than h away now, so they
 // add nothing) or the dummies after the row.
 template <bool kUnitRange>
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void accumulate_rows(
-    CrowdParticles& p, const CellGrid& grid, int row_begin, int row_end, TileBlock& block,
-    const CrowdForceLaw& k) {
+SWEEP_KERNEL_CLONES void accumulate_rows(CrowdParticles& p, const CellGrid& grid, int row_begin,
+                                         int row_end, TileBlock& block, const CrowdForceLaw& k) {
   block.build(p, grid, row_begin, std::min(row_end + 2, grid.ny));
   for (int row = row_begin; row < row_end; ++row) {
     const auto r = static_cast<std::size_t>(row - row_begin);
@@ -267,8 +267,8 @@ namespace {
 
 // The loop of CrowdKernel::finish, branch-free so that it vectorizes: walls (mobile 0) get
 // a = 0, v_c = 0 and no neighbours.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void finish_slots(
-    CrowdParticles& p, std::size_t begin, std::size_t end, const CrowdForceLaw& law_in) {
+SWEEP_KERNEL_CLONES void finish_slots(CrowdParticles& p, std::size_t begin, std::size_t end,
+                                      const CrowdForceLaw& law_in) {
   const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
@@ -305,9 +305,13 @@ void CrowdKernel::finish(CrowdParticles& p, std::size_t begin, std::size_t end) 
 // The same test, in the same order, as the resolver of accumulate_rows' target_clones.
 std::string kernel_variant() {
   __builtin_cpu_init();
+#ifdef SWEEP_WITHOUT_AVX512_CLONE
+  std::string clone = __builtin_cpu_supports("x86-64-v3") ? "x86-64-v3" : "x86-64";
+#else
   std::string clone = __builtin_cpu_supports("x86-64-v4")   ? "x86-64-v4"
                       : __builtin_cpu_supports("x86-64-v3") ? "x86-64-v3"
                                                             : "x86-64";
+#endif
 #ifdef SWEEP_NATIVE_BUILD
   clone += " -march=native";
 #endif

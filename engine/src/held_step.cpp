@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "kernel_clones.hpp"
 #include "worker_team.hpp"
 
 namespace sweep::engine {
@@ -77,9 +78,9 @@ void add_partners_above(CrowdParticles& p, const ContactList& contacts, const Cr
 // to zero; walls' are left out, as they were never summed), then the second half kick of
 // this step and, with `drift`, the first of the next and the drift. Returns the largest
 // squared move from the binning positions, NaN if any is NaN (0 without `drift`).
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) double law_kick_drift(
-    CrowdParticles& p, std::size_t begin, std::size_t end, const CrowdForceLaw& law_in,
-    const HeldRun& run, bool drift) {
+SWEEP_KERNEL_CLONES double law_kick_drift(CrowdParticles& p, std::size_t begin, std::size_t end,
+                                          const CrowdForceLaw& law_in, const HeldRun& run,
+                                          bool drift) {
   const CrowdForceLaw law = law_in;  // a local copy: the stores below cannot alias it
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();

@@ -13,6 +13,7 @@
 #include "crowd_kernel.hpp"
 #include "grain_friction.hpp"
 #include "held_step.hpp"
+#include "kernel_clones.hpp"
 #include "parameter_checks.hpp"
 #include "worker_team.hpp"
 
@@ -24,9 +25,8 @@ namespace {
 // move only by rotation) and the momenta m v. Returns the largest squared distance from the
 // binning positions (NaN if a position is NaN, so that it triggers the blow-up check).
 // Branch-free and cloned like the pair loop, so that it vectorizes.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) double integrate(
-    CrowdParticles& p, std::size_t begin, std::size_t end, double dt, bool second_kick,
-    bool drift) {
+SWEEP_KERNEL_CLONES double integrate(CrowdParticles& p, std::size_t begin, std::size_t end,
+                                     double dt, bool second_kick, bool drift) {
   double* __restrict x = p.x.data();
   double* __restrict y = p.y.data();
   double* __restrict vx = p.vx.data();

@@ -567,18 +567,30 @@ TEST(SlurryRun, DrumMeasuresAFullTurnOnceTheBedIsSteady) {
   EXPECT_NEAR(b.measure_start, control.steady.max_turns * turn, 0.05 * turn);
 }
 
-TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {
-  const ModelParams model = slurry_model();
+// A small incline (2 cm layer, 10 cm release and run, 5 cm runout) and a control that
+// measures from the release on, every 0.02 s over 10 surface bins.
+InclineDamParams small_dam() {
   InclineDamParams dam;
   dam.flow_height = 0.02;
   dam.release_length = 0.1;
   dam.run_length = 0.1;
   dam.runout_length = 0.05;
+  return dam;
+}
+
+SlurryControl dam_control(double measurement_time) {
   SlurryControl control;
   control.equilibration_time = 0;
-  control.measurement_time = 0.2;
+  control.measurement_time = measurement_time;
   control.sample_interval = 0.02;
   control.surface_bins = 10;
+  return control;
+}
+
+TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {
+  const ModelParams model = slurry_model();
+  const InclineDamParams dam = small_dam();
+  const SlurryControl control = dam_control(0.2);
   SlurryRun whole(model, dam, control);
   while (!whole.advance(4)) {
   }
@@ -596,17 +608,9 @@ TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {
 // leave, so the gauge still sees the stream long after a single release would have passed.
 TEST(SlurryRun, DamFeedKeepsTheStreamFlowing) {
   const ModelParams model = slurry_model();
-  InclineDamParams dam;
-  dam.flow_height = 0.02;
-  dam.release_length = 0.1;
-  dam.run_length = 0.1;
-  dam.runout_length = 0.05;
+  InclineDamParams dam = small_dam();
   dam.H_over_h = 0.5;
-  SlurryControl control;
-  control.equilibration_time = 0;
-  control.measurement_time = 0.8;
-  control.sample_interval = 0.02;
-  control.surface_bins = 10;
+  const SlurryControl control = dam_control(0.8);
   const auto run = [&](double feed) {
     dam.feed_length = feed;
     SlurryRun r(model, dam, control);

@@ -12,13 +12,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "child_process.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/engine/kernel_variant.hpp"
 #include "sweep/orchestrator/store/provenance.hpp"
 #include "sweep/orchestrator/store/store.hpp"
+#include "watch_database.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -27,9 +27,9 @@ using testing::Finished;
 using testing::ScratchDir;
 using testing::slurp;
 using testing::spawn;
-using testing::still_running;
 using testing::sweep;
 using testing::wait_for;
+using testing::wait_for_count;
 namespace fs = std::filesystem;
 
 bool contains(const std::string& text, const std::string& part) {
@@ -64,18 +64,8 @@ TEST(CommandLine, FramesOfAStoppedAndResumedStudyAreThoseOfOneNeverStopped) {
   // Checkpoints only on the signal; stop once the first run has kept a frame or two.
   const pid_t pid = spawn(
       dir, {"run", study, "--db", stopped_db, "--jobs", "1", "--checkpoint-interval", "3600"});
-  bool started = false;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (!started && still_running(pid) && std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    if (!fs::exists(stopped_db)) continue;
-    try {
-      Store reader(stopped_db, Store::Access::read_only);
-      started = std::stoi(*reader.query("SELECT COUNT(*) FROM frames").rows[0][0]) >= 2;
-    } catch (const StoreError&) {
-    }
-  }
-  ASSERT_TRUE(started);
+  ASSERT_TRUE(wait_for_count(pid, stopped_db, "SELECT COUNT(*) FROM frames", 2,
+                             std::chrono::milliseconds(2)));
   kill(pid, SIGTERM);
   const Finished stopped = wait_for(dir, pid);
   if (stopped.code == 130) {  // (on a fast machine the study may have finished first)

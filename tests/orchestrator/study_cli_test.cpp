@@ -19,6 +19,7 @@
 #include "recorded_runs.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/store/store.hpp"
+#include "watch_database.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -30,6 +31,7 @@ using testing::spawn;
 using testing::still_running;
 using testing::sweep;
 using testing::wait_for;
+using testing::wait_for_count;
 namespace fs = std::filesystem;
 
 // Room the fault test leaves on the "disk" beyond the database: enough to register the
@@ -295,18 +297,8 @@ TEST(StudyCli, SigtermCheckpointsInFlightRunsAndResumes) {
   // Checkpoints only on the signal: the interval is far longer than the study.
   const pid_t pid =
       spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "3600"});
-  bool started = false;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);  // hung
-  while (!started && still_running(pid) && std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (!fs::exists(db)) continue;
-    try {
-      Store reader(db, Store::Access::read_only);
-      started = std::stoi(*reader.query("SELECT COUNT(*) FROM results").rows[0][0]) >= 2;
-    } catch (const StoreError&) {
-    }
-  }
-  ASSERT_TRUE(started);
+  ASSERT_TRUE(
+      wait_for_count(pid, db, "SELECT COUNT(*) FROM results", 2, std::chrono::milliseconds(5)));
   kill(pid, SIGTERM);
   const Finished stopped = wait_for(dir, pid);
   EXPECT_EQ(stopped.code, 130) << stopped.err;
