@@ -24,6 +24,8 @@ ORDER BY p.bin)sql";
 // The profiles of every done seed of run ?2's grid point in study ?1: the runs whose config
 // differs from its config in the seed alone.
 const char* const kSeedProfilesSql = R"sql(SELECT r.run_id, r.seed, r.Cv, s.Fr, s.rpm,
+       s.wall_spacing, COALESCE(json_extract(r.config_json, '$.model.friction'), 0) AS friction,
+       COALESCE(json_extract(r.config_json, '$.model.restitution'), 1) AS restitution,
        res.regime, res.V_s, res.fluidized_depth, p.bin, p.depth, p.velocity, p.count
 FROM study_runs sr
 JOIN runs r ON r.run_id = sr.run_id
@@ -35,6 +37,28 @@ WHERE sr.study = ?1 AND r.status = 'done'
       (SELECT json_remove(c.config_json, '$.scenario.seed') FROM runs c WHERE c.run_id = ?2)
 ORDER BY r.seed, r.run_id, p.bin)sql";
 
+// How many values the study's drum runs take of the settings besides Cv and Fr that change
+// the bed: a curve's title names those that vary (else two curves could read alike).
+const char* const kVariedSettingsSql = R"sql(SELECT COUNT(DISTINCT s.wall_spacing) AS spacings,
+       COUNT(DISTINCT COALESCE(json_extract(r.config_json, '$.model.friction'), 0)) AS frictions,
+       COUNT(DISTINCT COALESCE(json_extract(r.config_json, '$.model.restitution'), 1))
+         AS restitutions
+FROM study_runs sr
+JOIN runs r ON r.run_id = sr.run_id
+JOIN slurry_runs s ON s.run_id = r.run_id
+WHERE sr.study = ?1)sql";
+
+struct VariedSettings {
+  bool wall_spacing = false, friction = false, restitution = false;
+};
+
+VariedSettings varied_settings(const ResultsDatabase& db, const std::string& study) {
+  const SqlRows rows = db.query(kVariedSettingsSql, {study});
+  if (rows.empty()) return {};
+  return {rows.number_or_nan(0, "spacings") > 1, rows.number_or_nan(0, "frictions") > 1,
+          rows.number_or_nan(0, "restitutions") > 1};
+}
+
 // One seed's profile.
 struct SeedProfile {
   std::string run_id, regime;
@@ -45,7 +69,7 @@ struct SeedProfile {
 // The seeds of a grid point, in seed order, and what labels it.
 struct GridPoint {
   std::vector<SeedProfile> seeds;
-  double Cv = 0, Fr = 0, rpm = 0;
+  double Cv = 0, Fr = 0, rpm = 0, wall_spacing = 0, friction = 0, restitution = 1;
   /// Why the seeds cannot be averaged ("" when they can): bins that differ.
   std::string refused;
 };
@@ -66,6 +90,9 @@ GridPoint grid_point(const ResultsDatabase& db, const std::string& study,
       point.Cv = rows.number_or_nan(i, "Cv");
       point.Fr = rows.number_or_nan(i, "Fr");
       point.rpm = rows.number_or_nan(i, "rpm");
+      point.wall_spacing = rows.number_or_nan(i, "wall_spacing");
+      point.friction = rows.number_or_nan(i, "friction");
+      point.restitution = rows.number_or_nan(i, "restitution");
     }
     SeedProfile& seed = point.seeds.back();
     seed.depth.push_back(rows.number_or_nan(i, "depth"));
@@ -93,13 +120,18 @@ std::vector<std::string> regimes_of(const GridPoint& point) {
 // The mean profile of the point's seeds: per bin the mean and spread of the velocities of
 // the seeds whose grains visited it, V_s their mean, delta the mean over those whose profile
 // crosses 0.
-DataSeries mean_profile(const GridPoint& point, std::vector<std::string>& notes) {
+DataSeries mean_profile(const GridPoint& point, const VariedSettings& varied,
+                        std::vector<std::string>& notes) {
   const Majority regime = majority_of(regimes_of(point), regime_order());
   const std::string n = std::to_string(point.seeds.size());
   std::ostringstream title;
   title << "Cv " << display_number(point.Cv) << " Pa s, Fr " << display_number(point.Fr) << " ("
-        << display_number(point.rpm) << " rpm), " << majority_text(regime) << ", mean ± sd of " << n
-        << " seeds";
+        << display_number(point.rpm) << " rpm), ";
+  if (varied.wall_spacing)
+    title << "walls " << display_number(1000 * point.wall_spacing) << " mm, ";
+  if (varied.friction) title << "μ " << display_number(point.friction) << ", ";
+  if (varied.restitution) title << "e " << display_number(point.restitution) << ", ";
+  title << majority_text(regime) << ", mean ± sd of " << n << " seeds";
   std::vector<double> Vs, deltas;
   for (const SeedProfile& seed : point.seeds) {
     Vs.push_back(seed.V_s);
@@ -148,6 +180,7 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
   figure.sql = kDepthProfileSql;
   std::vector<std::vector<std::string>> drawn;  // the runs of each pooled curve
   std::vector<SqlValue> pooled_parameters;
+  const VariedSettings varied = varied_settings(db, study);
   for (const ChosenRun& run : runs) {
     const GridPoint point = grid_point(db, study, run.run_id);
     if (point.seeds.size() > 1 && point.refused.empty()) {
@@ -156,7 +189,7 @@ std::optional<Figure> depth_profile_figure(const ResultsDatabase& db, const std:
       if (std::find(drawn.begin(), drawn.end(), ids) != drawn.end()) continue;
       drawn.push_back(ids);
       if (pooled_parameters.empty()) pooled_parameters = {study, run.run_id};
-      figure.add_series(mean_profile(point, figure.notes));
+      figure.add_series(mean_profile(point, varied, figure.notes));
       continue;
     }
     if (!point.refused.empty())

@@ -93,6 +93,7 @@ TEST_F(SlurrySeeds, VelocityDepthIsTheMeanOverTheSeeds) {
   ASSERT_EQ(profile->series.size(), 3u);
   const std::string& slipping = profile->series[0].title;
   EXPECT_EQ(slipping.rfind("Cv 20 Pa s, Fr 0.1 (", 0), 0u) << slipping;
+  // Wall spacing, friction and restitution are the same in all runs: not named.
   EXPECT_TRUE(contains(slipping, " rpm), slipping, mean ± sd of 3 seeds")) << slipping;
   const DataSeries& s = profile->series[1];  // rolling: Cv 0.02, Fr 0.1
   EXPECT_TRUE(contains(s.title, "rolling, mean ± sd of 3 seeds")) << s.title;
@@ -127,6 +128,30 @@ TEST_F(SlurrySeeds, VelocityDepthIsTheMeanOverTheSeeds) {
   ASSERT_EQ(one->series.size(), 1u);
   EXPECT_TRUE(contains(one->series[0].title, "cataracting 2/3, mean ± sd of 3 seeds"))
       << one->series[0].title;
+}
+
+// Grid points that differ in a setting besides Cv and Fr: each curve's title names it.
+TEST_F(SlurrySeeds, VelocityDepthNamesTheSettingsTheStudyVaries) {
+  std::vector<std::string> skipped;
+  const SqlRows rows =
+      db().query("SELECT run_id FROM study_runs WHERE study = 'seeds-friction' ORDER BY run_id");
+  ASSERT_EQ(rows.size(), 4u);
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < rows.size(); ++i) ids.push_back(rows.text(i, "run_id"));
+  const auto profile = depth_profile_figure(
+      db(), "seeds-friction", choose_slurry_runs(db(), "seeds-friction", ids, skipped));
+  ASSERT_TRUE(profile);
+  ASSERT_EQ(profile->series.size(), 2u);  // one curve per friction, over its 2 seeds
+  std::set<std::string> titles;
+  for (const DataSeries& s : profile->series) {
+    EXPECT_FALSE(contains(s.title, "walls")) << s.title;  // the same in every run
+    EXPECT_FALSE(contains(s.title, ", e ")) << s.title;
+    titles.insert(s.title.substr(0, s.title.find(", rolling")));
+  }
+  EXPECT_EQ(titles.size(), 2u);
+  EXPECT_TRUE(contains(profile->series[0].title + profile->series[1].title, "rpm), μ 0, rolling"));
+  EXPECT_TRUE(
+      contains(profile->series[0].title + profile->series[1].title, "rpm), μ 0.5, rolling"));
 }
 
 TEST_F(SlurrySeeds, DamFroudeIsTheMeanOverTheSeeds) {

@@ -9,6 +9,8 @@
 //
 // Dam (Cv 0.05, 0.2 x H/h 0.75, 2.5): Fr = 1 + 0.1 seed (mean 1.2, sd 0.1), a dead zone
 // for seed 1 at H/h 2.5 alone; free surfaces of 5 bins, x = 0.01 b, NFS = 1 + 0.1 seed b.
+//
+// Friction (Cv 0.02, Fr 0.1, e 0.5 x mu 0, 0.5; seeds 1, 2): the drum's rolling profiles.
 
 #include <nlohmann/json.hpp>
 
@@ -48,7 +50,16 @@ inline void write_synthetic_slurry_db(const std::string& path) {
                               {"run", {{"surface_bins", 5}}},
                               {"axes", {{"Cv", {0.05, 0.2}}, {"H_over_h", {0.75, 2.5}}}},
                               {"seeds", {1, 2, 3}}};
-  for (const nlohmann::json& file : {drum, dam}) {
+  // Liao-like drum beds that differ in friction alone (the curves' titles must say so).
+  const nlohmann::json friction = {
+      {"name", "seeds-friction"},
+      {"kind", "grid"},
+      {"model", {{"restitution", 0.5}}},
+      {"scenario", {{"kind", "drum"}, {"D", 0.06}, {"fill", 0.4}, {"Fr", 0.1}}},
+      {"run", {{"depth_bins", 4}}},
+      {"axes", {{"Cv", {0.02}}, {"friction", {0, 0.5}}}},
+      {"seeds", {1, 2}}};
+  for (const nlohmann::json& file : {drum, dam, friction}) {
     const auto study = orchestrator::parse_study(file, file.at("name").get<std::string>());
     const orchestrator::RunGraph graph = study->expand(no_external);
     store.register_study(study->definition(), graph);
@@ -60,7 +71,7 @@ inline void write_synthetic_slurry_db(const std::string& path) {
       r.steps = 100;
       r.converged = true;
       const orchestrator::FinishedRun finished{node, 0.01, 1, study->definition().output, false};
-      if (file.at("name") == "seeds-drum") {
+      if (file.at("scenario").at("kind") == "drum") {
         const auto& params = std::get<engine::DrumParams>(node.config.slurry()->scenario);
         r.scenario = "drum";
         r.omega = 1;

@@ -17,8 +17,8 @@ set xlabel 'V / V_s'
 set ylabel 'y / δ (depth below the surface)'
 set yzeroaxis
 set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2
-plot data index 0 using 1:2:5 with xerrorlines lc 1 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), slipping, mean ± sd of 3 seeds', \
-     data index 1 using 1:2:5 with xerrorlines lc 2 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), rolling, mean ± sd of 3 seeds'
+plot data index 0 using 1:2:5 with xerrorlines lc 1 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), walls 2.5 mm, slipping, mean ± sd of 3 seeds', \
+     data index 1 using 1:2:5 with xerrorlines lc 2 pt 7 ps 0.6 title 'Cv 0.02 Pa s, Fr 0.000591 (2.3 rpm), walls 5 mm, rolling, mean ± sd of 3 seeds'
 unset arrow
 unset key
 set yrange [*:*] reverse
