@@ -62,6 +62,21 @@ TEST(GrainContacts, HeadOnCollisionRestitutesTheChosenE) {
   EXPECT_NEAR(restitution_of(grain_model(1, 0.5), false), 1.0, 1e-3);
 }
 
+// One grain of diameter d resting on a floor of wall particles 1/100 d apart from x = -2 d
+// to 6 d, at rest.
+ParticleState grain_on_floor(double d) {
+  ParticleState s;
+  s.r.push_back(Vec2(0, d / 2));
+  s.v.push_back(Vec2::Zero());
+  s.n_agents = 1;
+  for (int k = -200; k <= 600; ++k) {
+    s.r.push_back(Vec2(k * d / 100, -d / 2));
+    s.v.push_back(Vec2::Zero());
+  }
+  s.a.assign(s.size(), Vec2::Zero());
+  return s;
+}
+
 // A grain on a floor of wall particles 1/100 d apart (as flat as a line for the grain, whose
 // weight spreads over a few of them), with g tilted by `angle` along +x. Settled first
 // (damped), then released: its acceleration along the floor from t1 to t2, and its slip at the
@@ -72,15 +87,7 @@ struct Descent {
 Descent descend(double angle_deg, double mu) {
   ModelParams model = grain_model(0.3, mu);
   const double d = model.d, theta = angle_deg * kPi / 180;
-  ParticleState s;
-  s.r.push_back(Vec2(0, d / 2));
-  s.v.push_back(Vec2::Zero());
-  s.n_agents = 1;
-  for (int k = -200; k <= 600; ++k) {
-    s.r.push_back(Vec2(k * d / 100, -d / 2));
-    s.v.push_back(Vec2::Zero());
-  }
-  s.a.assign(s.size(), Vec2::Zero());
+  ParticleState s = grain_on_floor(d);
   model.gy = -9.81;  // settle onto the floor first
   const double dt = model.contact_time() / 20;
   Simulation settle(model, dt, s, 1, d / 4);
@@ -131,15 +138,7 @@ Roll roll(double v0, double w0, double mu) {
   ModelParams model = grain_model(0.3, mu);
   const double d = model.d;
   model.gy = -9.81;
-  ParticleState s;
-  s.r.push_back(Vec2(0, d / 2));
-  s.v.push_back(Vec2::Zero());
-  s.n_agents = 1;
-  for (int k = -200; k <= 600; ++k) {
-    s.r.push_back(Vec2(k * d / 100, -d / 2));
-    s.v.push_back(Vec2::Zero());
-  }
-  s.a.assign(s.size(), Vec2::Zero());
+  ParticleState s = grain_on_floor(d);
   const double dt = model.contact_time() / 20;
   Simulation settle(model, dt, s, 1, d / 4);
   settle.advance(static_cast<long>(0.01 / dt));
