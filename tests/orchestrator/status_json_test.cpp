@@ -92,6 +92,8 @@ TEST(StatusJson, AdaptiveStudyTotalsEtaAndLastActivity) {
   EXPECT_NEAR(s["eta_s"].get<double>(), left / rate, 1e-9 * left / rate);
   EXPECT_GE(s["eta_at_most_s"].get<double>(), s["eta_s"].get<double>());
   EXPECT_GE(s["work"]["left_at_most_agent_steps"].get<double>(), left);
+  EXPECT_EQ(s["work"]["left_expected_agent_steps"].get<double>(), left)
+      << "a refinement's runs are a bound, not an expectation: the ETA leaves them out";
 
   f = sweep(dir, {"status", "--db", db});
   EXPECT_NE(f.out.find("(16 planned + at most " + std::to_string(dynamic) +
@@ -100,6 +102,50 @@ TEST(StatusJson, AdaptiveStudyTotalsEtaAndLastActivity) {
       << f.out;
   EXPECT_NE(f.out.find("4 pending"), std::string::npos) << f.out;
   EXPECT_NE(f.out.find("ETA "), std::string::npos) << f.out;
+}
+
+const char* kBisection = R"({
+  "name": "bisection", "kind": "impulse_bisection", "model": {"R_over_d": 5},
+  "run": {"steady_state": {"min_time": 2, "window": 2, "max_time": 6}, "measurement_time": 2},
+  "Cv": 0.5, "directions": ["forward"], "modes": ["dispersed", "centre"], "u": [3],
+  "probe": {"duration": 2, "measure": 2, "ordered_V": 0.3},
+  "fraction": {"low": 0, "high": 1, "tolerance": 0.3}
+})";
+
+// A bisection's probes are what the study expects to run: the ETA counts those not made yet.
+TEST(StatusJson, BisectionEtaCountsTheProbesStillExpected) {
+  ScratchDir dir;
+  const std::string study = dir.write("bisection.json", kBisection);
+  const std::string db = dir.file("sweep.db");
+  ASSERT_EQ(sweep(dir, {"run", study, "--db", db, "--jobs", "2"}).code, 0);
+  json s = status_of(dir, db)["studies"][0];
+  ASSERT_EQ(s["dynamic"]["bound"], "expected") << s.dump(2);
+  const long planned = s["planned"], expected = s["dynamic"]["runs"];
+  ASSERT_EQ(planned, 1);  // the base
+  ASSERT_GE(expected, 4);
+  ASSERT_GE(s["registered"].get<long>(), 5) << "two searches of >= 2 probes each";
+
+  // As in the middle of the study: one probe pending and all but two of the others not made.
+  execute(db,
+          "DELETE FROM study_runs WHERE run_id IN (SELECT run_id FROM probes ORDER BY run_id "
+          "LIMIT -1 OFFSET 2)");
+  execute(db,
+          "UPDATE runs SET status = 'pending' WHERE run_id = (SELECT run_id FROM probes ORDER BY "
+          "run_id LIMIT 1)");
+  s = status_of(dir, db)["studies"][0];
+  ASSERT_EQ(s["registered"], 3) << s.dump(2);
+  ASSERT_EQ(s["runs"]["pending"], 1);
+  const json& w = s["work"];
+  const double left = w["left_agent_steps"], expected_left = w["left_expected_agent_steps"];
+  EXPECT_GT(left, 0);
+  // The pending probe and the expected - 2 still to come, each at one probe's cost.
+  EXPECT_NEAR(expected_left, left * (expected - 2 + 1), 1e-6 * expected_left) << s.dump(2);
+  EXPECT_EQ(w["left_at_most_agent_steps"].get<double>(), expected_left);
+  const double rate = s["throughput_agent_steps_per_s"];
+  EXPECT_NEAR(s["eta_s"].get<double>(), expected_left / rate, 1e-9 * expected_left / rate);
+  const Finished f = sweep(dir, {"status", "--db", db});
+  EXPECT_EQ(f.out.find("at most"), std::string::npos) << "no bound beyond the expectation\n"
+                                                      << f.out;
 }
 
 }  // namespace

@@ -119,6 +119,7 @@ json study_json(Store& store, const StudyProgress& p, bool active) {
             {"registered_at", p.updated},
             {"updated", last_activity(store, p.name)}};
   double left_at_most = left_steps;
+  double left_expected = left_steps;  // with the dynamic runs a study expects (not a bound)
   const std::optional<Plan> plan = plan_of(store, p.name);
   if (plan) {
     s["planned"] = plan->planned;
@@ -134,6 +135,9 @@ json study_json(Store& store, const StudyProgress& p, bool active) {
     s["at_most"] = at_most;
     const long to_come = at_most - p.total;
     left_at_most += to_come * plan->dynamic_steps_each;
+    // A bisection's probes are an expectation, so the ETA counts them; a refinement's runs
+    // are an upper bound, which only the "at most" figures count.
+    if (plan->dynamic.bound == "expected") left_expected = left_at_most;
   } else {
     s["planned"] = nullptr;
     s["dynamic"] = nullptr;
@@ -141,11 +145,12 @@ json study_json(Store& store, const StudyProgress& p, bool active) {
   }
   s["work"] = {{"done_agent_steps", p.done_particle_steps},
                {"left_agent_steps", left_steps},
+               {"left_expected_agent_steps", left_expected},
                {"left_at_most_agent_steps", left_at_most}};
   const double rate = throughput(store, p.name);
   s["throughput_agent_steps_per_s"] = rate > 0 ? json(rate) : json(nullptr);
   const bool any_left = left_at_most > 0;
-  s["eta_s"] = rate > 0 && any_left ? json(left_steps / rate) : json(nullptr);
+  s["eta_s"] = rate > 0 && any_left ? json(left_expected / rate) : json(nullptr);
   s["eta_at_most_s"] = rate > 0 && any_left ? json(left_at_most / rate) : json(nullptr);
   return s;
 }
@@ -172,7 +177,7 @@ void print_text(const json& status, std::ostream& out) {
     out << ", " << r["running"] << " running, " << r["pending"] << " pending, " << r["failed"]
         << " failed, " << r["blocked"] << " blocked\n";
     const json& w = s["work"];
-    const double done = w["done_agent_steps"], left = w["left_agent_steps"],
+    const double done = w["done_agent_steps"], left = w["left_expected_agent_steps"],
                  most = w["left_at_most_agent_steps"];
     if (done + most > 0) {
       char line[200];

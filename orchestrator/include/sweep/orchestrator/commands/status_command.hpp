@@ -21,13 +21,16 @@ int show_status(const std::string& db_path, const std::string& study, std::ostre
 /// "studies": [{"name", "kind", "runs": {status: count}, "registered" (runs in the
 /// database), "planned" (runs of the expanded study file),
 /// "dynamic": {"runs", "bound", "noun"}, "at_most", "work": {"done_agent_steps",
-/// "left_agent_steps", "left_at_most_agent_steps"}, "throughput_agent_steps_per_s",
+/// "left_agent_steps", "left_expected_agent_steps", "left_at_most_agent_steps"},
+/// "throughput_agent_steps_per_s",
 /// "eta_s", "eta_at_most_s", "registered_at", "updated"}]}. Without a writer, rows left
 /// 'running' count as 'pending'. "planned" is null when the stored study cannot be read
 /// again (its files moved). "at_most" adds the dynamic runs still to come (a refinement's
 /// upper bound) while runs are pending or running; a study with none left is finished and
-/// its "at_most" is what it registered. Times are UTC ISO 8601; "updated" is the last activity (a
-/// run started or finished, a checkpoint written, the study registered).
+/// its "at_most" is what it registered. "left_expected_agent_steps" (and "eta_s") add the
+/// dynamic runs still to come where they are an expectation (a bisection's probes), not
+/// where they are a bound (a refinement's). Times are UTC ISO 8601; "updated" is the last activity
+/// (a run started or finished, a checkpoint written, the study registered).
 nlohmann::json study_status_json(Store& store, const std::string& db_path,
                                  const std::string& study = "");
 
