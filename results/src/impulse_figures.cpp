@@ -165,8 +165,8 @@ std::vector<Figure> impulse_figures(const ResultsDatabase& db, const std::string
   std::ostringstream gp;
   gp << "set xlabel 'impulse magnitude u [(βR)^{1/2}]'\n"
      << "set ylabel 'critical fraction f_{crit}'\n"
-     << "set yrange [0:1]\n"
-     << "set offsets graph 0.05, graph 0.05, 0, 0\n"
+     << "set yrange [0:*]\n"  // fitted to the brackets: critical fractions are often small
+     << "set offsets graph 0.05, graph 0.05, graph 0.1, 0\n"
      << "set key outside right top font ',9'\n"
      << plot << "\n";
   figure.gnuplot = gp.str();

@@ -191,6 +191,8 @@ TEST_F(QuickStudyFigures, ImpulseFinalVAndCriticalFraction) {
   EXPECT_EQ(points,
             count("SELECT COUNT(*) AS n FROM impulse_thresholds WHERE study = 'tiny-impulse'"));
   EXPECT_NE(thresholds.notes.at(0).find("| forward | "), std::string::npos);
+  EXPECT_NE(thresholds.gnuplot.find("set yrange [0:*]"), std::string::npos)
+      << "the fraction axis fitted to the brackets, not the whole 0 .. 1";
 }
 
 }  // namespace
