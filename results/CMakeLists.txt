@@ -3,6 +3,7 @@
 add_library(sweep_results
   src/results_database.cpp
   src/power_law_fit.cpp
+  src/line_fit.cpp
   src/critical_point.cpp
   src/figure_writer.cpp
   src/hysteresis_figures.cpp

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sweep/engine/observables.hpp"
+#include "sweep/results/line_fit.hpp"
 
 namespace sweep::results {
 
@@ -22,13 +23,14 @@ struct Axis {
   const char* column;
   const char* label;
   const char* file_name;
+  const char* unit;  ///< of a slope's denominator
 };
 
 // Labels are enhanced-text markup.
-constexpr Axis kAxes[] = {{"beta", "β [m/s^2]", "beta"},
-                          {"kn", "k_n [N/m]", "kn"},
-                          {"m", "m [kg]", "m"},
-                          {"R_over_d", "R/d", "R_over_d"}};
+constexpr Axis kAxes[] = {{"beta", "β [m/s^2]", "beta", "m/s^2"},
+                          {"kn", "k_n [N/m]", "kn", "N/m"},
+                          {"m", "m [kg]", "m", "kg"},
+                          {"R_over_d", "R/d", "R_over_d", "unit of R/d"}};
 
 // The engine's labels in a fixed order, so that a phase keeps its colour across figures.
 std::vector<std::string> known_phases() {
@@ -100,6 +102,42 @@ double x_spread(const std::vector<double>& values) {
 
 }  // namespace
 
+namespace {
+
+// A seed's boundary points (columns x, Cv_crit, Cv_below, Cv_above) fitted by a line
+// weighted by their brackets' half-widths, with a note of the fit and of the spread across
+// the axis; nullopt (and a note) with fewer than 3 points.
+std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis, std::int64_t seed,
+                                     std::vector<std::string>& notes) {
+  std::vector<double> x, y, err;
+  double lo = INFINITY, hi = -INFINITY, half_widths = 0;
+  for (const auto& row : series.rows) {
+    if (!(std::isfinite(row[1]) && std::isfinite(row[2]) && std::isfinite(row[3]))) continue;
+    x.push_back(row[0]);
+    y.push_back(row[1]);
+    err.push_back(0.5 * (row[3] - row[2]));
+    lo = std::min(lo, row[1]), hi = std::max(hi, row[1]);
+    half_widths += err.back();
+  }
+  const std::string who = "seed " + std::to_string(seed);
+  if (x.size() < 3) {
+    notes.push_back(who + ": " + std::to_string(x.size()) +
+                    " boundary points, fewer than 3: no line fitted.");
+    return std::nullopt;
+  }
+  const std::optional<LineFit> fit = fit_line_weighted(x, y, err);
+  if (!fit) return std::nullopt;
+  notes.push_back(
+      who + ": Cv_crit = a + b " + axis.column + ", weighted by the brackets' " +
+      "half-widths (a resolution, not a seed error): " + describe_line(*fit, axis.unit) +
+      ". Across the axis Cv_crit spans " + display_number(lo) + " .. " + display_number(hi) +
+      " Pa s (" + display_number(hi - lo) + ") against a mean half-width of " +
+      display_number(half_widths / static_cast<double>(x.size())) + ".");
+  return fit;
+}
+
+}  // namespace
+
 const char* const kPhaseBoundarySql = R"sql(SELECT R_over_d, m, kn, beta, seed, Cv_crit,
        Cv_below, Cv_above, width
 FROM phase_boundary
@@ -142,23 +180,32 @@ std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std:
     gp << "set xlabel " << gnuplot_quote(axis.label) << "\nset ylabel 'C_{v,crit} [Pa s]'\n"
        << grid_scale("x", x_values) << log_scale_if_wide("y", y_values)
        << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
-       << "set key top left\nplot ";
+       << "set key top left\n";
     // Seeds side by side around their grid value (2% apart), not drawn on one spot.
     const bool log_x = !grid_scale("x", x_values).empty();
     std::size_t k = 0;
+    std::ostringstream plot;
+    std::string lines;  // each seed's fitted line, dashed in its colour
     for (auto& [seed, series] : by_seed) {
+      if (const std::optional<LineFit> fit = boundary_line(series, axis, seed, figure.notes)) {
+        const std::string name = "line_" + std::to_string(k + 1);
+        gp << name << "(x) = " << gnuplot_number(fit->intercept) << " + "
+           << gnuplot_number(fit->slope) << " * x\n";
+        lines += ", \\\n     " + name + "(x) with lines dt 2 lc " + std::to_string(k + 1) +
+                 " title " + gnuplot_quote("line fit, seed " + std::to_string(seed));
+      }
       const std::size_t index = figure.add_series(std::move(series));
       const double shift = 0.02 * (static_cast<double>(k) - 0.5 * (by_seed.size() - 1.0));
       const std::string x = by_seed.size() < 2 ? "1"
                             : log_x            ? "($1 * " + gnuplot_number(1 + shift) + ")"
                                                : "($1 + " + gnuplot_number(shift) + " * " +
                                           gnuplot_number(x_spread(x_values)) + ")";
-      gp << (k ? ", \\\n     " : "") << "data index " << index << " using " << x
-         << ":2:3:4 with yerrorlines pt 7 ps 1.2 title "
-         << gnuplot_quote("seed " + std::to_string(seed));
+      plot << (k ? ", \\\n     " : "plot ") << "data index " << index << " using " << x
+           << ":2:3:4 with yerrorlines pt 7 ps 1.2 lc " << k + 1 << " title "
+           << gnuplot_quote("seed " + std::to_string(seed));
       ++k;
     }
-    gp << "\n";
+    gp << plot.str() << lines << "\n";
     figure.gnuplot = gp.str();
     figure.notes.push_back(std::to_string(rows.size()) +
                            " boundary points; a point of the grid whose Cv chain has no "

@@ -3,6 +3,7 @@
 # run` on tiny-*.json, kept in the build folder), and `sweep plot` end to end.
 sweep_test_binary(results_tests
   power_law_fit_test.cpp
+  line_fit_test.cpp
   results_database_test.cpp
   critical_point_test.cpp
   figure_writer_test.cpp

@@ -42,6 +42,7 @@ class RunFigures : public ::testing::Test {
     dir_ = new ScratchDir;
     testing::write_synthetic_loop_db(dir_->file("loop.db"), "loop", "none");
     testing::write_synthetic_grid_db(dir_->file("grid.db"), "grid");
+    testing::write_synthetic_grid_db(dir_->file("sloped.db"), "sloped", true);
   }
   static void TearDownTestSuite() { delete dir_; }
   static ScratchDir* dir_;
@@ -134,6 +135,45 @@ TEST_F(RunFigures, PhaseMapOfSeveralSeedsShowsTheFractionThatOrderedOnLogAxes) {
         << f->gnuplot;
     EXPECT_TRUE(contains(f->gnuplot, "set logscale x\nset xtics (1, 2, 4)\n")) << f->gnuplot;
   }
+}
+
+// Each seed's boundary gets a line weighted by its brackets: seed 1 jumps in [1, 2] at beta
+// 0.005 and in [2, 4] at 0.01 and 0.02 (Cv_crit 1.5, 3, 3 with half-widths 0.5, 1, 1);
+// seeds 2 and 3 in [2, 4] everywhere (flat).
+TEST_F(RunFigures, PhaseBoundaryFitsALinePerSeedWeightedByTheBrackets) {
+  const ResultsDatabase db(dir_->file("sloped.db"));
+  const std::vector<Figure> figures = phase_boundary_figures(db, "sloped");
+  ASSERT_EQ(figures.size(), 1u);
+  const Figure& f = figures[0];
+  EXPECT_EQ(f.name, "phase_boundary_beta");
+  ASSERT_EQ(f.series.size(), 3u);
+  // The weighted line through seed 1's points, by the normal equations.
+  const double x[] = {0.005, 0.01, 0.02}, y[] = {1.5, 3, 3}, w[] = {4, 1, 1};
+  double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+  for (int i = 0; i < 3; ++i) {
+    S += w[i], Sx += w[i] * x[i], Sy += w[i] * y[i];
+    Sxx += w[i] * x[i] * x[i], Sxy += w[i] * x[i] * y[i];
+  }
+  const double slope = (S * Sxy - Sx * Sy) / (S * Sxx - Sx * Sx);
+  const double intercept = (Sy - slope * Sx) / S;
+  ASSERT_GT(slope, 0);
+  const std::regex line(R"(line_1\(x\) = ([0-9.e+-]+) \+ ([0-9.e+-]+) \* x)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(f.gnuplot, m, line)) << f.gnuplot;
+  EXPECT_NEAR(std::stod(m[1]), intercept, 1e-6 * intercept);
+  EXPECT_NEAR(std::stod(m[2]), slope, 1e-6 * slope);
+  EXPECT_LT(f.gnuplot.find("line_1(x) ="), f.gnuplot.find("plot ")) << "defined before use";
+  EXPECT_TRUE(contains(f.gnuplot, "line_1(x) with lines dt 2 lc 1 title 'line fit, seed 1'"))
+      << f.gnuplot;
+  EXPECT_TRUE(contains(f.gnuplot, "line_3(x) with lines dt 2 lc 3")) << f.gnuplot;
+  bool seed1 = false, flat = false;
+  for (const std::string& note : f.notes) {
+    seed1 |= contains(note, "seed 1: Cv_crit = a + b beta") && contains(note, "Pa s per m/s^2") &&
+             contains(note, "spans 1.5 .. 3 Pa s (1.5)");
+    flat |= contains(note, "seed 2: Cv_crit = a + b beta") && contains(note, "slope 0 +- ") &&
+            contains(note, "spans 3 .. 3 Pa s");
+  }
+  EXPECT_TRUE(seed1 && flat) << f.notes.size();
 }
 
 }  // namespace

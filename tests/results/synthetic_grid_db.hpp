@@ -14,11 +14,14 @@
 namespace sweep::results::testing {
 
 /// Seed 1 orders above Cv 1.5, seeds 2 and 3 above 3 (at every beta): at Cv 2, 1 of 3.
-inline double synthetic_grid_jump(std::uint64_t seed) {
+/// `sloped`: seed 1 orders above 1.5 at beta 0.005 only, above 3 at the larger beta.
+inline double synthetic_grid_jump(std::uint64_t seed, double beta = 0, bool sloped = false) {
+  if (sloped && seed == 1 && beta > 0.006) return 3.0;
   return seed == 1 ? 1.5 : 3.0;
 }
 
-inline void write_synthetic_grid_db(const std::string& path, const std::string& name) {
+inline void write_synthetic_grid_db(const std::string& path, const std::string& name,
+                                    bool sloped = false) {
   orchestrator::Store store(path, orchestrator::Store::Access::read_write);
   const auto no_external = [](const std::string&) {
     return std::optional<orchestrator::RunConfig>();
@@ -36,7 +39,8 @@ inline void write_synthetic_grid_db(const std::string& path, const std::string& 
   store.register_study(study->definition(), graph);
   for (const orchestrator::RunNode& node : graph.nodes()) {
     const std::uint64_t seed = node.config.sim.arena.seed;
-    const bool ordered = node.config.sim.model.Cv > synthetic_grid_jump(seed);
+    const bool ordered =
+        node.config.sim.model.Cv > synthetic_grid_jump(seed, node.config.sim.model.beta, sloped);
     engine::RunResult result;
     result.Vavg = ordered ? 0.35 : 0.05;
     result.Vavg_err = 0.01;

@@ -1,0 +1,75 @@
+#include "sweep/results/line_fit.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "sweep/results/power_law_fit.hpp"
+
+namespace sweep::results {
+
+std::optional<LineFit> fit_line_weighted(const std::vector<double>& x, const std::vector<double>& y,
+                                         const std::vector<double>& y_err) {
+  if (x.size() != y.size() || x.size() != y_err.size())
+    throw std::invalid_argument("fit_line_weighted: x, y and y_err differ in size");
+  std::vector<double> xs, ys, w;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(std::isfinite(x[i]) && std::isfinite(y[i]))) continue;
+    if (!(std::isfinite(y_err[i]) && y_err[i] > 0)) return std::nullopt;
+    xs.push_back(x[i]);
+    ys.push_back(y[i]);
+    w.push_back(1 / (y_err[i] * y_err[i]));
+  }
+  const std::size_t n = xs.size();
+  if (n < 2) return std::nullopt;
+  double S = 0, Sx = 0, Sy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    S += w[i];
+    Sx += w[i] * xs[i];
+    Sy += w[i] * ys[i];
+  }
+  const double mx = Sx / S, my = Sy / S;
+  double Sxx = 0, Sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Sxx += w[i] * (xs[i] - mx) * (xs[i] - mx);
+    Sxy += w[i] * (xs[i] - mx) * (ys[i] - my);
+  }
+  if (!(Sxx > 0)) return std::nullopt;  // all x equal: no slope
+  LineFit fit;
+  fit.points = n;
+  fit.slope = Sxy / Sxx;
+  fit.intercept = my - fit.slope * mx;
+  fit.slope_error = std::sqrt(1 / Sxx);
+  fit.intercept_error = std::sqrt(1 / S + mx * mx / Sxx);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = ys[i] - (fit.intercept + fit.slope * xs[i]);
+    fit.chi_squared += w[i] * r * r;
+  }
+  fit.dof = n - 2;
+  fit.p_value = chi_squared_survival(fit.chi_squared, fit.dof);
+  return fit;
+}
+
+namespace {
+
+std::string number(double x, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, x);
+  return text;
+}
+
+}  // namespace
+
+std::string describe_line(const LineFit& fit, const std::string& x_unit) {
+  std::string text = "slope " + number(fit.slope, 3) + " +- " + number(fit.slope_error, 2) +
+                     " Pa s per " + x_unit + " (" + number(fit.intercept, 3) + " +- " +
+                     number(fit.intercept_error, 2) + " Pa s at 0; " + std::to_string(fit.points) +
+                     " points)";
+  if (fit.dof == 0) return text + "; two points: no chi^2 test of the line";
+  text += "; chi^2 = " + number(fit.chi_squared, 3) + " for " + std::to_string(fit.dof) +
+          " degree" + (fit.dof == 1 ? "" : "s") + " of freedom, p = " + number(fit.p_value, 2);
+  if (fit.p_value < 0.05) text += ": a line does not fit within the errors";
+  return text;
+}
+
+}  // namespace sweep::results
