@@ -42,7 +42,7 @@ std::optional<LineFit> fit_line_weighted(const std::vector<double>& x, const std
   fit.slope_error = std::sqrt(1 / Sxx);
   fit.intercept_error = std::sqrt(1 / S + mx * mx / Sxx);
   for (std::size_t i = 0; i < n; ++i) {
-    const double r = ys[i] - (fit.intercept + fit.slope * xs[i]);
+    const double r = ys[i] - (my + fit.slope * (xs[i] - mx));
     fit.chi_squared += w[i] * r * r;
   }
   fit.dof = n - 2;

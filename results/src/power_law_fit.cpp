@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sweep/results/line_fit.hpp"
+
 namespace sweep::results {
 
 double PowerLawFit::operator()(double x) const {
@@ -102,46 +104,38 @@ std::optional<PowerLawFit> fit_power_law_weighted(const std::vector<double>& x,
                                                   const std::vector<double>& y_err) {
   if (x.size() != y.size() || x.size() != y_err.size())
     throw std::invalid_argument("fit_power_law_weighted: x, y and y_err differ in size");
-  std::vector<double> lx, ly, w;
+  // A weighted line through (log x, log y), log y's error y_err / y.
+  std::vector<double> lx, ly, sigma;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] > 0 && y[i] > 0)) continue;
     if (!(std::isfinite(y_err[i]) && y_err[i] > 0)) return std::nullopt;
     lx.push_back(std::log(x[i]));
     ly.push_back(std::log(y[i]));
-    const double sigma = y_err[i] / y[i];
-    w.push_back(1 / (sigma * sigma));
+    sigma.push_back(y_err[i] / y[i]);
   }
-  const std::size_t n = lx.size();
-  if (n < 2) return std::nullopt;
-  double S = 0, Sx = 0, Sy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    S += w[i];
-    Sx += w[i] * lx[i];
-    Sy += w[i] * ly[i];
-  }
-  const double mx = Sx / S, my = Sy / S;
-  double Sxx = 0, Sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Sxx += w[i] * (lx[i] - mx) * (lx[i] - mx);
-    Sxy += w[i] * (lx[i] - mx) * (ly[i] - my);
-  }
-  if (!(Sxx > 0)) return std::nullopt;
+  const std::optional<LineFit> line = fit_line_weighted(lx, ly, sigma);
+  if (!line) return std::nullopt;
   PowerLawFit fit;
   fit.weighted = true;
-  fit.points = n;
-  fit.exponent = Sxy / Sxx;
-  fit.prefactor = std::exp(my - fit.exponent * mx);
-  fit.exponent_error = std::sqrt(1 / Sxx);
-  double chi2 = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = ly[i] - (my + fit.exponent * (lx[i] - mx));
-    chi2 += w[i] * r * r;
-    syy += w[i] * (ly[i] - my) * (ly[i] - my);
+  fit.points = line->points;
+  fit.exponent = line->slope;
+  fit.prefactor = std::exp(line->intercept);
+  fit.exponent_error = line->slope_error;
+  fit.chi_squared = line->chi_squared;
+  fit.dof = line->dof;
+  fit.p_value = line->p_value;
+  // r^2 in the weighted sense, the sums in the order the line fit takes them.
+  double S = 0, Sy = 0;
+  std::vector<double> w;
+  for (double s : sigma) w.push_back(1 / (s * s));
+  for (std::size_t i = 0; i < ly.size(); ++i) {
+    S += w[i];
+    Sy += w[i] * ly[i];
   }
-  fit.chi_squared = chi2;
-  fit.r_squared = syy > 0 ? 1 - chi2 / syy : 1.0;
-  fit.dof = n - 2;
-  fit.p_value = chi_squared_survival(chi2, fit.dof);
+  const double my = Sy / S;
+  double syy = 0;
+  for (std::size_t i = 0; i < ly.size(); ++i) syy += w[i] * (ly[i] - my) * (ly[i] - my);
+  fit.r_squared = syy > 0 ? 1 - fit.chi_squared / syy : 1.0;
   return fit;
 }
 
