@@ -1,9 +1,9 @@
 #include "sweep/results/line_fit.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
+#include "sweep/results/figure.hpp"
 #include "sweep/results/power_law_fit.hpp"
 
 namespace sweep::results {
@@ -50,26 +50,15 @@ std::optional<LineFit> fit_line_weighted(const std::vector<double>& x, const std
   return fit;
 }
 
-namespace {
-
-std::string number(double x, int digits) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*g", digits, x);
-  return text;
-}
-
-}  // namespace
-
-std::string describe_line(const LineFit& fit, const std::string& x_unit) {
-  std::string text = "slope " + number(fit.slope, 3) + " +- " + number(fit.slope_error, 2) +
-                     " Pa s per " + x_unit + " (" + number(fit.intercept, 3) + " +- " +
-                     number(fit.intercept_error, 2) + " Pa s at 0; " + std::to_string(fit.points) +
-                     " points)";
+std::string describe_line(const LineFit& fit, const std::string& y_unit,
+                          const std::string& x_unit) {
+  const std::string text = "slope " + display_number(fit.slope, 3) + " +- " +
+                           display_number(fit.slope_error, 2) + " " + y_unit + " per " + x_unit +
+                           " (" + display_number(fit.intercept, 3) + " +- " +
+                           display_number(fit.intercept_error, 2) + " " + y_unit + " at 0; " +
+                           std::to_string(fit.points) + " points)";
   if (fit.dof == 0) return text + "; two points: no chi^2 test of the line";
-  text += "; chi^2 = " + number(fit.chi_squared, 3) + " for " + std::to_string(fit.dof) +
-          " degree" + (fit.dof == 1 ? "" : "s") + " of freedom, p = " + number(fit.p_value, 2);
-  if (fit.p_value < 0.05) text += ": a line does not fit within the errors";
-  return text;
+  return text + describe_chi_squared(fit.chi_squared, fit.dof, fit.p_value, "a line");
 }
 
 }  // namespace sweep::results

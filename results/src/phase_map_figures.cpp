@@ -129,7 +129,7 @@ std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis,
   if (!fit) return std::nullopt;
   notes.push_back(
       who + ": Cv_crit = a + b " + axis.column + ", weighted by the brackets' " +
-      "half-widths (a resolution, not a seed error): " + describe_line(*fit, axis.unit) +
+      "half-widths (a resolution, not a seed error): " + describe_line(*fit, "Pa s", axis.unit) +
       ". Across the axis Cv_crit spans " + display_number(lo) + " .. " + display_number(hi) +
       " Pa s (" + display_number(hi - lo) + ") against a mean half-width of " +
       display_number(half_widths / static_cast<double>(x.size())) + ".");

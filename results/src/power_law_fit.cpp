@@ -1,9 +1,9 @@
 #include "sweep/results/power_law_fit.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
+#include "sweep/results/figure.hpp"
 #include "sweep/results/line_fit.hpp"
 
 namespace sweep::results {
@@ -84,13 +84,14 @@ double gamma_fraction_q(double a, double x) {
   return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
 }
 
-std::string number(double x, int digits) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*g", digits, x);
+}  // namespace
+
+std::string describe_chi_squared(double chi2, std::size_t dof, double p, const std::string& model) {
+  std::string text = "; chi^2 = " + display_number(chi2, 3) + " for " + std::to_string(dof) +
+                     " degree" + (dof == 1 ? "" : "s") + " of freedom, p = " + display_number(p, 2);
+  if (p < 0.05) text += ": " + model + " does not fit within the errors";
   return text;
 }
-
-}  // namespace
 
 double chi_squared_survival(double chi2, std::size_t k) {
   if (k == 0 || !(chi2 >= 0)) return NAN;
@@ -140,18 +141,15 @@ std::optional<PowerLawFit> fit_power_law_weighted(const std::vector<double>& x,
 }
 
 std::string describe_fit(const PowerLawFit& fit) {
-  std::string text = "exponent " + number(fit.exponent, 3) + " +- " +
-                     number(fit.exponent_error, 2) + " (" + std::to_string(fit.points) +
+  std::string text = "exponent " + display_number(fit.exponent, 3) + " +- " +
+                     display_number(fit.exponent_error, 2) + " (" + std::to_string(fit.points) +
                      " sizes, " + (fit.weighted ? "weighted by the errors" : "unweighted") + ")";
   if (!fit.weighted) return text;
   if (fit.dof == 0)
     return text +
            "; fewer than 3 sizes: no chi^2 test of the power law (a line through two "
            "points fits exactly)";
-  text += "; chi^2 = " + number(fit.chi_squared, 3) + " for " + std::to_string(fit.dof) +
-          " degree" + (fit.dof == 1 ? "" : "s") + " of freedom, p = " + number(fit.p_value, 2);
-  if (fit.p_value < 0.05) text += ": the power law does not fit within the errors";
-  return text;
+  return text + describe_chi_squared(fit.chi_squared, fit.dof, fit.p_value, "the power law");
 }
 
 }  // namespace sweep::results

@@ -33,8 +33,9 @@ TEST(LineFit, HandComputedWeightedFit) {
   EXPECT_NEAR(fit->chi_squared, 1.0 / 6, 1e-14);
   EXPECT_EQ(fit->dof, 1u);
   EXPECT_NEAR(fit->p_value, std::erfc(std::sqrt(1.0 / 12)), 1e-10);
-  EXPECT_NE(describe_line(*fit, "kg").find("slope 0.5 +- 0.71 Pa s per kg"), std::string::npos)
-      << describe_line(*fit, "kg");
+  EXPECT_NE(describe_line(*fit, "Pa s", "kg").find("slope 0.5 +- 0.71 Pa s per kg"),
+            std::string::npos)
+      << describe_line(*fit, "Pa s", "kg");
 }
 
 TEST(LineFit, WeightsFollowTheErrors) {
@@ -44,7 +45,7 @@ TEST(LineFit, WeightsFollowTheErrors) {
   EXPECT_NEAR(fit->slope, 0, 1e-14);
   EXPECT_NEAR(fit->intercept, 200.0 / 102, 1e-12);  // Sy / S = 200 / 102
   EXPECT_LT(fit->p_value, 0.05);
-  EXPECT_NE(describe_line(*fit, "kg").find("a line does not fit within the errors"),
+  EXPECT_NE(describe_line(*fit, "Pa s", "kg").find("a line does not fit within the errors"),
             std::string::npos);
 }
 
@@ -56,7 +57,7 @@ TEST(LineFit, RefusesWhatItCannotFit) {
   ASSERT_TRUE(two);
   EXPECT_EQ(two->dof, 0u);
   EXPECT_TRUE(std::isnan(two->p_value));
-  EXPECT_NE(describe_line(*two, "kg").find("two points: no chi^2 test"), std::string::npos);
+  EXPECT_NE(describe_line(*two, "Pa s", "kg").find("two points: no chi^2 test"), std::string::npos);
 }
 
 }  // namespace

@@ -25,8 +25,8 @@ struct LineFit {
 std::optional<LineFit> fit_line_weighted(const std::vector<double>& x, const std::vector<double>& y,
                                          const std::vector<double>& y_err);
 
-/// "slope b +- SE (a +- SE at x = 0), chi^2 = ... for dof ... (p = ...)"; with two points
-/// it says that no chi^2 test is possible.
-std::string describe_line(const LineFit& fit, const std::string& x_unit);
+/// "slope b +- SE Y per X (a +- SE Y at 0; n points); chi^2 = ... for dof ..., p = ...";
+/// with two points it says that no chi^2 test is possible.
+std::string describe_line(const LineFit& fit, const std::string& y_unit, const std::string& x_unit);
 
 }  // namespace sweep::results

@@ -45,6 +45,10 @@ std::optional<PowerLawFit> fit_power_law_weighted(const std::vector<double>& x,
 /// Q(k/2, chi2/2): the probability that a chi^2 with k degrees of freedom is >= chi2.
 double chi_squared_survival(double chi2, std::size_t k);
 
+/// The goodness-of-fit clause of a fit's note: "; chi^2 = ... for k degrees of freedom,
+/// p = ...", and ": MODEL does not fit within the errors" when p < 0.05.
+std::string describe_chi_squared(double chi2, std::size_t dof, double p, const std::string& model);
+
 /// How a weighted fit reads in a note: "exponent k +- SE, chi^2 = ... for dof ... (p = ...)",
 /// or with fewer than 3 points "... fewer than 3 sizes: no chi^2 test of the power law".
 std::string describe_fit(const PowerLawFit& fit);
