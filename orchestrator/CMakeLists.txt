@@ -31,6 +31,7 @@ add_library(sweep_orchestrator
   src/execution/engine_run_executor.cpp
   src/graph/cost_estimate.cpp
   src/graph/schedule_estimate.cpp
+  src/graph/thread_shares.cpp
   src/execution/progress_display.cpp
   src/execution/stop_signal.cpp
   src/commands/run_command.cpp

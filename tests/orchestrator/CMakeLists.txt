@@ -11,6 +11,7 @@ sweep_test_binary(orchestrator_tests
   fraction_bisection_test.cpp
   cost_estimate_test.cpp
   schedule_estimate_test.cpp
+  thread_shares_test.cpp
   store_test.cpp
   store_schema_test.cpp
   scheduler_test.cpp

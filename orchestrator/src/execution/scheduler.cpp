@@ -7,6 +7,7 @@
 #include <stop_token>
 
 #include "sweep/orchestrator/graph/cost_estimate.hpp"
+#include "sweep/orchestrator/graph/thread_shares.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -192,37 +193,6 @@ bool Scheduler::add_generated_runs(int free_slots) {
   return true;
 }
 
-// Runs waiting while others hold several threads: take threads back one by one, from the
-// widest run first.
-void Scheduler::reclaim_threads(std::size_t waiting, int& free_slots) {
-  while (static_cast<std::size_t>(free_slots) < waiting) {
-    auto widest = slots_.end();
-    for (auto it = slots_.begin(); it != slots_.end(); ++it)
-      if (it->second > 1 && (widest == slots_.end() || it->second > widest->second)) widest = it;
-    if (widest == slots_.end()) break;
-    --widest->second;
-    in_flight_.at(widest->first)->threads = widest->second;
-    --used_slots_;
-    ++free_slots;
-  }
-}
-
-// Threads no ready run waits for are lent to the runs in flight, one at a time to the run
-// with the fewest (the earliest started first among equals), so that the last chains of a
-// study do not run on one core while the others idle; reclaim_threads takes them back when
-// runs become ready. A run's numbers do not depend on its thread count.
-void Scheduler::lend_idle_threads(int& free_slots) {
-  while (free_slots > 0 && !slots_.empty()) {
-    auto narrowest = slots_.begin();
-    for (auto it = slots_.begin(); it != slots_.end(); ++it)
-      if (it->second < narrowest->second) narrowest = it;
-    ++narrowest->second;
-    in_flight_.at(narrowest->first)->threads = narrowest->second;
-    ++used_slots_;
-    --free_slots;
-  }
-}
-
 void Scheduler::dispatch() {
   const int per_run = options_.threads_per_run;
   // Runs that can be in flight at once: one per thread, or one per `per_run` threads.
@@ -237,18 +207,15 @@ void Scheduler::dispatch() {
     if (!add_generated_runs(std::max(idle, 0))) break;
     ready = take_ready();
   }
-  int free = options_.jobs - used_slots_;
-  if (per_run > 0) {  // fixed threads per run: whole runs' worth of free threads only
-    const int n = std::min<int>(static_cast<int>(ready.size()), free / per_run);
-    for (int k = 0; k < n; ++k) start(ready[k], per_run);
-    return;
+  // The thread-sharing rule (thread_shares.hpp); a run in flight sees its new share at its
+  // next checkpoint boundary or refresh.
+  const std::vector<ThreadStart> starts = share_threads(slots_, ready, options_.jobs, per_run);
+  used_slots_ = 0;
+  for (const auto& [run, threads] : slots_) {
+    in_flight_.at(run)->threads = threads;
+    used_slots_ += threads;
   }
-  reclaim_threads(ready.size(), free);
-  if (ready.empty()) return lend_idle_threads(free);
-  if (free <= 0) return;
-  // The free threads shared out among the ready runs, the first ones getting the remainder.
-  const int n = std::min<int>(static_cast<int>(ready.size()), free);
-  for (int k = 0; k < n; ++k) start(ready[k], free / n + (k < free % n ? 1 : 0));
+  for (const ThreadStart& s : starts) start(s.run, s.threads);
 }
 
 std::string Scheduler::on_done(std::size_t i, const RunOutcome& outcome, int threads) {

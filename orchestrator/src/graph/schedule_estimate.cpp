@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <stdexcept>
+
+#include "sweep/orchestrator/graph/thread_shares.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -68,50 +71,19 @@ class ScheduleSimulation {
   void start(std::size_t i, int threads) {
     stage_[i] = Stage::in_flight;
     held_[i] = threads;
-    used_ += threads;
   }
 
-  void finish(std::size_t i) {
-    stage_[i] = Stage::done;
-    used_ -= held_[i];
-  }
+  void finish(std::size_t i) { stage_[i] = Stage::done; }
 
-  // The in-flight run holding the most threads (more than one), or the fewest: the first
-  // such among equals, as the scheduler's map of threads by run finds it.
-  std::size_t pick(bool widest) const {
-    std::size_t best = runs_.size();
-    for (std::size_t i = 0; i < runs_.size(); ++i) {
-      if (stage_[i] != Stage::in_flight || (widest && held_[i] <= 1)) continue;
-      if (best == runs_.size() || (widest ? held_[i] > held_[best] : held_[i] < held_[best]))
-        best = i;
-    }
-    return best;
-  }
-
+  // The thread-sharing rule, the scheduler's own (thread_shares.hpp).
   void dispatch() {
-    const std::vector<std::size_t> waiting = ready();
-    int free = options_.jobs - used_;
-    const int per_run = options_.threads_per_run;
-    if (per_run > 0) {
-      const int n = std::min(static_cast<int>(waiting.size()), free / per_run);
-      for (int k = 0; k < n; ++k) start(waiting[static_cast<std::size_t>(k)], per_run);
-      return;
-    }
-    while (static_cast<std::size_t>(free) < waiting.size()) {  // reclaim_threads
-      const std::size_t widest = pick(true);
-      if (widest == runs_.size()) break;
-      --held_[widest], --used_, ++free;
-    }
-    if (waiting.empty()) {  // lend_idle_threads
-      for (std::size_t narrowest = pick(false); free > 0 && narrowest != runs_.size();
-           narrowest = pick(false))
-        ++held_[narrowest], ++used_, --free;
-      return;
-    }
-    if (free <= 0) return;
-    const int n = std::min(static_cast<int>(waiting.size()), free);
-    for (int k = 0; k < n; ++k)
-      start(waiting[static_cast<std::size_t>(k)], free / n + (k < free % n ? 1 : 0));
+    std::map<std::size_t, int> held;
+    for (std::size_t i = 0; i < runs_.size(); ++i)
+      if (stage_[i] == Stage::in_flight) held[i] = held_[i];
+    const std::vector<ThreadStart> starts =
+        share_threads(held, ready(), options_.jobs, options_.threads_per_run);
+    for (const auto& [i, threads] : held) held_[i] = threads;
+    for (const ThreadStart& s : starts) start(s.run, s.threads);
   }
 
   const std::vector<ScheduledRun>& runs_;
@@ -121,7 +93,6 @@ class ScheduleSimulation {
   std::vector<double> left_;  ///< fraction of each run still to do
   std::vector<int> held_;     ///< threads each run in flight holds
   std::vector<double> chain_;
-  int used_ = 0;
 };
 
 }  // namespace

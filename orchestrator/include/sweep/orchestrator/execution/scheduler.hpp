@@ -9,7 +9,7 @@
 // The scheduler decides; a Dispatcher (dispatcher.hpp) carries runs to executors, on this
 // process's threads (ThreadPoolDispatcher) or on MPI ranks (MpiDispatcher); a RunLedger
 // (run_ledger.hpp) records them. One session, Scheduler::run, repeats these steps:
-//   take_ready -> add_generated_runs (while workers would idle) -> reclaim_threads -> start
+//   take_ready -> add_generated_runs (while workers would idle) -> share_threads -> start
 //   collect -> on_finished: on_done / on_failed (-> block_dependants) / on_interrupted
 // A stop request (the token handed to run()) ends dispatching; runs in flight checkpoint
 // and the report says `stopped`. A store fault (StoreError) does the same but the report
@@ -82,8 +82,6 @@ class Scheduler {
   void block_dependants(std::size_t i, const std::string& reason);
   std::vector<std::size_t> take_ready() const;  ///< longest remaining chain first
   bool add_generated_runs(int free_slots);      ///< asks the study for more (bisection rounds)
-  void reclaim_threads(std::size_t waiting, int& free_slots);
-  void lend_idle_threads(int& free_slots);
   void dispatch();
   void start(std::size_t i, int threads);
   void on_finished(RunCompletion& completion);
