@@ -121,20 +121,26 @@ std::optional<BranchRefinement::Bracket> BranchRefinement::bracket(const Branch&
     if (jump(k) > jump(best)) best = k;
   const Point& a = *visit[best - 1];
   const Point& b = *visit[best];
-  Bracket bracket{a.value, b.value, std::nullopt, false, ""};
   if (!is_critical_jump(a.Vavg, a.Vavg_err, b.Vavg, b.Vavg_err)) {
     if (branch.refined == 0) return std::nullopt;  // no transition on the coarse branch
-    bracket.stopped = true;
-    bracket.why = "the change spreads over several points: no single step passes the rule";
-    return bracket;
+    return Bracket{a.value, b.value, std::nullopt, true,
+                   "the change spreads over several points: no single step passes the rule"};
   }
-  if (bisections(std::abs(b.value - a.value)) == 0) return bracket;
+  return narrowed(branch, a.value, b.value);
+}
+
+// The pair (before, after) found by either rule: finished once no bisection is left, stopped
+// once the branch's budget is spent, else its midpoint is next.
+BranchRefinement::Bracket BranchRefinement::narrowed(const Branch& branch, double before,
+                                                     double after) const {
+  Bracket bracket{before, after, std::nullopt, false, ""};
+  if (bisections(std::abs(after - before)) == 0) return bracket;
   if (branch.refined >= budget(branch)) {
     bracket.stopped = true;
     bracket.why = "its budget of " + std::to_string(budget(branch)) + " runs is spent";
     return bracket;
   }
-  bracket.next = 0.5 * (a.value + b.value);
+  bracket.next = 0.5 * (before + after);
   return bracket;
 }
 
@@ -150,15 +156,7 @@ std::optional<BranchRefinement::Bracket> BranchRefinement::half_height_bracket(
   }
   const Point& a = *visit[crossing->after - 1];
   const Point& b = *visit[crossing->after];
-  Bracket bracket{a.value, b.value, std::nullopt, false, ""};
-  if (bisections(std::abs(b.value - a.value)) == 0) return bracket;
-  if (branch.refined >= budget(branch)) {
-    bracket.stopped = true;
-    bracket.why = "its budget of " + std::to_string(budget(branch)) + " runs is spent";
-    return bracket;
-  }
-  bracket.next = 0.5 * (a.value + b.value);
-  return bracket;
+  return narrowed(branch, a.value, b.value);
 }
 
 std::vector<std::size_t> BranchRefinement::propose(RunGraph& graph) {

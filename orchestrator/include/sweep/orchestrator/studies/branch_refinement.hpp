@@ -105,6 +105,7 @@ class BranchRefinement {
   std::optional<Bracket> bracket(const Branch& branch) const;
   std::optional<Bracket> half_height_bracket(const Branch& branch,
                                              const std::vector<const Point*>& visit) const;
+  Bracket narrowed(const Branch& branch, double before, double after) const;
   bool coarse_done(const Branch& branch) const;
   std::size_t bisections(double gap) const;
   /// Refinement runs a branch may take: the bisections of its widest coarse gap, plus two
