@@ -8,6 +8,7 @@
 
 #include "sweep/engine/observables.hpp"
 #include "sweep/results/line_fit.hpp"
+#include "sweep/results/power_law_fit.hpp"
 
 namespace sweep::results {
 
@@ -104,9 +105,13 @@ double x_spread(const std::vector<double>& values) {
 
 namespace {
 
+// An axis spanning at least this factor gets a power-law fit beside the line.
+constexpr double kPowerLawSpan = 4;
+
 // A seed's boundary points (columns x, Cv_crit, Cv_below, Cv_above) fitted by a line
 // weighted by their brackets' half-widths, with a note of the fit and of the spread across
-// the axis; nullopt (and a note) with fewer than 3 points.
+// the axis, and over an axis spanning kPowerLawSpan or more a note of the weighted power law;
+// nullopt (and a note) with fewer than 3 points.
 std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis, std::int64_t seed,
                                      std::vector<std::string>& notes) {
   std::vector<double> x, y, err;
@@ -133,6 +138,16 @@ std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis,
       ". Across the axis Cv_crit spans " + display_number(lo) + " .. " + display_number(hi) +
       " Pa s (" + display_number(hi - lo) + ") against a mean half-width of " +
       display_number(half_widths / static_cast<double>(x.size())) + ".");
+  // Over a wide positive axis a line is not the only plain reading: a power law as well.
+  const auto [x_lo, x_hi] = std::minmax_element(x.begin(), x.end());
+  if (*x_lo > 0 && *x_hi >= kPowerLawSpan * *x_lo)
+    if (const std::optional<PowerLawFit> power = fit_power_law_weighted(x, y, err))
+      notes.push_back(
+          who + ": as a power law, Cv_crit = A " + axis.column + "^k: k = " +
+          display_number(power->exponent, 3) + " +- " + display_number(power->exponent_error, 2) +
+          " (A = " + display_number(power->prefactor, 3) + ")" +
+          describe_chi_squared(power->chi_squared, power->dof, power->p_value, "the power law") +
+          ".");
   return fit;
 }
 

@@ -174,6 +174,15 @@ TEST_F(RunFigures, PhaseBoundaryFitsALinePerSeedWeightedByTheBrackets) {
             contains(note, "spans 3 .. 3 Pa s");
   }
   EXPECT_TRUE(seed1 && flat) << f.notes.size();
+  // beta spans 4x, so a power law as well: on logs seed 1's points (errors 1/3 of each
+  // Cv_crit, equal weights in log) rise by ln 2 over 2 ln 2 of log beta: k = 0.5; the flat
+  // seeds k = 0.
+  bool seed1_power = false, flat_power = false;
+  for (const std::string& note : f.notes) {
+    seed1_power |= contains(note, "seed 1: as a power law, Cv_crit = A beta^k: k = 0.5 +- ");
+    flat_power |= contains(note, "seed 3: as a power law, Cv_crit = A beta^k: k = 0 +- ");
+  }
+  EXPECT_TRUE(seed1_power && flat_power) << f.notes.size();
 }
 
 }  // namespace
