@@ -1,12 +1,14 @@
 #pragma once
-// Runs `node` until 40% done, stops it the way Ctrl-C does (optionally changing the thread
-// count on the way), checks that it checkpointed, and runs it again from the checkpoint.
+// Runs `node` in sessions stopped the way Ctrl-C stops them: each of the first `stops`
+// sessions finds its stop already requested, so it advances one sample, checkpoints and
+// returns interrupted; the next resumes from that checkpoint (on alternating thread counts
+// when `change_threads`); the last runs to the end. A stop requested before the session
+// makes the interruption land on a known sample whatever the machine's load, where a stop
+// from another thread races the run.
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <stop_token>
-#include <thread>
 
 #include "sweep/orchestrator/execution/engine_run_executor.hpp"
 #include "sweep/orchestrator/store/store.hpp"
@@ -14,18 +16,22 @@
 namespace sweep::orchestrator::testing {
 
 inline RunOutcome stop_midway_and_resume(EngineRunExecutor& executor, Store& store,
-                                         const RunNode& node, bool change_threads = false) {
-  std::stop_source stop;
-  RunActivity activity;
-  std::thread stopper([&] {
-    while (activity.fraction < 0.4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    if (change_threads) activity.threads = 2;  // a thread change on the way changes nothing
+                                         const RunNode& node, bool change_threads = false,
+                                         int stops = 3) {
+  double reached = 0;  // each session goes on from where the last one stopped
+  for (int session = 0; session < stops; ++session) {
+    std::stop_source stop;
     stop.request_stop();
-  });
-  const RunOutcome stopped = executor.execute({node, ""}, activity, stop.get_token());
-  stopper.join();
-  EXPECT_EQ(stopped.kind, RunOutcome::Kind::interrupted);
-  EXPECT_TRUE(store.checkpoint(node.run_id));
+    RunActivity activity;
+    if (change_threads) activity.threads = 1 + session % 2;  // a thread change changes nothing
+    const RunOutcome stopped = executor.execute({node, ""}, activity, stop.get_token());
+    EXPECT_EQ(stopped.kind, RunOutcome::Kind::interrupted) << "session " << session;
+    EXPECT_GT(activity.fraction, reached)
+        << "session " << session << " went on from its checkpoint";
+    reached = activity.fraction;
+    EXPECT_LT(activity.fraction, 1) << "session " << session << " stopped before the end";
+    EXPECT_TRUE(store.checkpoint(node.run_id));
+  }
   RunActivity resumed_activity;
   return executor.execute({node, ""}, resumed_activity, {});
 }
