@@ -252,9 +252,11 @@ run_case "sweep run refuses a database with a damaged schema, pointing to .recov
 results_of() {
   "$SWEEP" query --csv --db "$1" "SELECT r.run_id, printf('%!.17g|%!.17g|%!.17g', Vavg, G, speed), hex(f.state) FROM results r LEFT JOIN final_states f USING (run_id) ORDER BY r.run_id"
 }
+# 60 s simulated (1.5 s of running): long enough that a poll on a loaded machine sees its checkpoint
+# before the run ends and the checkpoint goes.
 cat >ckpt.json <<'JSON'
 {"name": "ckpt", "kind": "hysteresis", "model": {"R_over_d": 5, "crowd_interval": 1},
- "run": {"steady_state": false, "equilibration_time": 6, "measurement_time": 6},
+ "run": {"steady_state": false, "equilibration_time": 30, "measurement_time": 30},
  "R_over_d": [5], "Cv": [0.5], "directions": ["forward"]}
 JSON
 run_case "clean run of the checkpoint study" 0 "" "$SWEEP" run ckpt.json --db clean.sqlite

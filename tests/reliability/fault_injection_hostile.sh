@@ -210,21 +210,23 @@ for sig in TERM HUP INT; do
   code=$?
   [ $code -eq 130 ] && pass "SIG$sig during --dry-run: exit 130" || fail "SIG$sig during --dry-run: exit $code"
 done
-# 30 ms in: before `sweep run` has its own handlers (it had 143 there). A signal before
-# main (the loader, longer on a loaded machine) still ends with 143, so three tries.
-codes=""
-for _ in 1 2 3; do
-  rm -f early.db*
-  "$SWEEP" run tiny.json --db early.db >/dev/null 2>&1 &
-  pid=$!
-  sleep 0.03
-  kill -TERM $pid
-  wait $pid
-  code=$?
-  codes="$codes $code"
-  [ $code -eq 130 ] && break
-done
-[ $code -eq 130 ] && pass "SIGTERM at the start of sweep run: exit 130" || fail "SIGTERM at the start of sweep run: exits$codes"
+# As soon as main's handler is in (SigCgt in /proc), before `sweep run` has its own (it had
+# 143 there): the signal lands at the earliest moment the process can answer it, however
+# long the loader takes on a loaded machine.
+handles_term() {  # pid: is it sweep (not the shell before exec), with a SIGTERM handler?
+  local mask
+  [ "$(readlink "/proc/$1/exe")" = "$(readlink -f "$SWEEP")" ] || return 1
+  mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null)
+  [ -n "$mask" ] && (((16#$mask >> 14) & 1))
+}
+rm -f early.db*
+"$SWEEP" run tiny.json --db early.db >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 5000); do handles_term $pid && break; done
+kill -TERM $pid
+wait $pid
+code=$?
+[ $code -eq 130 ] && pass "SIGTERM at the start of sweep run: exit 130" || fail "SIGTERM at the start of sweep run: exit $code"
 
 echo "== messages"
 run_case "--set model.beta=1e400 says number overflow" 2 "number overflow" "$SWEEP" run tiny.json --dry-run --db none.db --set model.beta=1e400
