@@ -112,8 +112,13 @@ constexpr double kPowerLawSpan = 4;
 // weighted by their brackets' half-widths, with a note of the fit and of the spread across
 // the axis, and over an axis spanning kPowerLawSpan or more a note of the weighted power law;
 // nullopt (and a note) with fewer than 3 points.
-std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis, std::int64_t seed,
-                                     std::vector<std::string>& notes) {
+struct BoundaryFits {
+  std::optional<LineFit> line;
+  std::optional<PowerLawFit> power;
+};
+
+BoundaryFits boundary_fits(const DataSeries& series, const Axis& axis, std::int64_t seed,
+                           std::vector<std::string>& notes) {
   std::vector<double> x, y, err;
   double lo = INFINITY, hi = -INFINITY, half_widths = 0;
   for (const auto& row : series.rows) {
@@ -128,10 +133,11 @@ std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis,
   if (x.size() < 3) {
     notes.push_back(who + ": " + std::to_string(x.size()) +
                     " boundary points, fewer than 3: no line fitted.");
-    return std::nullopt;
+    return {};
   }
-  const std::optional<LineFit> fit = fit_line_weighted(x, y, err);
-  if (!fit) return std::nullopt;
+  BoundaryFits fits{fit_line_weighted(x, y, err), std::nullopt};
+  const std::optional<LineFit>& fit = fits.line;
+  if (!fit) return {};
   notes.push_back(
       who + ": Cv_crit = a + b " + axis.column + ", weighted by the brackets' " +
       "half-widths (a resolution, not a seed error): " + describe_line(*fit, "Pa s", axis.unit) +
@@ -140,15 +146,15 @@ std::optional<LineFit> boundary_line(const DataSeries& series, const Axis& axis,
       display_number(half_widths / static_cast<double>(x.size())) + ".");
   // Over a wide positive axis a line is not the only plain reading: a power law as well.
   const auto [x_lo, x_hi] = std::minmax_element(x.begin(), x.end());
-  if (*x_lo > 0 && *x_hi >= kPowerLawSpan * *x_lo)
-    if (const std::optional<PowerLawFit> power = fit_power_law_weighted(x, y, err))
-      notes.push_back(
-          who + ": as a power law, Cv_crit = A " + axis.column + "^k: k = " +
-          display_number(power->exponent, 3) + " +- " + display_number(power->exponent_error, 2) +
-          " (A = " + display_number(power->prefactor, 3) + ")" +
-          describe_chi_squared(power->chi_squared, power->dof, power->p_value, "the power law") +
-          ".");
-  return fit;
+  if (*x_lo > 0 && *x_hi >= kPowerLawSpan * *x_lo) fits.power = fit_power_law_weighted(x, y, err);
+  if (const std::optional<PowerLawFit>& power = fits.power)
+    notes.push_back(
+        who + ": as a power law, Cv_crit = A " + axis.column + "^k: k = " +
+        display_number(power->exponent, 3) + " +- " + display_number(power->exponent_error, 2) +
+        " (A = " + display_number(power->prefactor, 3) + ")" +
+        describe_chi_squared(power->chi_squared, power->dof, power->p_value, "the power law") +
+        ".");
+  return fits;
 }
 
 }  // namespace
@@ -200,14 +206,23 @@ std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std:
     const bool log_x = !grid_scale("x", x_values).empty();
     std::size_t k = 0;
     std::ostringstream plot;
-    std::string lines;  // each seed's fitted line, dashed in its colour
+    std::string lines;  // each seed's fitted line dashed, its power law dotted, in its colour
     for (auto& [seed, series] : by_seed) {
-      if (const std::optional<LineFit> fit = boundary_line(series, axis, seed, figure.notes)) {
-        const std::string name = "line_" + std::to_string(k + 1);
+      const BoundaryFits fits = boundary_fits(series, axis, seed, figure.notes);
+      const std::string colour = std::to_string(k + 1);
+      if (const std::optional<LineFit>& fit = fits.line) {
+        const std::string name = "line_" + colour;
         gp << name << "(x) = " << gnuplot_number(fit->intercept) << " + "
            << gnuplot_number(fit->slope) << " * x\n";
-        lines += ", \\\n     " + name + "(x) with lines dt 2 lc " + std::to_string(k + 1) +
-                 " title " + gnuplot_quote("line fit, seed " + std::to_string(seed));
+        lines += ", \\\n     " + name + "(x) with lines dt 2 lc " + colour + " title " +
+                 gnuplot_quote("line fit, seed " + std::to_string(seed));
+      }
+      if (const std::optional<PowerLawFit>& power = fits.power) {
+        const std::string name = "power_" + colour;
+        gp << name << "(x) = " << gnuplot_number(power->prefactor) << " * x**"
+           << gnuplot_number(power->exponent) << "\n";
+        lines += ", \\\n     " + name + "(x) with lines dt 3 lc " + colour + " title " +
+                 gnuplot_quote("power law, seed " + std::to_string(seed));
       }
       const std::size_t index = figure.add_series(std::move(series));
       const double shift = 0.02 * (static_cast<double>(k) - 0.5 * (by_seed.size() - 1.0));

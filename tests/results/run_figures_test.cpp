@@ -183,6 +183,9 @@ TEST_F(RunFigures, PhaseBoundaryFitsALinePerSeedWeightedByTheBrackets) {
     flat_power |= contains(note, "seed 3: as a power law, Cv_crit = A beta^k: k = 0 +- ");
   }
   EXPECT_TRUE(seed1_power && flat_power) << f.notes.size();
+  EXPECT_TRUE(contains(f.gnuplot, " * x**0.5\n")) << f.gnuplot;
+  EXPECT_TRUE(contains(f.gnuplot, "power_1(x) with lines dt 3 lc 1 title 'power law, seed 1'"))
+      << f.gnuplot;
 }
 
 }  // namespace
