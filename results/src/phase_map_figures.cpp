@@ -210,20 +210,20 @@ std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std:
     for (auto& [seed, series] : by_seed) {
       const BoundaryFits fits = boundary_fits(series, axis, seed, figure.notes);
       const std::string colour = std::to_string(k + 1);
-      if (const std::optional<LineFit>& fit = fits.line) {
-        const std::string name = "line_" + colour;
-        gp << name << "(x) = " << gnuplot_number(fit->intercept) << " + "
-           << gnuplot_number(fit->slope) << " * x\n";
-        lines += ", \\\n     " + name + "(x) with lines dt 2 lc " + colour + " title " +
-                 gnuplot_quote("line fit, seed " + std::to_string(seed));
-      }
-      if (const std::optional<PowerLawFit>& power = fits.power) {
-        const std::string name = "power_" + colour;
-        gp << name << "(x) = " << gnuplot_number(power->prefactor) << " * x**"
-           << gnuplot_number(power->exponent) << "\n";
-        lines += ", \\\n     " + name + "(x) with lines dt 3 lc " + colour + " title " +
-                 gnuplot_quote("power law, seed " + std::to_string(seed));
-      }
+      const auto curve = [&](const std::string& name, const std::string& formula, int dash,
+                             const std::string& what) {
+        gp << name << "_" << colour << "(x) = " << formula << "\n";
+        lines += ", \\\n     " + name + "_" + colour + "(x) with lines dt " + std::to_string(dash) +
+                 " lc " + colour + " title " +
+                 gnuplot_quote(what + ", seed " + std::to_string(seed));
+      };
+      if (const std::optional<LineFit>& fit = fits.line)
+        curve("line", gnuplot_number(fit->intercept) + " + " + gnuplot_number(fit->slope) + " * x",
+              2, "line fit");
+      if (const std::optional<PowerLawFit>& power = fits.power)
+        curve("power",
+              gnuplot_number(power->prefactor) + " * x**" + gnuplot_number(power->exponent), 3,
+              "power law");
       const std::size_t index = figure.add_series(std::move(series));
       const double shift = 0.02 * (static_cast<double>(k) - 0.5 * (by_seed.size() - 1.0));
       const std::string x = by_seed.size() < 2 ? "1"
