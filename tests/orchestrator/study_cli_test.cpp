@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <thread>
 
 #include "child_process.hpp"
 #include "recorded_runs.hpp"
@@ -201,28 +200,17 @@ TEST(StudyCli, KillNineThenResumeLosesNothingAndRecordsNothingTwice) {
   const pid_t pid =
       spawn(dir, {"run", study, "--db", db, "--jobs", "2", "--checkpoint-interval", "0.05"});
 
-  // Read while it writes, until some runs are done and others are checkpointed in flight.
-  bool ready = false;
-  bool second_writer_refused = false;
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);  // hung
-  while (!ready && still_running(pid) && std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (!fs::exists(db)) continue;
-    try {
-      Store reader(db, Store::Access::read_only);
-      const QueryTable t =
-          reader.query("SELECT (SELECT COUNT(*) FROM results), (SELECT COUNT(*) FROM checkpoints)");
-      ready = std::stoi(*t.rows[0][0]) >= 3 && std::stoi(*t.rows[0][1]) >= 1;
-    } catch (const StoreError&) {
-      // The schema may not be there yet in the first milliseconds.
-    }
-    if (ready && !second_writer_refused) {
-      ScratchDir other;
-      const Finished second = sweep(other, {"run", study, "--db", db});
-      EXPECT_EQ(second.code, 2);
-      EXPECT_NE(second.err.find("another `sweep run`"), std::string::npos) << second.err;
-      second_writer_refused = true;
-    }
+  // Read while it writes, until some runs are done and others are checkpointed in flight;
+  // then a second `sweep run` on the same database is refused.
+  const bool ready = testing::wait_for_count(
+      pid, db,
+      "SELECT (SELECT COUNT(*) FROM results) >= 3 AND (SELECT COUNT(*) FROM checkpoints) >= 1", 1,
+      std::chrono::milliseconds(5));
+  if (ready) {
+    ScratchDir other;
+    const Finished second = sweep(other, {"run", study, "--db", db});
+    EXPECT_EQ(second.code, 2);
+    EXPECT_NE(second.err.find("another `sweep run`"), std::string::npos) << second.err;
   }
   ASSERT_TRUE(ready) << "the study finished before it could be killed";
   kill(pid, SIGKILL);
