@@ -62,6 +62,7 @@ bool ordered_phase(const std::string& phase) {
 struct Cell {
   std::vector<double> G;
   std::map<std::string, int> phases;
+  int not_steady = 0;  ///< runs that met no steady state by max_time
   /// Runs of this point (seeds, other axes) and how many of them ordered (rotary, rotary core).
   int runs() const {
     int n = 0;
@@ -88,6 +89,30 @@ struct Cell {
     return best;
   }
 };
+
+// Rings the points with runs that met no steady state by max_time (their values are from
+// their last window) on a map's last plot line, and says so in its notes.
+void ring_not_steady(Figure& figure, const std::map<std::pair<double, double>, Cell>& cells) {
+  DataSeries s{"not steady", {"Cv_Pa_s", "y", "not_steady", "runs"}, {}};
+  int count = 0, runs = 0;
+  for (const auto& [key, cell] : cells) {
+    runs += cell.runs();
+    if (cell.not_steady == 0) continue;
+    count += cell.not_steady;
+    s.rows.push_back({key.first, key.second, static_cast<double>(cell.not_steady),
+                      static_cast<double>(cell.runs())});
+  }
+  if (count == 0) return;
+  const std::size_t index = figure.add_series(std::move(s));
+  std::string& gp = figure.gnuplot;
+  if (!gp.empty() && gp.back() == '\n') gp.pop_back();
+  gp += ", \\\n     data index " + std::to_string(index) +
+        " using 1:2 with points pt 6 ps 3.6 lw 1.5 lc rgb 'black' title " +
+        gnuplot_text("not steady by max_time") + "\n";
+  figure.notes.push_back(std::to_string(count) + " of " + std::to_string(runs) +
+                         " runs met no steady state before max_time (ringed): their values "
+                         "are from their last window, not from a steady state.");
+}
 
 }  // namespace
 
@@ -266,6 +291,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
       Cell& cell = cells[{Cv, y}];
       cell.G.push_back(rows.number_or_nan(i, "G"));
       cell.phases[rows.text(i, "phase")] += 1;
+      cell.not_steady += rows.number(i, "converged").value_or(1) == 0 ? 1 : 0;
       Cv_values.push_back(Cv);
       y_values.push_back(y);
     }
@@ -307,6 +333,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
          << "     data index 0 using 1:2:(sprintf('%d/%d', $4, $5)) with labels offset 0, 1.6 "
             "font ',8' notitle\n";
       phases.gnuplot = gp.str();
+      ring_not_steady(phases, cells);
       figures.push_back(std::move(phases));
     } else {
       phases.title = study + ": phases over " + axes_text;
@@ -333,6 +360,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
       }
       gp << "\n";
       phases.gnuplot = gp.str();
+      ring_not_steady(phases, cells);
       figures.push_back(std::move(phases));
     }
 
@@ -356,6 +384,7 @@ std::vector<Figure> phase_map_figures(const ResultsDatabase& db, const std::stri
        << "     data index 0 using 1:2:(sprintf('%.2f', $3)) with labels offset 0, 1.6 font ',8' "
           "notitle\n";
     binder.gnuplot = bp.str();
+    ring_not_steady(binder, cells);
     figures.push_back(std::move(binder));
   }
   for (Figure& f : phase_boundary_figures(db, study)) figures.push_back(std::move(f));

@@ -135,13 +135,19 @@ TEST_F(QuickStudyFigures, PhaseMapsOverCvAndBeta) {
   ASSERT_EQ(maps.size(), 2u);  // only beta varies besides Cv
   EXPECT_EQ(maps[0].name, "phase_map_Cv_beta");
   EXPECT_EQ(maps[1].name, "binder_map_Cv_beta");
-  std::size_t points = 0;
+  std::size_t points = 0, ringed = 0;
   std::set<std::string> phases;
   for (const DataSeries& s : maps[0].series) {
+    if (s.title == "not steady") {  // the ring over points whose run met no steady state
+      ringed += s.rows.size();
+      continue;
+    }
     points += s.rows.size();
     phases.insert(s.title);
   }
   EXPECT_EQ(points, 6u);  // 2 beta x 3 Cv
+  EXPECT_EQ(ringed, count("SELECT COUNT(*) AS n FROM phase_map WHERE study = 'tiny-grid' AND "
+                          "converged = 0"));
   EXPECT_EQ(maps[1].series[0].rows.size(), 6u);
   const std::size_t labels =
       count("SELECT COUNT(DISTINCT phase) AS n FROM phase_map WHERE study = 'tiny-grid'");

@@ -137,6 +137,38 @@ TEST_F(RunFigures, PhaseMapOfSeveralSeedsShowsTheFractionThatOrderedOnLogAxes) {
   }
 }
 
+// A run that met no steady state by max_time is ringed on the maps (the phase map and the
+// Binder map) and counted in their notes: seed 1 at Cv 1, beta 0.02 of the sloped grid.
+TEST_F(RunFigures, MapsRingTheRunsThatMetNoSteadyState) {
+  const ResultsDatabase db(dir_->file("sloped.db"));
+  int ringed_maps = 0;
+  for (const Figure& f : phase_map_figures(db, "sloped")) {
+    const bool map = f.name == "phase_map_Cv_beta" || f.name == "binder_map_Cv_beta";
+    const DataSeries* ring = nullptr;
+    for (const DataSeries& s : f.series)
+      if (s.title == "not steady") ring = &s;
+    if (!map) {
+      EXPECT_EQ(ring, nullptr) << f.name;
+      continue;
+    }
+    ASSERT_NE(ring, nullptr) << f.name;
+    ASSERT_EQ(ring->rows.size(), 1u);
+    EXPECT_EQ(ring->rows[0], (std::vector<double>{1, 0.02, 1, 3})) << "one of the point's 3 runs";
+    EXPECT_TRUE(
+        contains(f.gnuplot, "pt 6 ps 3.6 lw 1.5 lc rgb 'black' title 'not steady by max\\_time'\n"))
+        << f.gnuplot;
+    bool noted = false;
+    for (const std::string& note : f.notes)
+      noted |= contains(note, "1 of 27 runs met no steady state");
+    EXPECT_TRUE(noted) << f.name;
+    ++ringed_maps;
+  }
+  EXPECT_EQ(ringed_maps, 2);
+  // The grid whose runs all met it has no ring.
+  for (const Figure& f : phase_map_figures(ResultsDatabase(dir_->file("grid.db")), "grid"))
+    EXPECT_FALSE(contains(f.gnuplot, "not steady")) << f.name;
+}
+
 // Each seed's boundary gets a line weighted by its brackets: seed 1 jumps in [1, 2] at beta
 // 0.005 and in [2, 4] at 0.01 and 0.02 (Cv_crit 1.5, 3, 3 with half-widths 0.5, 1, 1);
 // seeds 2 and 3 in [2, 4] everywhere (flat).

@@ -14,7 +14,8 @@
 namespace sweep::results::testing {
 
 /// Seed 1 orders above Cv 1.5, seeds 2 and 3 above 3 (at every beta): at Cv 2, 1 of 3.
-/// `sloped`: seed 1 orders above 1.5 at beta 0.005 only, above 3 at the larger beta.
+/// `sloped`: seed 1 orders above 1.5 at beta 0.005 only, above 3 at the larger beta; and
+/// seed 1's run at Cv 1, beta 0.02 met no steady state (converged false).
 inline double synthetic_grid_jump(std::uint64_t seed, double beta = 0, bool sloped = false) {
   if (sloped && seed == 1 && beta > 0.006) return 3.0;
   return seed == 1 ? 1.5 : 3.0;
@@ -49,7 +50,8 @@ inline void write_synthetic_grid_db(const std::string& path, const std::string& 
     result.vtheta = ordered ? (seed % 2 ? -0.3 : 0.3) : 0.0;
     result.rotation_sense = result.vtheta > 0 ? 1 : (result.vtheta < 0 ? -1 : 0);
     result.phase = ordered ? engine::Phase::rotary : engine::Phase::thermal_like;
-    result.converged = true;
+    result.converged = !(sloped && seed == 1 && node.config.sim.model.Cv == 1 &&
+                         node.config.sim.model.beta == 0.02);
     result.measure_end = 2;
     result.final_state = engine::initial_state(node.config.sim);
     store.record(orchestrator::FinishedRun{node, 0.01, 1, study->definition().output, true},
