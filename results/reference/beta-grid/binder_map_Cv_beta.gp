@@ -21,5 +21,6 @@ set cbrange [0.25:0.75]
 set cblabel 'G'
 set key outside right top
 plot data index 0 using 1:2:3 with points pt 5 ps 3 lc palette title 'G', \
-     data index 0 using 1:2:(sprintf('%.2f', $3)) with labels offset 0, 1.6 font ',8' notitle
+     data index 0 using 1:2:(sprintf('%.2f', $3)) with labels offset 0, 1.6 font ',8' notitle, \
+     data index 1 using 1:2 with points pt 6 ps 3.6 lw 1.5 lc rgb 'black' title 'not steady by max\_time'
 unset output

@@ -19,5 +19,6 @@ set ytics (0.0025, 0.005, 0.01, 0.02, 0.04, 0.08)
 set key outside right top
 plot data index 0 using 1:2 with points pt 5 ps 3 lc rgb '#1f77b4' title 'thermal-like', \
      data index 1 using 1:2 with points pt 5 ps 3 lc rgb '#d62728' title 'rotary', \
-     data index 2 using 1:2 with points pt 5 ps 3 lc rgb '#ff7f0e' title 'rotary-core'
+     data index 2 using 1:2 with points pt 5 ps 3 lc rgb '#ff7f0e' title 'rotary-core', \
+     data index 3 using 1:2 with points pt 6 ps 3.6 lw 1.5 lc rgb 'black' title 'not steady by max\_time'
 unset output
