@@ -93,7 +93,7 @@ endif()
 add_test(NAME serve_pages_in_chromium
   COMMAND ${SWEEP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/serve/serve_test.py
           $<TARGET_FILE:sweep> "${SWEEP_CHROMIUM}")
-set_tests_properties(serve_pages_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(serve_pages_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # Every numeric key's bound in the JSON Schema: a value just outside it is refused by the
 # schema and by `sweep`.

@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <regex>
 #include <sstream>
@@ -106,8 +107,9 @@ std::string count_header() {
   return out + "<th>runs</th><th>ETA</th><th>updated</th>";
 }
 
-// Fetches /api/status every few seconds and writes the counts into the cells of
-// count_cells(); `on_change` runs when a study's last activity moved (e.g. reload figures).
+// Once the page has loaded, fetches /api/status `seconds` after each answer and writes the
+// counts into the cells of count_cells(); `on_change` runs when a study's last activity
+// moved (e.g. reload figures).
 std::string refresh_script(double seconds, const std::string& on_change) {
   return R"js(
 function eta(s){if(s.eta_s===null)return '-';const d=x=>x<120?x.toPrecision(3)+' s':
@@ -127,8 +129,15 @@ async function refresh(){try{const r=await fetch('/api/status');const st=await r
   if(seen[k]!==undefined&&seen[k]!==s.updated){)js" +
          on_change + R"js(}
   seen[k]=s.updated;}}catch(e){}}
-refresh();setInterval(refresh,)js" +
-         std::to_string(static_cast<int>(seconds * 1000)) + ");\n";
+function loop(){refresh().finally(()=>setTimeout(loop,)js" +
+         std::to_string(static_cast<int>(seconds * 1000)) + R"js());}
+if(document.readyState==='complete')loop();else window.addEventListener('load',loop);
+)js";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 class StudyServer {
@@ -189,7 +198,11 @@ class StudyServer {
                 "\" alt=\"" + html_escaped(figure) + "\">";
     }
     body += "</div>" + (links.empty() ? "" : "<p>Figures of single runs:" + links + "</p>");
+    // New figures once the last ones have loaded (`continue` keeps the study unseen, so
+    // a later poll tries again): swapping them while they load would keep a slow server's
+    // queue growing and the page from ever finishing its load.
     const std::string reload =
+        "if(![...document.querySelectorAll('img.figure')].every(i=>i.complete))continue;"
         "for(const i of document.querySelectorAll('img.figure'))i.src='/figure/'+"
         "encodeURIComponent(k)+'/'+encodeURIComponent(i.dataset.name)+'?v='+"
         "encodeURIComponent(s.updated);";
@@ -300,8 +313,7 @@ class StudyServer {
     std::lock_guard lock(mutex_);
     Drawn& drawn = drawn_[study];
     const auto now = std::chrono::steady_clock::now();
-    if (drawn.folder.empty() || (drawn.stamp != stamp && now - drawn.when > kRedrawAfter)) {
-      drawn.when = now;
+    if (drawn.folder.empty() || (drawn.stamp != stamp && now - drawn.when > drawn.pause)) {
       const fs::path out = scratch_ / std::to_string(++drawings_);
       PlotOptions plot;
       plot.study = study;
@@ -325,18 +337,25 @@ class StudyServer {
                              lb = b.find("loops") != std::string::npos;
                   return la != lb ? la : a < b;
                 });
+      // The pause counts from the drawing's end and grows with its length, so that the
+      // figure requests of one page load, arriving while it draws, are served this drawing
+      // rather than each drawing anew (a cascade on a busy machine with many runs).
+      drawn.when = std::chrono::steady_clock::now();
+      drawn.pause =
+          std::max<std::chrono::steady_clock::duration>(kRedrawAfter, 3 * (drawn.when - now));
     }
     return drawn.names;
   }
 
-  /// The file of figure `name` of `study`, drawn again if the study moved on; "" if none.
-  std::string figure_file(const std::string& study, const std::string& name) {
+  /// The SVG of figure `name` of `study`, drawn again if the study moved on; nullopt if
+  /// none. Read under the lock: a later drawing removes this one's folder.
+  std::optional<std::string> figure_svg(const std::string& study, const std::string& name) {
     const json st = status(study);
-    if (st["studies"].empty()) return "";
+    if (st["studies"].empty()) return std::nullopt;
     const std::vector<std::string> names = figures(study, st["studies"][0]["updated"]);
-    if (std::find(names.begin(), names.end(), name) == names.end()) return "";
+    if (std::find(names.begin(), names.end(), name) == names.end()) return std::nullopt;
     std::lock_guard lock(mutex_);
-    return (fs::path(drawn_[study].folder) / name).string();
+    return slurp((fs::path(drawn_[study].folder) / name).string());
   }
 
  private:
@@ -344,7 +363,8 @@ class StudyServer {
   // figure of `sweep plot`, seconds on a busy machine).
   static constexpr std::chrono::seconds kRedrawAfter{10};
   struct Drawn {
-    std::chrono::steady_clock::time_point when;
+    std::chrono::steady_clock::time_point when;   ///< the last drawing's end
+    std::chrono::steady_clock::duration pause{};  ///< before the next drawing
     std::string stamp, folder;
     std::vector<std::string> names;
   };
@@ -354,11 +374,6 @@ class StudyServer {
   std::map<std::string, Drawn> drawn_;
   long drawings_ = 0;
 };
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 void install_routes(httplib::Server& server, StudyServer& studies) {
   const auto html = [](httplib::Response& res, const std::string& body) {
@@ -386,17 +401,17 @@ void install_routes(httplib::Server& server, StudyServer& studies) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(st.dump(2), "application/json");
   });
-  server.Get(R"(/figure/([^/]+)/([A-Za-z0-9._-]+\.svg))",
-             [&](const httplib::Request& req, httplib::Response& res) {
-               const std::string file = studies.figure_file(req.matches[1], req.matches[2]);
-               if (file.empty()) {
-                 res.status = 404;
-                 res.set_content("no such figure\n", "text/plain");
-                 return;
-               }
-               res.set_header("Cache-Control", "no-store");
-               res.set_content(slurp(file), "image/svg+xml");
-             });
+  server.Get(R"(/figure/([^/]+)/([A-Za-z0-9._-]+\.svg))", [&](const httplib::Request& req,
+                                                              httplib::Response& res) {
+    const std::optional<std::string> svg = studies.figure_svg(req.matches[1], req.matches[2]);
+    if (!svg) {
+      res.status = 404;
+      res.set_content("no such figure\n", "text/plain");
+      return;
+    }
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(*svg, "image/svg+xml");
+  });
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
         std::string what = "unknown error";

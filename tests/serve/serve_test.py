@@ -5,7 +5,8 @@ loads the study page and the run table in Chromium (--dump-dom) and checks the D
 study's name, a status count, run rows), fetches /api/status, a run's page and a figure, takes
 a screenshot (a PNG of some size), then stops both. Exit 77 (skipped) without Chromium.
 It took 22-40 s on a 2-core AMD EPYC VM shared with other builds (load 13-17, 2026-12-20),
-most of it Chromium starting three times."""
+most of it Chromium starting three times; once, beside the whole suite and a study, one page
+load took over 40 s (2026-12-21)."""
 import json
 import os
 import re
@@ -25,7 +26,9 @@ if not chromium or not os.access(chromium, os.X_OK):
     sys.exit(77)
 
 # Runs short enough to finish some within seconds, enough of them to keep `sweep run` busy
-# for the whole test on one thread.
+# for the whole test on one thread: 4000 runs of 7 s simulated, about 30 a second on a 2-core
+# VM (the test stops it at the end). A study that moves on this fast once kept the study page
+# from ever loading (its script swapped the figures every second while they still loaded).
 STUDY = {
     "name": "serve-test", "kind": "hysteresis",
     "description": "sweep serve test: a slow loop",
@@ -33,7 +36,7 @@ STUDY = {
     "run": {"steady_state": False, "equilibration_time": 1, "measurement_time": 6,
             "sample_interval": 0.25},
     "R_over_d": [6],
-    "Cv": {"from": 0.02, "to": 8, "step": 0.02},
+    "Cv": {"from": 0.02, "to": 8, "step": 0.004},
 }
 
 failures = []
@@ -57,7 +60,9 @@ def browser(workdir, *args):
                "--disable-component-update", "--disable-sync", "--user-data-dir=" + profile,
                *args]
     started = time.time()
-    done = subprocess.run(command, capture_output=True, text=True, timeout=40)
+    # The study page draws its figures (gnuplot) before it answers: on a loaded 2-core VM a
+    # load took over 40 s, so the limit is generous.
+    done = subprocess.run(command, capture_output=True, text=True, timeout=150)
     print(f"chromium {args[-2]}: {time.time() - started:.1f} s")
     return done.stdout
 
