@@ -359,8 +359,9 @@ class StudyServer {
   }
 
  private:
-  // A study that moves on is drawn again at most this often (drawing runs gnuplot for every
-  // figure of `sweep plot`, seconds on a busy machine).
+  // A study that moves on is drawn again no sooner than this after the last drawing ended,
+  // or three times that drawing's length if longer (drawing runs gnuplot for every figure of
+  // `sweep plot`, seconds on a busy machine).
   static constexpr std::chrono::seconds kRedrawAfter{10};
   struct Drawn {
     std::chrono::steady_clock::time_point when;   ///< the last drawing's end
