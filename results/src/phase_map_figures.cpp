@@ -133,15 +133,16 @@ namespace {
 // An axis spanning at least this factor gets a power-law fit beside the line.
 constexpr double kPowerLawSpan = 4;
 
-// A seed's boundary points (columns x, Cv_crit, Cv_below, Cv_above) fitted by a line
-// weighted by their brackets' half-widths, with a note of the fit and of the spread across
-// the axis, and over an axis spanning kPowerLawSpan or more a note of the weighted power law;
-// nullopt (and a note) with fewer than 3 points.
+// A seed's boundary fitted by a line and, over a wide positive axis, by a power law.
 struct BoundaryFits {
   std::optional<LineFit> line;
   std::optional<PowerLawFit> power;
 };
 
+// A seed's boundary points (columns x, Cv_crit, Cv_below, Cv_above) fitted by a line
+// weighted by their brackets' half-widths, with a note of the fit and of the spread across
+// the axis, and over an axis spanning kPowerLawSpan or more a note of the weighted power law;
+// neither fit (and a note) with fewer than 3 points.
 BoundaryFits boundary_fits(const DataSeries& series, const Axis& axis, std::int64_t seed,
                            std::vector<std::string>& notes) {
   std::vector<double> x, y, err;
