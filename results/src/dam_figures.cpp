@@ -26,10 +26,6 @@ FROM free_surface_profiles
 WHERE run_id = ?1
 ORDER BY bin)sql";
 
-}  // namespace
-
-namespace {
-
 const char* const kDamFroudeCaption =
     "Froude number Fr = u / sqrt(|g| cos(angle) h_in) of the incoming flow at the gauge "
     "upstream of the dam vs the dam's height over the flow height H/h, one curve per Cv "

@@ -114,10 +114,6 @@ void ring_not_steady(Figure& figure, const std::map<std::pair<double, double>, C
                          "are from their last window, not from a steady state.");
 }
 
-}  // namespace
-
-namespace {
-
 // max - min of the finite values (1 when they do not differ).
 double x_spread(const std::vector<double>& values) {
   double lo = INFINITY, hi = -INFINITY;
@@ -125,10 +121,6 @@ double x_spread(const std::vector<double>& values) {
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   return hi > lo ? hi - lo : 1.0;
 }
-
-}  // namespace
-
-namespace {
 
 // An axis spanning at least this factor gets a power-law fit beside the line.
 constexpr double kPowerLawSpan = 4;
@@ -223,13 +215,14 @@ std::vector<Figure> phase_boundary_figures(const ResultsDatabase& db, const std:
       x_values.push_back(x);
       y_values.push_back(rows.number_or_nan(i, "Cv_crit"));
     }
+    const std::string x_scale = grid_scale("x", x_values);
     std::ostringstream gp;
     gp << "set xlabel " << gnuplot_quote(axis.label) << "\nset ylabel 'C_{v,crit} [Pa s]'\n"
-       << grid_scale("x", x_values) << log_scale_if_wide("y", y_values)
+       << x_scale << log_scale_if_wide("y", y_values)
        << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n"
        << "set key top left\n";
     // Seeds side by side around their grid value (2% apart), not drawn on one spot.
-    const bool log_x = !grid_scale("x", x_values).empty();
+    const bool log_x = !x_scale.empty();
     std::size_t k = 0;
     std::ostringstream plot;
     std::string lines;  // each seed's fitted line dashed, its power law dotted, in its colour

@@ -56,7 +56,6 @@ void Scheduler::reset() {
   cost_.clear();
   in_flight_.clear();
   slots_.clear();
-  used_slots_ = 0;
   work_done_ = 0;
   halt_ = std::stop_source{};
   started_ = clock::now();
@@ -162,7 +161,6 @@ void Scheduler::start(std::size_t i, int threads) {
   state_[i] = NodeState::in_flight;
   in_flight_[i] = activity;
   slots_[i] = threads;
-  used_slots_ += threads;
   dispatcher_.submit(i, std::move(task), activity, halt_.get_token());
   if (display_) display_->run_started(label(node), threads, snapshot());
 }
@@ -210,11 +208,7 @@ void Scheduler::dispatch() {
   // The thread-sharing rule (thread_shares.hpp); a run in flight sees its new share at its
   // next checkpoint boundary or refresh.
   const std::vector<ThreadStart> starts = share_threads(slots_, ready, options_.jobs, per_run);
-  used_slots_ = 0;
-  for (const auto& [run, threads] : slots_) {
-    in_flight_.at(run)->threads = threads;
-    used_slots_ += threads;
-  }
+  for (const auto& [run, threads] : slots_) in_flight_.at(run)->threads = threads;
   for (const ThreadStart& s : starts) start(s.run, s.threads);
 }
 
@@ -261,7 +255,6 @@ std::string Scheduler::on_interrupted(std::size_t i) {
 
 void Scheduler::on_finished(RunCompletion& c) {
   const std::size_t i = c.index;
-  used_slots_ -= slots_.at(i);
   // The threads the engine used, if it said (it may use fewer than it was given).
   const int threads = c.outcome.threads > 0 ? c.outcome.threads : slots_.at(i);
   slots_.erase(i);
@@ -300,7 +293,6 @@ void Scheduler::drain_in_flight() {
   // Nothing was recorded for them (the run whose recording failed included): the next
   // session finds them 'running' in the store and resumes them from their checkpoints.
   slots_.clear();
-  used_slots_ = 0;
   for (NodeState& s : state_)
     if (s == NodeState::in_flight) s = NodeState::pending;
 }

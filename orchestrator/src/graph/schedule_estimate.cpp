@@ -22,7 +22,6 @@ class ScheduleSimulation {
         seconds_(seconds),
         stage_(runs.size(), Stage::pending),
         left_(runs.size(), 1.0),
-        held_(runs.size(), 0),
         chain_(runs.size(), 0.0) {
     if (options.jobs < 1) throw std::invalid_argument("simulate_schedule: jobs must be >= 1");
     // Remaining chain cost, as the scheduler ranks ready runs: a run's one-thread time plus
@@ -42,21 +41,21 @@ class ScheduleSimulation {
       dispatch();
       std::size_t next = runs_.size();
       double soonest = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < runs_.size(); ++i)
-        if (stage_[i] == Stage::in_flight && left_[i] * time_of(i) < soonest)
-          soonest = left_[i] * time_of(i), next = i;
+      for (const auto& [i, threads] : held_)
+        if (left_[i] * seconds_(i, threads) < soonest)
+          soonest = left_[i] * seconds_(i, threads), next = i;
       if (next == runs_.size()) return now;  // nothing in flight: all done
-      for (std::size_t i = 0; i < runs_.size(); ++i)
-        if (stage_[i] == Stage::in_flight) left_[i] -= soonest / time_of(i);
+      std::vector<std::size_t> finished;
+      for (const auto& [i, threads] : held_) {
+        left_[i] -= soonest / seconds_(i, threads);
+        if (i == next || left_[i] <= 1e-12) finished.push_back(i);
+      }
       now += soonest;
-      for (std::size_t i = 0; i < runs_.size(); ++i)
-        if (stage_[i] == Stage::in_flight && (i == next || left_[i] <= 1e-12)) finish(i);
+      for (std::size_t i : finished) finish(i);
     }
   }
 
  private:
-  double time_of(std::size_t i) const { return seconds_(i, held_[i]); }
-
   std::vector<std::size_t> ready() const {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < runs_.size(); ++i)
@@ -73,16 +72,15 @@ class ScheduleSimulation {
     held_[i] = threads;
   }
 
-  void finish(std::size_t i) { stage_[i] = Stage::done; }
+  void finish(std::size_t i) {
+    stage_[i] = Stage::done;
+    held_.erase(i);
+  }
 
   // The thread-sharing rule, the scheduler's own (thread_shares.hpp).
   void dispatch() {
-    std::map<std::size_t, int> held;
-    for (std::size_t i = 0; i < runs_.size(); ++i)
-      if (stage_[i] == Stage::in_flight) held[i] = held_[i];
     const std::vector<ThreadStart> starts =
-        share_threads(held, ready(), options_.jobs, options_.threads_per_run);
-    for (const auto& [i, threads] : held) held_[i] = threads;
+        share_threads(held_, ready(), options_.jobs, options_.threads_per_run);
     for (const ThreadStart& s : starts) start(s.run, s.threads);
   }
 
@@ -90,8 +88,8 @@ class ScheduleSimulation {
   const ScheduleOptions& options_;
   const RunSeconds& seconds_;
   std::vector<Stage> stage_;
-  std::vector<double> left_;  ///< fraction of each run still to do
-  std::vector<int> held_;     ///< threads each run in flight holds
+  std::vector<double> left_;         ///< fraction of each run still to do
+  std::map<std::size_t, int> held_;  ///< the runs in flight: the threads each holds
   std::vector<double> chain_;
 };
 

@@ -107,9 +107,8 @@ class Scheduler {
   std::vector<double> cost_;  ///< estimated agent-steps per node, for the ETA
   std::map<std::size_t, std::shared_ptr<RunActivity>> in_flight_;
   std::map<std::size_t, int> slots_;  ///< threads given to each run in flight
-  int used_slots_ = 0;
-  double work_done_ = 0;   ///< estimated agent-steps of runs finished this session
-  std::stop_source halt_;  ///< what runs in flight observe: a stop request or a fault
+  double work_done_ = 0;              ///< estimated agent-steps of runs finished this session
+  std::stop_source halt_;             ///< what runs in flight observe: a stop request or a fault
   std::chrono::steady_clock::time_point started_;
 };
 
