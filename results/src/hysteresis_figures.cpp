@@ -212,7 +212,8 @@ std::string fit_note(const std::string& what, const PowerLawFit& fit) {
   return "Power-law fit, Cv_crit," + what + " = " + display_number(fit.prefactor) + " (R/d)^" +
          display_number(fit.exponent, 3) + " +- " + display_number(fit.exponent_error, 2) + " (" +
          std::to_string(fit.points) +
-         " sizes, exponent +- its standard error, r^2 = " + display_number(fit.r_squared, 3) + ").";
+         " critical points, one per size and seed; exponent +- its standard error, r^2 = " +
+         display_number(fit.r_squared, 3) + ").";
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ void critical_point_section(std::ostringstream& md, const StudyReadme& readme) {
       out << "Cv_crit = " << display_number(fit->prefactor) << " (R/d)^"
           << display_number(fit->exponent) << " +- " << display_number(fit->exponent_error, 2)
           << " (standard error) over " << fit->points
-          << " sizes (least squares on log Cv_crit vs log R/d, r^2 = "
+          << " critical points (one per size and seed; least squares on log Cv_crit vs log R/d, "
+             "r^2 = "
           << display_number(fit->r_squared) << ")\n";
     }
     return out.str();

@@ -132,7 +132,9 @@ TEST(HysteresisFigures, PowerLawIsFittedOnlyThroughThreeSizesOrMore) {
       analyse_critical_points(sizes_on_a_power_law({10, 20, 30, 40}, 0.05)), "s");
   ASSERT_TRUE(four);
   const std::string notes = all_notes(*four);
-  EXPECT_NE(notes.find("4 sizes, exponent +- its standard error"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("4 critical points, one per size and seed; exponent +- its standard error"),
+            std::string::npos)
+      << notes;
   EXPECT_NE(four->gnuplot.find("fit_mean(x) with lines"), std::string::npos) << four->gnuplot;
   // Typeset: the exponent as a superscript with its error.
   const std::regex superscript(R"(\(R/d\)\^\{-[0-9.]+ ± [0-9.e-]+\})");
