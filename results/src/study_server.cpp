@@ -109,8 +109,10 @@ std::string count_header() {
 
 // Once the page has loaded, fetches /api/status `seconds` after each answer and writes the
 // counts into the cells of count_cells(); `on_change` runs when a study's last activity
-// moved (e.g. reload figures).
-std::string refresh_script(double seconds, const std::string& on_change) {
+// moved (e.g. reload figures) and the script expression `ready` is true; while it is false
+// the study stays unseen, so a later answer tries again.
+std::string refresh_script(double seconds, const std::string& on_change,
+                           const std::string& ready = "true") {
   return R"js(
 function eta(s){if(s.eta_s===null)return '-';const d=x=>x<120?x.toPrecision(3)+' s':
  x<7200?(x/60).toPrecision(3)+' min':(x/3600).toPrecision(3)+' h';let t=d(s.eta_s);
@@ -126,8 +128,8 @@ async function refresh(){try{const r=await fetch('/api/status');const st=await r
    (s.at_most===null?'':' (at most '+s.at_most+')');
   const e=document.getElementById(k+'-eta');if(e)e.textContent=eta(s);
   const u=document.getElementById(k+'-updated');if(u)u.textContent=s.updated;
-  if(seen[k]!==undefined&&seen[k]!==s.updated){)js" +
-         on_change + R"js(}
+  if(seen[k]!==undefined&&seen[k]!==s.updated){if(!()js" +
+         ready + R"js())continue;)js" + on_change + R"js(}
   seen[k]=s.updated;}}catch(e){}}
 function loop(){refresh().finally(()=>setTimeout(loop,)js" +
          std::to_string(static_cast<int>(seconds * 1000)) + R"js());}
@@ -198,15 +200,14 @@ class StudyServer {
                 "\" alt=\"" + html_escaped(figure) + "\">";
     }
     body += "</div>" + (links.empty() ? "" : "<p>Figures of single runs:" + links + "</p>");
-    // New figures once the last ones have loaded (`continue` keeps the study unseen, so
-    // a later poll tries again): swapping them while they load would keep a slow server's
-    // queue growing and the page from ever finishing its load.
+    // New figures once the last ones have loaded: swapping them while they load would keep
+    // a slow server's queue growing and the page from ever finishing its load.
+    const std::string loaded = "[...document.querySelectorAll('img.figure')].every(i=>i.complete)";
     const std::string reload =
-        "if(![...document.querySelectorAll('img.figure')].every(i=>i.complete))continue;"
         "for(const i of document.querySelectorAll('img.figure'))i.src='/figure/'+"
         "encodeURIComponent(k)+'/'+encodeURIComponent(i.dataset.name)+'?v='+"
         "encodeURIComponent(s.updated);";
-    return page(name, body, refresh_script(options_.refresh_s, reload));
+    return page(name, body, refresh_script(options_.refresh_s, reload, loaded));
   }
 
   // The run table: ?study=NAME&status=S&COLUMN=VALUE for any parameter column of `runs`.
