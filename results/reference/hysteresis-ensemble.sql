@@ -29,9 +29,11 @@ SELECT R_over_d, rule, seeds, ROUND(width, 3) AS width, ROUND(width_se, 3) AS wi
        ROUND(width_min, 3) AS width_min, ROUND(width_max, 3) AS width_max
 FROM loop_widths WHERE study = 'hysteresis' ORDER BY R_over_d, rule;
 
--- Time to order (forward) and to disorder (backward): among the runs that changed phase,
--- the first time the running Vavg crossed half its final value, over the seeds; with how
--- long the runs were watched and how many windows were short for their autocorrelation.
+-- Time to order (forward) and to disorder (backward): of the runs that started in the other
+-- state (forward: from a disordered parent or a fresh start), how many changed, and among
+-- those the first time the running Vavg crossed half way to its final value, over the seeds;
+-- with how long they were watched (the others are censored there) and how many windows were
+-- short for their autocorrelation.
 SELECT R_over_d, direction, ROUND(Cv, 3) AS Cv, runs, changed, ROUND(time_s, 1) AS time_s,
        ROUND(time_s_se, 1) AS time_s_se, ROUND(time_s_min, 1) AS min_s, ROUND(time_s_max, 1) AS max_s,
        ROUND(watched_s) AS watched_s, short_windows

@@ -195,11 +195,15 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
   figure.name = "ordering_times";
   figure.title = study + ": time to order (and to disorder)";
   figure.caption =
-      "Mean first-passage time over seeds vs Cv: forward runs (solid) from the start of the "
-      "run until the centred 10 s mean of V crosses halfway to the run's Vavg (time to "
-      "order), backward runs (dashed) the same toward disorder; only runs that changed state "
-      "count (the others are censored at their length, `watched_s`). Error bars: standard "
-      "error over seeds. One colour per R/d. The `ordering_times` view.";
+      "Mean first-passage time over seeds vs Cv: forward runs (solid) that started "
+      "disordered (from a disordered parent or a fresh start) and ordered, from the start of "
+      "the run until the centred 10 s mean of V crosses halfway to the run's Vavg (time to "
+      "order); backward runs (dashed) that started ordered and disordered, the same toward "
+      "disorder. Labels k/n: of the n runs that started in the other state, k changed; the "
+      "others are censored at their length (`watched_s`), so where k < n the mean is over the "
+      "quicker ones. Runs that started in the branch's own state (forward above the jump) "
+      "have no passage and are left out. Error bars: standard error over seeds. One colour "
+      "per R/d. The `ordering_times` view.";
   figure.sql = kOrderingTimeSql;
   figure.sql_parameters = {study};
   std::map<std::pair<std::string, double>, std::size_t> block;
@@ -233,7 +237,11 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
     gp << (first ? "" : ", \\\n     ") << "data index " << index
        << " using 1:2:3 with yerrorlines lc " << colours.at(key.second)
        << (forward ? " dt 1 pt 7" : " dt 2 pt 6") << " title "
-       << gnuplot_text(figure.series[index].title);
+       << gnuplot_text(figure.series[index].title) << ", \
+     data index "
+       << index
+       << " using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt "
+       << colours.at(key.second) << " notitle";
     first = false;
   }
   gp << "\n";

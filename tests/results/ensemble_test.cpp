@@ -10,7 +10,9 @@
 
 #include "../orchestrator/scratch_dir.hpp"
 #include "sweep/results/ensemble_figures.hpp"
+#include "sweep/results/figure.hpp"
 #include "sweep/results/results_database.hpp"
+#include "sweep_process.hpp"
 #include "synthetic_ensemble_db.hpp"
 
 namespace sweep::results {
@@ -150,35 +152,49 @@ TEST_F(Ensemble, LoopWidthsOverSeeds) {
   EXPECT_NEAR(*rows.number(2, "width_se"), 0.0, 1e-12);
 }
 
-TEST_F(Ensemble, TimesToOrderOverSeeds) {
+TEST_F(Ensemble, TimesToOrderCountPassagesFromTheOtherState) {
   const ResultsDatabase d = db();
-  // Every ordered forward run orders at 20 + 5 seed: at Cv 2.5 and above, all three seeds.
-  const SqlRows per_run = d.query(
-      "SELECT seed, transition, transition_time_s FROM hysteresis WHERE study = 'ens' AND "
-      "R_over_d = 4 AND direction = 'forward' AND Cv = 2.75 ORDER BY seed");
-  ASSERT_EQ(per_run.size(), 3u);
-  std::vector<double> times;
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(per_run.text(i, "transition"), "orders");
-    times.push_back(*per_run.number(i, "transition_time_s"));
-    EXPECT_NEAR(times.back(), synthetic_order_time(i + 1), 0.5);
+  // Each seed's first ordered forward run (R/d 4: Cv 2, 2.25, 2.5) orders at 20 + 5 seed.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const double first = std::ceil(synthetic_forward_Cv(4, seed) / 0.25) * 0.25;
+    const SqlRows run = d.query(
+        "SELECT transition, transition_time_s FROM hysteresis WHERE study = 'ens' AND R_over_d "
+        "= 4 AND direction = 'forward' AND seed = " +
+        std::to_string(seed) + " AND Cv = " + std::to_string(first));
+    ASSERT_EQ(run.size(), 1u);
+    EXPECT_EQ(run.text(0, "transition"), "orders");
+    EXPECT_NEAR(*run.number(0, "transition_time_s"), synthetic_order_time(seed), 0.5);
   }
-  const SqlRows view = d.query(
-      "SELECT runs, changed, changed_other_way, time_s, time_s_se, watched_s, short_windows FROM "
-      "ordering_times WHERE study = 'ens' AND R_over_d = 4 AND direction = 'forward' AND Cv = "
-      "2.75");
-  ASSERT_EQ(view.size(), 1u);
-  const Stats s = stats_of(times);
-  EXPECT_EQ(*view.number(0, "runs"), 3);
-  EXPECT_EQ(*view.number(0, "changed"), 3);
-  EXPECT_EQ(*view.number(0, "changed_other_way"), 0);
-  EXPECT_NEAR(*view.number(0, "time_s"), s.mean, 1e-12);
-  EXPECT_NEAR(*view.number(0, "time_s_se"), s.se, 1e-12);
-  EXPECT_NEAR(*view.number(0, "watched_s"), 100, 1e-12);
-  // Below every seed's jump nothing changes; the disordered runs' windows are short.
-  const SqlRows low = d.query(
-      "SELECT changed, time_s, short_windows FROM ordering_times WHERE study = 'ens' AND "
-      "R_over_d = 4 AND direction = 'forward' AND Cv = 1");
+  const auto view = [&](double Cv) {
+    return d.query(
+        "SELECT runs, changed, changed_other_way, time_s, time_s_se, watched_s, short_windows "
+        "FROM ordering_times WHERE study = 'ens' AND R_over_d = 4 AND direction = 'forward' AND "
+        "Cv = " +
+        std::to_string(Cv));
+  };
+  // Cv 2.25: seed 2 orders from a disordered parent, seed 3 starts disordered and stays so
+  // (censored at 100 s), seed 1 starts from a rotating parent and is not counted.
+  const SqlRows mid = view(2.25);
+  ASSERT_EQ(mid.size(), 1u);
+  EXPECT_EQ(*mid.number(0, "runs"), 2);
+  EXPECT_EQ(*mid.number(0, "changed"), 1);
+  EXPECT_EQ(*mid.number(0, "changed_other_way"), 0);
+  EXPECT_NEAR(*mid.number(0, "time_s"), synthetic_order_time(2), 0.5);
+  EXPECT_FALSE(mid.number(0, "time_s_se"));  // one passage: no spread
+  EXPECT_NEAR(*mid.number(0, "watched_s"), 100, 1e-12);
+  // Cv 2.75: every seed from a rotating parent; their rise from 0.2 to 0.35 is a change of V
+  // (the per-run transition says "orders") but no passage from disorder.
+  const SqlRows relaxed = d.query(
+      "SELECT COUNT(*) AS n FROM hysteresis WHERE study = 'ens' AND R_over_d = 4 AND direction = "
+      "'forward' AND Cv = 2.75 AND transition = 'orders'");
+  EXPECT_EQ(*relaxed.number(0, "n"), 3);
+  const SqlRows high = view(2.75);
+  EXPECT_EQ(*high.number(0, "runs"), 0);
+  EXPECT_EQ(*high.number(0, "changed"), 0);
+  EXPECT_FALSE(high.number(0, "time_s"));
+  // Below every seed's jump all start disordered and none changes; their windows are short.
+  const SqlRows low = view(1);
+  EXPECT_EQ(*low.number(0, "runs"), 3);
   EXPECT_EQ(*low.number(0, "changed"), 0);
   EXPECT_FALSE(low.number(0, "time_s"));
   EXPECT_EQ(*low.number(0, "short_windows"), 3);
@@ -216,6 +232,27 @@ TEST_F(Ensemble, TwoSizesAreNotFittedAndFiguresShowSeedErrors) {
   EXPECT_NE(figure->gnuplot.find("set yrange ["), std::string::npos) << "fitted to the points";
   EXPECT_TRUE(ordering_time_figure(db(), "ens"));
   EXPECT_TRUE(loop_width_figure(db(), "ens"));
+}
+
+TEST_F(Ensemble, FiguresRenderWithGnuplot) {
+  const std::string gnuplot = find_gnuplot();
+  if (gnuplot.empty()) GTEST_SKIP() << "gnuplot not installed";
+  const std::vector<EnsemblePoint> points = read_critical_point_ensembles(db(), "ens");
+  std::vector<Figure> figures;
+  for (const char* rule : {"jump", "half_height"})
+    if (auto f = ensemble_critical_point_figure(points, "ens", rule)) figures.push_back(*f);
+  for (auto f : {ordering_time_figure(db(), "ens"), loop_width_figure(db(), "ens")})
+    if (f) figures.push_back(*f);
+  ASSERT_EQ(figures.size(), 4u);
+  testing::ScratchDir dir;
+  const FigureWriter writer(dir.file("f"), ImageFormat::svg, gnuplot);
+  for (const Figure& figure : figures) {
+    const RenderOutcome outcome = writer.write(figure);
+    EXPECT_TRUE(outcome.rendered) << figure.name << ": " << outcome.message;
+  }
+  // The time-to-order figure labels each point with k/n: at R/d 4, Cv 2.25, 1 of 2 ordered.
+  const std::string svg = testing::slurp(dir.file("f/ordering_times.svg"));
+  EXPECT_NE(svg.find(">1/2<"), std::string::npos);
 }
 
 TEST(EnsembleFit, ThreeSizesAreFittedWeighted) {

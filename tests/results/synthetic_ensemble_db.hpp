@@ -4,8 +4,9 @@
 // (so the results columns from the samples are computed at record time): R/d 4 and 8, Cv
 // 0.25 .. 3 in steps of 0.25, Vavg_err 0.01 everywhere.
 // - Forward: Vavg 0.05 below the jump, 0.35 above, the jump at synthetic_forward_Cv(R/d,
-//   seed); every ordered forward run's samples step from 0.05 to 0.35 at
-//   synthetic_order_time(seed) (then measured over 50 .. 100 s).
+//   seed); the first ordered run's samples step from 0.05 to 0.35 at
+//   synthetic_order_time(seed) (then measured over 50 .. 100 s): it orders; the later ones,
+//   from a rotating parent, step from 0.2 to 0.35 then (a relaxation, not an ordering).
 // - Backward, R/d 4: a jump at synthetic_forward_Cv - 0.5; R/d 8: a gradual decline,
 //   0.35 at and above 1.5 + shift, 0.1 less per 0.25 below, down to 0.05 (shift =
 //   0.25 (seed - 2)): half the plateau (0.175) is crossed at 1.0625 + shift.
@@ -70,6 +71,8 @@ inline void write_synthetic_ensemble_db(const std::string& path, const std::stri
     result.Vavg = synthetic_ensemble_V(R_over_d, node.direction, c, seed);
     result.Vavg_err = 0.01;
     const bool ordered = result.Vavg > 0.3;
+    const bool from_rotating = node.direction == "forward" && c > 0.25 &&
+                               synthetic_ensemble_V(R_over_d, "forward", c - 0.25, seed) > 0.3;
     result.G = ordered ? 0.666 : 0.35;
     result.speed = 1.0;
     result.phase = ordered ? engine::Phase::rotary : engine::Phase::thermal_like;
@@ -82,7 +85,10 @@ inline void write_synthetic_ensemble_db(const std::string& path, const std::stri
       s.t = 0.5 * i;
       noise = 0.95 * noise + 0.01 * uniform();
       if (node.direction == "forward" && ordered)
-        s.V = (s.t < synthetic_order_time(seed) ? 0.05 : 0.35) + 0.002 * uniform();
+        s.V = (s.t >= synthetic_order_time(seed) ? 0.35
+               : from_rotating                   ? 0.2
+                                                 : 0.05) +
+              0.002 * uniform();
       else
         s.V = ordered ? 0.35 + 0.002 * uniform() : result.Vavg + noise;
       s.vtheta = s.V;

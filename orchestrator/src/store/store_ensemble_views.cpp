@@ -160,26 +160,42 @@ ORDER BY study, R_over_d, rule;
 )sql";
 }
 
-// Per study, R/d, direction and Cv of the hysteresis view, over seeds: the runs, how many
-// changed state the branch's way (forward: ordered, backward: disordered; `changed`) and
-// the other way, the mean time of the change (first passage, among the runs that changed)
-// with sd, standard error, min and max, how long the runs were watched (mean of
-// measure_end_s) and how many have a short window.
+// Per study, R/d, direction and Cv of the hysteresis view, over seeds: a first passage
+// into the branch's state (forward: ordered, i.e. rotary or rotary-core; backward: not
+// ordered) from the other one. `runs` counts the runs that started in the other state
+// (their parent's phase; a fresh start is disordered), `changed` those of them that ended
+// in the branch's state with a change of V the branch's way (transition); the mean time of
+// the change among those with sd, standard error, min and max; how long they were watched
+// (mean of measure_end_s: a run that had not changed when it ended is censored there) and
+// how many have a short window. A run that started in the branch's state (a forward run
+// above the jump, from a rotating parent) has nothing to pass into: its change of V is a
+// relaxation, not counted, but `changed_other_way` counts it when it left that state.
 std::string ordering_times_view() {
   return R"sql(
 CREATE VIEW ordering_times AS
-WITH runs AS (
-  SELECT study, R_over_d, direction, Cv, seed, measure_end_s, short_window,
-         CASE WHEN transition = CASE direction WHEN 'backward' THEN 'disorders' ELSE 'orders' END
+WITH branch_runs AS (
+  SELECT h.study, h.R_over_d, h.direction, h.Cv, h.seed, h.measure_end_s, h.short_window,
+         h.transition, h.transition_time_s,
+         h.phase IN ('rotary', 'rotary-core') AS ordered,
+         COALESCE(p.phase IN ('rotary', 'rotary-core'), 0) AS from_ordered,
+         h.direction <> 'backward' AS to_ordered,
+         CASE h.direction WHEN 'backward' THEN 'disorders' ELSE 'orders' END AS to_way
+  FROM hysteresis h
+  JOIN runs r ON r.run_id = h.run_id
+  LEFT JOIN results p ON p.run_id = r.parent_run_id
+  WHERE h.Cv IS NOT NULL),
+passages AS (
+  SELECT study, R_over_d, direction, Cv, seed, from_ordered <> to_ordered AS from_other,
+         CASE WHEN from_ordered <> to_ordered THEN measure_end_s END AS measure_end_s,
+         CASE WHEN from_ordered <> to_ordered THEN short_window END AS short_window,
+         CASE WHEN from_ordered <> to_ordered AND ordered = to_ordered AND transition = to_way
               THEN transition_time_s END AS time_s,
-         transition IS NOT NULL
-           AND transition <> CASE direction WHEN 'backward' THEN 'disorders' ELSE 'orders' END
-           AS other_way
-  FROM hysteresis
-  WHERE Cv IS NOT NULL),
+         from_ordered = to_ordered AND ordered <> to_ordered AS other_way
+  FROM branch_runs),
 t AS (
-  SELECT *, AVG(time_s) OVER (PARTITION BY study, R_over_d, direction, Cv) AS m_time_s FROM runs)
-SELECT study, R_over_d, direction, Cv, COUNT(*) AS runs, COUNT(time_s) AS changed,
+  SELECT *, AVG(time_s) OVER (PARTITION BY study, R_over_d, direction, Cv) AS m_time_s
+  FROM passages)
+SELECT study, R_over_d, direction, Cv, SUM(from_other) AS runs, COUNT(time_s) AS changed,
        SUM(other_way) AS changed_other_way, )sql" +
          seed_statistics("time_s", "time_s") + R"sql(,
        AVG(measure_end_s) AS watched_s, SUM(short_window) AS short_windows
