@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace sweep::results {
@@ -122,15 +123,28 @@ std::string branch_style(const LoopBranch& branch, int colour) {
 }
 
 // "plot" over every branch, one data block each, in the branch's colour and line style.
+// With several seeds the key names each size and direction once ("..., 4 seeds"), not each
+// seed's branch: they share colour and style, and a key of every branch would hide the loops.
 std::string plot_branches(const std::vector<LoopBranch>& branches, const Figure& figure,
                           const std::string& columns) {
   const std::map<double, int> colours = colour_per_size(branches);
+  std::map<std::pair<double, std::string>, int> seeds_per_line;
+  for (const LoopBranch& b : branches) ++seeds_per_line[{b.R_over_d, b.direction}];
+  const bool seeds = several_seeds(branches);
+  std::set<std::pair<double, std::string>> titled;
   std::ostringstream gp;
   gp << "plot ";
   for (std::size_t i = 0; i < branches.size(); ++i) {
+    const LoopBranch& b = branches[i];
+    const std::pair<double, std::string> line{b.R_over_d, b.direction};
+    std::string title = "notitle";
+    if (!seeds)
+      title = "title " + gnuplot_text(figure.series[i].title);
+    else if (titled.insert(line).second)
+      title = "title " + gnuplot_text(branch_title(b, false) + ", " +
+                                      std::to_string(seeds_per_line.at(line)) + " seeds");
     gp << (i ? ", \\\n     " : "") << "data index " << i << " using " << columns
-       << branch_style(branches[i], colours.at(branches[i].R_over_d)) << " title "
-       << gnuplot_text(figure.series[i].title);
+       << branch_style(b, colours.at(b.R_over_d)) << " " << title;
   }
   return gp.str();
 }
@@ -151,7 +165,8 @@ std::optional<Figure> hysteresis_loop_figure(const std::vector<LoopBranch>& bran
   std::ostringstream gp;
   gp << "set xlabel 'C_v [Pa s]'\n"
      << "set ylabel 'V_{avg}  (order parameter, units of (βR)^{1/2})'\n"
-     << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv << "set key top right\n"
+     << log_scale_if_wide("x", all_Cv(branches)) << kMarginsAroundCv
+     << "set key top left\n"  // V rises with Cv: the upper left is empty
      << "set yrange [0:*]\n"
      << plot_branches(branches, figure, "1:2:3 with yerrorlines") << "\n";
   figure.gnuplot = gp.str();

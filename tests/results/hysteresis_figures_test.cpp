@@ -93,6 +93,36 @@ TEST(HysteresisFigures, LoopFigurePlotsVavgWithItsErrorBars) {
   }
 }
 
+TEST(HysteresisFigures, LoopKeyNamesEachSizeAndDirectionOnceOverSeeds) {
+  // One seed: each branch in the key.
+  const auto one = hysteresis_loop_figure(known_branches(), "s");
+  EXPECT_NE(one->gnuplot.find("title 'R/d = 4, forward'"), std::string::npos) << one->gnuplot;
+  EXPECT_NE(one->gnuplot.find("title 'R/d = 4, backward'"), std::string::npos);
+  EXPECT_EQ(one->gnuplot.find("notitle"), std::string::npos);
+  // Three seeds: "R/d = 4, forward, 3 seeds" once per size and direction, the rest untitled;
+  // the data blocks still name each seed's branch.
+  std::vector<LoopBranch> seeds;
+  for (std::int64_t seed = 1; seed <= 3; ++seed)
+    for (LoopBranch b : known_branches()) {
+      b.seed = seed;
+      seeds.push_back(b);
+    }
+  const auto three = hysteresis_loop_figure(seeds, "s");
+  const std::string& gp = three->gnuplot;
+  for (const char* title :
+       {"title 'R/d = 4, forward, 3 seeds'", "title 'R/d = 4, backward, 3 seeds'"}) {
+    const std::size_t at = gp.find(title);
+    EXPECT_NE(at, std::string::npos) << gp;
+    EXPECT_EQ(gp.find(title, at + 1), std::string::npos) << "once: " << title;
+  }
+  std::size_t untitled = 0;
+  for (std::size_t at = gp.find("notitle"); at != std::string::npos;
+       at = gp.find("notitle", at + 1))
+    ++untitled;
+  EXPECT_EQ(untitled, 4u);
+  EXPECT_EQ(three->series[2].title, "R/d = 4, forward, seed 2");
+}
+
 // Sizes with a forward and a backward point at Cv = c (R/d)^-1 (times 1 + wobble).
 std::vector<SizeCriticalPoints> sizes_on_a_power_law(const std::vector<double>& R_over_d,
                                                      double wobble) {
