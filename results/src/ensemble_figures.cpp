@@ -240,7 +240,8 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
        << gnuplot_text(figure.series[index].title) << ", \
      data index "
        << index
-       << " using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt "
+       << " using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc "
+          "lt "
        << colours.at(key.second) << " notitle";
     first = false;
   }
