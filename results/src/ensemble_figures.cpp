@@ -237,12 +237,9 @@ std::optional<Figure> ordering_time_figure(const ResultsDatabase& db, const std:
     gp << (first ? "" : ", \\\n     ") << "data index " << index
        << " using 1:2:3 with yerrorlines lc " << colours.at(key.second)
        << (forward ? " dt 1 pt 7" : " dt 2 pt 6") << " title "
-       << gnuplot_text(figure.series[index].title) << ", \
-     data index "
-       << index
-       << " using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc "
-          "lt "
-       << colours.at(key.second) << " notitle";
+       << gnuplot_text(figure.series[index].title) << ", \\\n     data index " << index
+       << " using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8"
+       << " font ',7' tc lt " << colours.at(key.second) << " notitle";
     first = false;
   }
   gp << "\n";

@@ -14,12 +14,20 @@ set ylabel 'time to change state [s]'
 set offsets graph 0.05, graph 0.05, 0, 0
 set key top right
 set yrange [0:*]
-plot data index 4 using 1:2:3 with yerrorlines lc 1 dt 2 pt 6 title 'R/d = 29.4, backward',      data index 4 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 1 notitle, \
-     data index 5 using 1:2:3 with yerrorlines lc 2 dt 2 pt 6 title 'R/d = 37.3, backward',      data index 5 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 2 notitle, \
-     data index 6 using 1:2:3 with yerrorlines lc 3 dt 2 pt 6 title 'R/d = 41.1, backward',      data index 6 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 3 notitle, \
-     data index 7 using 1:2:3 with yerrorlines lc 4 dt 2 pt 6 title 'R/d = 53, backward',      data index 7 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 4 notitle, \
-     data index 0 using 1:2:3 with yerrorlines lc 1 dt 1 pt 7 title 'R/d = 29.4, forward',      data index 0 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 1 notitle, \
-     data index 1 using 1:2:3 with yerrorlines lc 2 dt 1 pt 7 title 'R/d = 37.3, forward',      data index 1 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 2 notitle, \
-     data index 2 using 1:2:3 with yerrorlines lc 3 dt 1 pt 7 title 'R/d = 41.1, forward',      data index 2 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 3 notitle, \
-     data index 3 using 1:2:3 with yerrorlines lc 4 dt 1 pt 7 title 'R/d = 53, forward',      data index 3 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 4 notitle
+plot data index 4 using 1:2:3 with yerrorlines lc 1 dt 2 pt 6 title 'R/d = 29.4, backward', \
+     data index 4 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 1 notitle, \
+     data index 5 using 1:2:3 with yerrorlines lc 2 dt 2 pt 6 title 'R/d = 37.3, backward', \
+     data index 5 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 2 notitle, \
+     data index 6 using 1:2:3 with yerrorlines lc 3 dt 2 pt 6 title 'R/d = 41.1, backward', \
+     data index 6 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 3 notitle, \
+     data index 7 using 1:2:3 with yerrorlines lc 4 dt 2 pt 6 title 'R/d = 53, backward', \
+     data index 7 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 4 notitle, \
+     data index 0 using 1:2:3 with yerrorlines lc 1 dt 1 pt 7 title 'R/d = 29.4, forward', \
+     data index 0 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 1 notitle, \
+     data index 1 using 1:2:3 with yerrorlines lc 2 dt 1 pt 7 title 'R/d = 37.3, forward', \
+     data index 1 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 2 notitle, \
+     data index 2 using 1:2:3 with yerrorlines lc 3 dt 1 pt 7 title 'R/d = 41.1, forward', \
+     data index 2 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 3 notitle, \
+     data index 3 using 1:2:3 with yerrorlines lc 4 dt 1 pt 7 title 'R/d = 53, forward', \
+     data index 3 using 1:2:(sprintf('%d/%d', int($4), int($5))) with labels offset 0, 0.8 font ',7' tc lt 4 notitle
 unset output
