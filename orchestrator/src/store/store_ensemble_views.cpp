@@ -176,21 +176,21 @@ CREATE VIEW ordering_times AS
 WITH branch_runs AS (
   SELECT h.study, h.R_over_d, h.direction, h.Cv, h.seed, h.measure_end_s, h.short_window,
          h.transition, h.transition_time_s,
-         h.phase IN ('rotary', 'rotary-core') AS ordered,
-         COALESCE(p.phase IN ('rotary', 'rotary-core'), 0) AS from_ordered,
-         h.direction <> 'backward' AS to_ordered,
-         CASE h.direction WHEN 'backward' THEN 'disorders' ELSE 'orders' END AS to_way
+         COALESCE(p.phase IN ('rotary', 'rotary-core'), 0) <> (h.direction <> 'backward')
+           AS from_other,
+         (h.phase IN ('rotary', 'rotary-core')) = (h.direction <> 'backward') AS in_branch_state,
+         CASE h.direction WHEN 'backward' THEN 'disorders' ELSE 'orders' END AS branch_way
   FROM hysteresis h
   JOIN runs r ON r.run_id = h.run_id
   LEFT JOIN results p ON p.run_id = r.parent_run_id
   WHERE h.Cv IS NOT NULL),
 passages AS (
-  SELECT study, R_over_d, direction, Cv, seed, from_ordered <> to_ordered AS from_other,
-         CASE WHEN from_ordered <> to_ordered THEN measure_end_s END AS measure_end_s,
-         CASE WHEN from_ordered <> to_ordered THEN short_window END AS short_window,
-         CASE WHEN from_ordered <> to_ordered AND ordered = to_ordered AND transition = to_way
+  SELECT study, R_over_d, direction, Cv, seed, from_other,
+         CASE WHEN from_other THEN measure_end_s END AS measure_end_s,
+         CASE WHEN from_other THEN short_window END AS short_window,
+         CASE WHEN from_other AND in_branch_state AND transition = branch_way
               THEN transition_time_s END AS time_s,
-         from_ordered = to_ordered AND ordered <> to_ordered AS other_way
+         NOT from_other AND NOT in_branch_state AS other_way
   FROM branch_runs),
 t AS (
   SELECT *, AVG(time_s) OVER (PARTITION BY study, R_over_d, direction, Cv) AS m_time_s
