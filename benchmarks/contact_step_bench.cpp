@@ -8,8 +8,12 @@
 // between two refreshes) of: the engine's held_step() on one thread; a stripped loop over
 // the same full partner lists (contact sums, then thrust, drag, kicks, drift and the
 // largest move in one vectorized pass); the same over half lists (each pair once, added
-// to both particles); and the ratios. Then the rebuild of the bins and the contact list
-// on T threads, in us and in engine steps.
+// to both particles); over the full lists in interleaved blocks of 8 slots, one slot per
+// SIMD lane (compiler-vectorized, and in AVX-512 intrinsics where the CPU has it); and the
+// ratios. Then the rebuild of the bins and the contact list on T threads, in us and in
+// engine steps.
+
+#include <immintrin.h>
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +63,9 @@ struct Plain {
   std::size_t n = 0;
   std::vector<double> x, y, vx, vy, vcx, vcy, bx, by, mobile, weight, mvx, mvy, fx, fy, x2, y2;
   std::vector<std::uint32_t> start, partner, half_start, half;
+  // Full lists in blocks of 8 slots, interleaved: block b's k-th row holds the k-th partner
+  // of each of its slots (the slot itself past its list's end).
+  std::vector<std::uint32_t> block_start, block_rows, block_len;
 };
 
 Plain plain_from(const CrowdParticles& p, const ContactList& contacts) {
@@ -76,6 +83,22 @@ Plain plain_from(const CrowdParticles& p, const ContactList& contacts) {
     s.start.push_back(static_cast<std::uint32_t>(s.partner.size()));
     s.half_start.push_back(static_cast<std::uint32_t>(s.half.size()));
   }
+  s.block_len.assign((s.n + 7) / 8 * 8, 0);
+  for (std::size_t b = 0; b < s.n; b += 8) {
+    s.block_start.push_back(static_cast<std::uint32_t>(s.block_rows.size()));
+    std::uint32_t rows = 0;
+    for (std::size_t l = 0; l < 8 && b + l < s.n; ++l) {
+      s.block_len[b + l] = s.start[b + l + 1] - s.start[b + l];
+      rows = std::max(rows, s.block_len[b + l]);
+    }
+    for (std::uint32_t k = 0; k < rows; ++k)
+      for (std::size_t l = 0; l < 8; ++l) {
+        const std::size_t i = std::min(b + l, s.n - 1);
+        s.block_rows.push_back(k < s.block_len[b + l] ? s.partner[s.start[i] + k]
+                                                      : static_cast<std::uint32_t>(i));
+      }
+  }
+  s.block_start.push_back(static_cast<std::uint32_t>(s.block_rows.size()));
   return s;
 }
 
@@ -135,6 +158,71 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
     s.fx[i] = fx, s.fy[i] = fy;
   }
 }
+
+// Contact sums over the full lists in blocks of 8 slots, one slot per lane, each lane's sum
+// in its list's order (the engine's bits would be kept); the last n mod 8 slots are left out.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void stripped_blocks(
+    Plain& s, const CrowdForceLaw& law, const double* __restrict x, const double* __restrict y) {
+  const std::uint32_t* __restrict rows = s.block_rows.data();
+  const std::uint32_t* __restrict len = s.block_len.data();
+  const double d2 = law.d2, kn = law.kn, d = law.d;
+  for (std::size_t b = 0; b + 8 <= s.n; b += 8) {
+    double fx[8] = {}, fy[8] = {};
+    const std::uint32_t n_rows = (s.block_start[b / 8 + 1] - s.block_start[b / 8]) / 8;
+    const std::uint32_t* row = rows + s.block_start[b / 8];
+    for (std::uint32_t k = 0; k < n_rows; ++k, row += 8) {
+#pragma omp simd
+      for (int l = 0; l < 8; ++l) {
+        const std::uint32_t j = row[l];
+        const double dx = x[b + l] - x[j], dy = y[b + l] - y[j], r2 = dx * dx + dy * dy;
+        const bool touch = k < len[b + l] && r2 < d2 && r2 > 0;
+        const double r = std::sqrt(r2), f = kn * (d - r) / r;
+        fx[l] = touch ? fx[l] + f * dx : fx[l];
+        fy[l] = touch ? fy[l] + f * dy : fy[l];
+      }
+    }
+    for (int l = 0; l < 8; ++l) s.fx[b + l] = fx[l], s.fy[b + l] = fy[l];
+  }
+}
+
+// The same in AVX-512 intrinsics: gathers of the partners' positions, masked sums. GCC 12
+// warns of the undefined source operand inside its own gather and sqrt intrinsics.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("arch=x86-64-v4"))) void stripped_blocks512(Plain& s,
+                                                                  const CrowdForceLaw& law,
+                                                                  const double* __restrict x,
+                                                                  const double* __restrict y) {
+  const std::uint32_t* __restrict rows = s.block_rows.data();
+  const __m512d d2 = _mm512_set1_pd(law.d2), kn = _mm512_set1_pd(law.kn), d = _mm512_set1_pd(law.d),
+                zero = _mm512_setzero_pd();
+  for (std::size_t b = 0; b + 8 <= s.n; b += 8) {
+    __m512d fx = zero, fy = zero;
+    const __m512d xi = _mm512_loadu_pd(x + b), yi = _mm512_loadu_pd(y + b);
+    const __m256i len =
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.block_len.data() + b));
+    const std::uint32_t n_rows = (s.block_start[b / 8 + 1] - s.block_start[b / 8]) / 8;
+    const std::uint32_t* row = rows + s.block_start[b / 8];
+    for (std::uint32_t k = 0; k < n_rows; ++k, row += 8) {
+      const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row));
+      const __mmask8 live = _mm256_cmpgt_epu32_mask(len, _mm256_set1_epi32(static_cast<int>(k)));
+      const __m512d dx = _mm512_sub_pd(xi, _mm512_i32gather_pd(j, x, 8));
+      const __m512d dy = _mm512_sub_pd(yi, _mm512_i32gather_pd(j, y, 8));
+      const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      const __mmask8 touch =
+          live & _mm512_cmp_pd_mask(r2, d2, _CMP_LT_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
+      if (!touch) continue;
+      const __m512d r = _mm512_sqrt_pd(r2);
+      const __m512d f = _mm512_div_pd(_mm512_mul_pd(kn, _mm512_sub_pd(d, r)), r);
+      fx = _mm512_mask_add_pd(fx, touch, fx, _mm512_mul_pd(f, dx));
+      fy = _mm512_mask_add_pd(fy, touch, fy, _mm512_mul_pd(f, dy));
+    }
+    _mm512_storeu_pd(s.fx.data() + b, fx);
+    _mm512_storeu_pd(s.fy.data() + b, fy);
+  }
+}
+
+#pragma GCC diagnostic pop
 
 // Contact sums over the half lists: each pair once, added to both particles.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void stripped_half(
@@ -235,25 +323,45 @@ int main(int argc, char** argv) {
   Plain s = plain_from(saved, contacts);
   const Plain fresh = s;
   const auto reset = [&] { s.x = fresh.x, s.y = fresh.y, s.vx = fresh.vx, s.vy = fresh.vy; };
-  const auto stripped = [&](bool half_list) {
+  enum class Sums { full, half, blocks, blocks512 };
+  const auto stripped = [&](Sums sums) {
     return best_of(reps, kSteps, reset, [&](int step) {
       double* bufs[2][2] = {{s.x.data(), s.y.data()}, {s.x2.data(), s.y2.data()}};
       const auto& in = bufs[step % 2];
       const auto& out = bufs[1 - step % 2];
-      if (half_list)
-        stripped_half(s, law, in[0], in[1]);
-      else
-        stripped_full(s, law, in[0], in[1]);
+      switch (sums) {
+        case Sums::full:
+          stripped_full(s, law, in[0], in[1]);
+          break;
+        case Sums::half:
+          stripped_half(s, law, in[0], in[1]);
+          break;
+        case Sums::blocks:
+          stripped_blocks(s, law, in[0], in[1]);
+          break;
+        case Sums::blocks512:
+          stripped_blocks512(s, law, in[0], in[1]);
+          break;
+      }
       stripped_law_and_drift(s, law, dt, in[0], in[1], out[0], out[1]);
     });
   };
-  const double full = stripped(false), half = stripped(true);
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  const double full = stripped(Sums::full), half = stripped(Sums::half);
+  const double blocks = stripped(Sums::blocks);
+  const double blocks512 = avx512 ? stripped(Sums::blocks512) : 0;
   std::printf("contact step, ns per agent-step (best of %d x %d steps, 1 thread):\n", reps, kSteps);
-  std::printf("  engine held_step      %6.2f\n", engine * per_step);
-  std::printf("  stripped, full lists  %6.2f   engine / stripped %.2fx\n", full * per_step,
+  std::printf("  engine held_step         %6.2f\n", engine * per_step);
+  std::printf("  stripped, full lists     %6.2f   engine / stripped %.2fx\n", full * per_step,
               engine / full);
-  std::printf("  stripped, half lists  %6.2f   engine / stripped %.2fx\n", half * per_step,
+  std::printf("  stripped, half lists     %6.2f   engine / stripped %.2fx\n", half * per_step,
               engine / half);
+  std::printf("  stripped, 8-slot blocks  %6.2f   engine / stripped %.2fx (%.2f rows per slot)\n",
+              blocks * per_step, engine / blocks,
+              static_cast<double>(s.block_rows.size()) / static_cast<double>(s.n));
+  if (avx512)
+    std::printf("  the blocks, AVX-512     %6.2f   engine / stripped %.2fx\n", blocks512 * per_step,
+                engine / blocks512);
 
   // The rebuild: bins (bounding box, sort, permute, windows) and the contact list, from the
   // state after 100 steps' drift (each repetition from a copy of it).

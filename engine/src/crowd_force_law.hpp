@@ -1,8 +1,8 @@
 #pragma once
 // The crowd force law in the notation of docs/model.md "Force law", one pair and one agent
 // at a time (an evaluator in HOOMD-blue's EvaluatorPair style): the SIMD pair loop
-// (crowd_kernel.cpp) and the contact pass (contact_list.cpp) inline these functions, so
-// the law is written once and read here.
+// (crowd_kernel.cpp) and the steps between refreshes (held_step.cpp) inline these
+// functions, so the law is written once and read here.
 //
 //   m dv_i/dt = sum_j F_contact,ij + F_thrust,i + F_drag,i + m g
 //   F_contact,ij = kn (d - r_ij) (r_i - r_j)/r_ij            for 0 < r_ij < d

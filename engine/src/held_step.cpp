@@ -13,13 +13,13 @@ namespace {
 // its first slot), so the per-slot pass runs block by block, its arrays still in L1.
 constexpr std::size_t kBlock = 64;
 
-// The contact force of the pair (i, j) on i, f (r_i - r_j), as (f, dx, dy); false if the
-// pair does not touch. The force on j is its negative, bit for bit: (r_j - r_i)^2 is
-// (r_i - r_j)^2 and f (r_j - r_i) is -(f (r_i - r_j)).
-[[gnu::always_inline]] inline bool contact(const CrowdForceLaw& law, const double* x,
-                                           const double* y, std::size_t i, std::uint32_t j,
+// The contact force of the pair (i, j) on i, f (r_i - r_j), as (f, dx, dy), from i's
+// position (xi, yi); false if the pair does not touch. The force on j is its negative, bit
+// for bit: (r_j - r_i)^2 is (r_i - r_j)^2 and f (r_j - r_i) is -(f (r_i - r_j)).
+[[gnu::always_inline]] inline bool contact(const CrowdForceLaw& law, double xi, double yi,
+                                           const double* x, const double* y, std::uint32_t j,
                                            double& f, double& dx, double& dy) {
-  dx = x[i] - x[j], dy = y[i] - y[j];
+  dx = xi - x[j], dy = yi - y[j];
   const double r2 = dx * dx + dy * dy;
   if (!law.in_contact(r2)) return false;
   f = law.contact_over_r(r2);
@@ -29,17 +29,19 @@ constexpr std::size_t kBlock = 64;
 // Contact sums of the run's first slots over their partners below the run (slots of
 // another thread, whose pairs that thread does not add to this run's sums): added first,
 // so that each sum still runs over its partners in ascending order.
-void add_partners_below(CrowdParticles& p, const ContactList& contacts, const CrowdForceLaw& law,
+void add_partners_below(CrowdParticles& p, const ContactList& contacts, const CrowdForceLaw& law_in,
                         const HeldRun& run) {
+  const CrowdForceLaw law = law_in;  // local copies: the sums' stores cannot alias them
   double* sfx = p.sum_fx.data();
   double* sfy = p.sum_fy.data();
   for (std::size_t s = run.begin; s < run.end && contacts.lowest_partner_from(s) < run.begin; ++s) {
     if (p.mobile[s] == 0) continue;  // walls: the force law does not move them
     double fx = sfx[s], fy = sfy[s];
+    const double xs = run.x[s], ys = run.y[s];
     for (const std::uint32_t* j = contacts.partners_begin(s);
          j != contacts.partners_end(s) && *j < run.begin; ++j) {
       double f, dx, dy;
-      if (!contact(law, run.x, run.y, s, *j, f, dx, dy)) continue;
+      if (!contact(law, xs, ys, run.x, run.y, *j, f, dx, dy)) continue;
       fx += f * dx;
       fy += f * dy;
     }
@@ -52,16 +54,20 @@ void add_partners_below(CrowdParticles& p, const ContactList& contacts, const Cr
 // run (a partner beyond it adds the pair itself, in add_partners_below()). The sums of
 // [begin, end) are then complete. Not cloned: without FMA contraction the sums keep the
 // bits of f dx added one by one.
-void add_partners_above(CrowdParticles& p, const ContactList& contacts, const CrowdForceLaw& law,
+void add_partners_above(CrowdParticles& p, const ContactList& contacts, const CrowdForceLaw& law_in,
                         const HeldRun& run, std::size_t begin, std::size_t end) {
+  const CrowdForceLaw law = law_in;  // local copies: the sums' stores cannot alias them
+  const double* const x = run.x;
+  const double* const y = run.y;
   double* __restrict sfx = p.sum_fx.data();
   double* __restrict sfy = p.sum_fy.data();
   const auto run_end = static_cast<std::uint32_t>(run.end);
   for (std::size_t s = begin; s < end; ++s) {
     double fx = sfx[s], fy = sfy[s];
+    const double xs = x[s], ys = y[s];
     for (const std::uint32_t* j = contacts.partners_above(s); j != contacts.partners_end(s); ++j) {
       double f, dx, dy;
-      if (!contact(law, run.x, run.y, s, *j, f, dx, dy)) continue;
+      if (!contact(law, xs, ys, x, y, *j, f, dx, dy)) continue;
       fx += f * dx;
       fy += f * dy;
       if (*j < run_end) {
