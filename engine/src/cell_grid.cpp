@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "kernel_clones.hpp"
 #include "sweep/engine/errors.hpp"
 
 namespace sweep::engine {
@@ -89,47 +90,75 @@ void CellGrid::sort_into_cells(CrowdParticles& particles, WorkerTeam& team) {
   particles.permute(order, team);
 }
 
+namespace {
+
+// A bound moves by a few slots from one particle to the next, back and forth (the
+// half-widths vary with each particle's y): counted, branch-free and in SIMD lanes, among
+// the kNear slots around the last one, and walked only where it lies outside them. The first
+// slot in [first, last) with bx >= key (kStrict: bx > key); bx ascending there.
+constexpr std::uint32_t kNear = 16;
+
+template <bool kStrict>
+[[gnu::always_inline]] inline std::uint32_t bound_near(const double* bx, std::uint32_t p,
+                                                       std::uint32_t first, std::uint32_t last,
+                                                       double key) {
+  if (p >= first + kNear / 2 && p + kNear / 2 <= last) {
+    const double* near = bx + p - kNear / 2;
+    std::uint32_t below = 0;
+#pragma omp simd reduction(+ : below)
+    for (std::uint32_t k = 0; k < kNear; ++k)
+      below += (kStrict ? near[k] <= key : near[k] < key) ? 1u : 0u;
+    if (below > 0 && below < kNear) return p - kNear / 2 + below;
+  }
+  while (p > first && (kStrict ? bx[p - 1] > key : bx[p - 1] >= key)) --p;
+  while (p < last && (kStrict ? bx[p] <= key : bx[p] < key)) ++p;
+  return p;
+}
+
+// The windows of the slots of one row, from its slots' half-widths in the two rows above
+// (halves[q][s - first], computed by the caller): comparisons only, so every clone finds
+// the same slots. row_begin[k] is the first slot of row `row` + k (k = 0 .. 3); a row above
+// the grid has none.
+SWEEP_KERNEL_CLONES void windows_of_row(const double* bx, const std::uint32_t* row_begin,
+                                        const bool* above_exists, const double* const* halves,
+                                        double reach, std::uint32_t* window) {
+  const std::uint32_t first = row_begin[0], last = row_begin[1];
+  std::uint32_t own = first, lo[2] = {row_begin[1], row_begin[2]}, hi[2] = {lo[0], lo[1]};
+  for (std::uint32_t s = first; s < last; ++s) {
+    std::uint32_t* w = window + CellGrid::kWindows * s;
+    own = bound_near<true>(bx, own > s + 1 ? own : s + 1, s + 1, last, bx[s] + reach);
+    w[0] = own;
+    for (int q = 0; q < 2; ++q) {
+      if (!above_exists[q]) continue;
+      const std::uint32_t a = row_begin[1 + q], b = row_begin[2 + q];
+      const double half = halves[q][s - first];
+      lo[q] = bound_near<false>(bx, lo[q], a, b, bx[s] - half);
+      const std::uint32_t up = bound_near<true>(bx, hi[q], a, b, bx[s] + half);
+      hi[q] = up > lo[q] ? up : lo[q];
+      w[1 + 2 * q] = lo[q];
+      w[2 + 2 * q] = half > 0 ? hi[q] : lo[q];
+    }
+  }
+}
+
+}  // namespace
+
 // Windows: in the own row, the particles after s up to reach in binned x; in a row above,
 // those within the half-width that reach leaves over the gap dy from s to the row's edge.
-// Rows are sorted by bx, so each bound is found by walking from the previous particle's.
+// Rows are sorted by bx, so each bound is found from the previous particle's.
 void CellGrid::find_windows(const CrowdParticles& particles, double reach, WorkerTeam& team) {
   window.assign(kWindows * particles.size(), 0);
   const std::vector<double>&bx = particles.bx, &by = particles.by;
-  const auto row_begin = [&](int row) { return start[static_cast<std::size_t>(row) * nx]; };
-  // A bound moves by a few slots from one particle to the next, back and forth (the
-  // half-widths vary with each particle's y): counted, branch-free, among the kNear slots
-  // around the last one, and walked only where it lies outside them.
-  constexpr std::uint32_t kNear = 16;
-  const auto lower = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
-    if (p >= first + kNear / 2 && p + kNear / 2 <= last) {
-      const double* near = bx.data() + p - kNear / 2;
-      std::uint32_t below = 0;
-      for (std::uint32_t k = 0; k < kNear; ++k) below += near[k] < key ? 1 : 0;
-      if (below > 0 && below < kNear) return p - kNear / 2 + below;
-    }
-    while (p > first && bx[p - 1] >= key) --p;  // first slot with bx >= key
-    while (p < last && bx[p] < key) ++p;
-    return p;
-  };
-  const auto upper = [&](std::uint32_t p, std::uint32_t first, std::uint32_t last, double key) {
-    if (p >= first + kNear / 2 && p + kNear / 2 <= last) {
-      const double* near = bx.data() + p - kNear / 2;
-      std::uint32_t below = 0;
-      for (std::uint32_t k = 0; k < kNear; ++k) below += near[k] <= key ? 1 : 0;
-      if (below > 0 && below < kNear) return p - kNear / 2 + below;
-    }
-    while (p > first && bx[p - 1] > key) --p;  // first slot with bx > key
-    while (p < last && bx[p] <= key) ++p;
-    return p;
+  const auto row_begin = [&](int row) {
+    return start[static_cast<std::size_t>(std::min(row, ny)) * nx];
   };
   team.run(static_cast<std::size_t>(ny), [&](int, std::size_t row_first, std::size_t row_end) {
     std::vector<double> halves[2];  // of the row's slots, in the two rows above
     for (int row = static_cast<int>(row_first); row < static_cast<int>(row_end); ++row) {
       const std::uint32_t first = row_begin(row), last = row_begin(row + 1);
-      std::uint32_t own = first, lo[2] = {0, 0}, hi[2] = {0, 0};
       for (int q = 0; q < 2; ++q) {
-        if (row + 1 + q < ny) lo[q] = hi[q] = row_begin(row + 1 + q);
-        // First, apart from the walks: their square roots are then off the walks' chain.
+        // Apart from the walks, and not in a clone: FMA contraction would change the
+        // half-widths, the windows and so the lanes of the pair loop.
         halves[q].resize(last - first);
         const double edge = y0 + (row + 1 + q) * side;
         for (std::uint32_t s = first; s < last; ++s) {
@@ -137,21 +166,10 @@ void CellGrid::find_windows(const CrowdParticles& particles, double reach, Worke
           halves[q][s - first] = std::sqrt(std::max(0.0, reach * reach - gap * gap));
         }
       }
-      for (std::uint32_t s = first; s < last; ++s) {
-        std::uint32_t* w = window.data() + kWindows * s;
-        own = upper(std::max(own, s + 1), s + 1, last, bx[s] + reach);
-        w[0] = own;
-        for (int q = 0; q < 2; ++q) {
-          const int above = row + 1 + q;
-          if (above >= ny) continue;
-          const std::uint32_t a = row_begin(above), b = row_begin(above + 1);
-          const double half = halves[q][s - first];
-          lo[q] = lower(lo[q], a, b, bx[s] - half);
-          hi[q] = std::max(lo[q], upper(hi[q], a, b, bx[s] + half));
-          w[1 + 2 * q] = lo[q];
-          w[2 + 2 * q] = half > 0 ? hi[q] : lo[q];
-        }
-      }
+      const std::uint32_t begins[4] = {first, last, row_begin(row + 2), row_begin(row + 3)};
+      const bool exists[2] = {row + 1 < ny, row + 2 < ny};
+      const double* half_widths[2] = {halves[0].data(), halves[1].data()};
+      windows_of_row(bx.data(), begins, exists, half_widths, reach, window.data());
     }
   });
 }
