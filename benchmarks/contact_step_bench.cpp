@@ -346,7 +346,8 @@ int main(int argc, char** argv) {
       stripped_law_and_drift(s, law, dt, in[0], in[1], out[0], out[1]);
     });
   };
-  const bool avx512 = __builtin_cpu_supports("avx512f");
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
   const double full = stripped(Sums::full), half = stripped(Sums::half);
   const double blocks = stripped(Sums::blocks);
   const double blocks512 = avx512 ? stripped(Sums::blocks512) : 0;
