@@ -323,34 +323,22 @@ int main(int argc, char** argv) {
   Plain s = plain_from(saved, contacts);
   const Plain fresh = s;
   const auto reset = [&] { s.x = fresh.x, s.y = fresh.y, s.vx = fresh.vx, s.vy = fresh.vy; };
-  enum class Sums { full, half, blocks, blocks512 };
-  const auto stripped = [&](Sums sums) {
+  // Each variant's contact sums, then the same per-agent pass.
+  using ContactSums = void (*)(Plain&, const CrowdForceLaw&, const double*, const double*);
+  const auto stripped = [&](ContactSums sums) {
     return best_of(reps, kSteps, reset, [&](int step) {
       double* bufs[2][2] = {{s.x.data(), s.y.data()}, {s.x2.data(), s.y2.data()}};
       const auto& in = bufs[step % 2];
       const auto& out = bufs[1 - step % 2];
-      switch (sums) {
-        case Sums::full:
-          stripped_full(s, law, in[0], in[1]);
-          break;
-        case Sums::half:
-          stripped_half(s, law, in[0], in[1]);
-          break;
-        case Sums::blocks:
-          stripped_blocks(s, law, in[0], in[1]);
-          break;
-        case Sums::blocks512:
-          stripped_blocks512(s, law, in[0], in[1]);
-          break;
-      }
+      sums(s, law, in[0], in[1]);
       stripped_law_and_drift(s, law, dt, in[0], in[1], out[0], out[1]);
     });
   };
   const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
-  const double full = stripped(Sums::full), half = stripped(Sums::half);
-  const double blocks = stripped(Sums::blocks);
-  const double blocks512 = avx512 ? stripped(Sums::blocks512) : 0;
+  const double full = stripped(stripped_full), half = stripped(stripped_half);
+  const double blocks = stripped(stripped_blocks);
+  const double blocks512 = avx512 ? stripped(stripped_blocks512) : 0;
   std::printf("contact step, ns per agent-step (best of %d x %d steps, 1 thread):\n", reps, kSteps);
   std::printf("  engine held_step         %6.2f\n", engine * per_step);
   std::printf("  stripped, full lists     %6.2f   engine / stripped %.2fx\n", full * per_step,
