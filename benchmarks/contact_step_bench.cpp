@@ -65,7 +65,7 @@ struct Plain {
   std::vector<std::uint32_t> start, partner, half_start, half;
   // Full lists in blocks of 8 slots, interleaved: block b's k-th row holds the k-th partner
   // of each of its slots (the slot itself past its list's end).
-  std::vector<std::uint32_t> block_start, block_rows, block_len;
+  std::vector<std::uint32_t> block_start, block_rows;
 };
 
 Plain plain_from(const CrowdParticles& p, const ContactList& contacts) {
@@ -83,20 +83,14 @@ Plain plain_from(const CrowdParticles& p, const ContactList& contacts) {
     s.start.push_back(static_cast<std::uint32_t>(s.partner.size()));
     s.half_start.push_back(static_cast<std::uint32_t>(s.half.size()));
   }
-  s.block_len.assign((s.n + 7) / 8 * 8, 0);
-  for (std::size_t b = 0; b < s.n; b += 8) {
+  for (std::size_t b = 0; b + 8 <= s.n; b += 8) {  // full blocks: the last n mod 8 left out
     s.block_start.push_back(static_cast<std::uint32_t>(s.block_rows.size()));
     std::uint32_t rows = 0;
-    for (std::size_t l = 0; l < 8 && b + l < s.n; ++l) {
-      s.block_len[b + l] = s.start[b + l + 1] - s.start[b + l];
-      rows = std::max(rows, s.block_len[b + l]);
-    }
+    for (std::size_t l = 0; l < 8; ++l) rows = std::max(rows, s.start[b + l + 1] - s.start[b + l]);
     for (std::uint32_t k = 0; k < rows; ++k)
-      for (std::size_t l = 0; l < 8; ++l) {
-        const std::size_t i = std::min(b + l, s.n - 1);
-        s.block_rows.push_back(k < s.block_len[b + l] ? s.partner[s.start[i] + k]
-                                                      : static_cast<std::uint32_t>(i));
-      }
+      for (std::size_t i = b; i < b + 8; ++i)
+        s.block_rows.push_back(s.start[i] + k < s.start[i + 1] ? s.partner[s.start[i] + k]
+                                                               : static_cast<std::uint32_t>(i));
   }
   s.block_start.push_back(static_cast<std::uint32_t>(s.block_rows.size()));
   return s;
@@ -164,7 +158,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void stripped_blocks(
     Plain& s, const CrowdForceLaw& law, const double* __restrict x, const double* __restrict y) {
   const std::uint32_t* __restrict rows = s.block_rows.data();
-  const std::uint32_t* __restrict len = s.block_len.data();
+  const std::uint32_t* __restrict start = s.start.data();
   const double d2 = law.d2, kn = law.kn, d = law.d;
   for (std::size_t b = 0; b + 8 <= s.n; b += 8) {
     double fx[8] = {}, fy[8] = {};
@@ -175,7 +169,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
       for (int l = 0; l < 8; ++l) {
         const std::uint32_t j = row[l];
         const double dx = x[b + l] - x[j], dy = y[b + l] - y[j], r2 = dx * dx + dy * dy;
-        const bool touch = k < len[b + l] && r2 < d2 && r2 > 0;
+        const bool touch = start[b + l] + k < start[b + l + 1] && r2 < d2 && r2 > 0;
         const double r = std::sqrt(r2), f = kn * (d - r) / r;
         fx[l] = touch ? fx[l] + f * dx : fx[l];
         fy[l] = touch ? fy[l] + f * dy : fy[l];
@@ -199,8 +193,10 @@ __attribute__((target("arch=x86-64-v4"))) void stripped_blocks512(Plain& s,
   for (std::size_t b = 0; b + 8 <= s.n; b += 8) {
     __m512d fx = zero, fy = zero;
     const __m512d xi = _mm512_loadu_pd(x + b), yi = _mm512_loadu_pd(y + b);
-    const __m256i len =
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.block_len.data() + b));
+    // Each lane's list length, start[i + 1] - start[i].
+    const auto* begin = reinterpret_cast<const __m256i*>(s.start.data() + b);
+    const auto* end = reinterpret_cast<const __m256i*>(s.start.data() + b + 1);
+    const __m256i len = _mm256_sub_epi32(_mm256_loadu_si256(end), _mm256_loadu_si256(begin));
     const std::uint32_t n_rows = (s.block_start[b / 8 + 1] - s.block_start[b / 8]) / 8;
     const std::uint32_t* row = rows + s.block_start[b / 8];
     for (std::uint32_t k = 0; k < n_rows; ++k, row += 8) {

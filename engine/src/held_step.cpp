@@ -32,16 +32,18 @@ constexpr std::size_t kBlock = 64;
 void add_partners_below(CrowdParticles& p, const ContactList& contacts, const CrowdForceLaw& law_in,
                         const HeldRun& run) {
   const CrowdForceLaw law = law_in;  // local copies: the sums' stores cannot alias them
+  const double* const x = run.x;
+  const double* const y = run.y;
   double* sfx = p.sum_fx.data();
   double* sfy = p.sum_fy.data();
   for (std::size_t s = run.begin; s < run.end && contacts.lowest_partner_from(s) < run.begin; ++s) {
     if (p.mobile[s] == 0) continue;  // walls: the force law does not move them
     double fx = sfx[s], fy = sfy[s];
-    const double xs = run.x[s], ys = run.y[s];
+    const double xs = x[s], ys = y[s];
     for (const std::uint32_t* j = contacts.partners_begin(s);
          j != contacts.partners_end(s) && *j < run.begin; ++j) {
       double f, dx, dy;
-      if (!contact(law, xs, ys, run.x, run.y, *j, f, dx, dy)) continue;
+      if (!contact(law, xs, ys, x, y, *j, f, dx, dy)) continue;
       fx += f * dx;
       fy += f * dy;
     }
