@@ -16,6 +16,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 
 sweep = sys.argv[1]
@@ -49,8 +50,11 @@ def check(condition, what):
 
 
 def get(url, timeout=20):
-    with urllib.request.urlopen(url, timeout=timeout) as response:
-        return response.status, response.read()
+    try:
+        with urllib.request.urlopen(url, timeout=timeout) as response:
+            return response.status, response.read()
+    except urllib.error.HTTPError as error:  # 404 and 500 are answers too
+        return error.code, error.read()
 
 
 def browser(workdir, *args):
@@ -133,6 +137,12 @@ def main(workdir):
             page = get(base + "run/" + ids[0])[1].decode()
             check('id="config"' in page and "&quot;model&quot;" in page, "run page: config_json")
             check("sweep_version" in page, "run page: its provenance")
+
+        # What the database does not hold is "not found", not an empty page or a 500.
+        for path in ("study/no-such-study", "run/0123456789abcdef",
+                     "figure/serve-test/no-such-figure.svg", "figure/no-such-study/loops.svg"):
+            code, body = get(base + path)
+            check(code == 404, f"/{path}: 404, got {code} {body[:80]!r}")
 
         # A parameter filter: the two branches' runs at Cv = 0.02 (registered, any status).
         page = get(base + "runs?study=serve-test&Cv=0.02")[1].decode()
