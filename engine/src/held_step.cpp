@@ -85,7 +85,10 @@ void add_partners_above(CrowdParticles& p, const ContactList& contacts, const Cr
 // loop so that it vectorizes: thrust, drag toward the held v_c and the contact sums (reset
 // to zero; walls' are left out, as they were never summed), then the second half kick of
 // this step and, with `drift`, the first of the next and the drift. Returns the largest
-// squared move from the binning positions, NaN if any is NaN (0 without `drift`).
+// squared move from the binning positions, NaN if any is NaN (0 without `drift`). The
+// accelerations are stored only without `drift`, the last step of a call: a step that drifts
+// has used them in both of its kicks, and nothing reads them before the next force
+// evaluation overwrites them but the state a call leaves.
 SWEEP_KERNEL_CLONES double law_kick_drift(CrowdParticles& p, std::size_t begin, std::size_t end,
                                           const CrowdForceLaw& law_in, const HeldRun& run,
                                           bool drift) {
@@ -123,7 +126,6 @@ SWEEP_KERNEL_CLONES double law_kick_drift(CrowdParticles& p, std::size_t begin, 
     const double fcx = mobile[s] != 0 ? sfx[s] : 0.0, fcy = mobile[s] != 0 ? sfy[s] : 0.0;
     double a_x, a_y;
     law.acceleration(vx[s], vy[s], vcx[s], vcy[s], fcx, fcy, mobile[s], a_x, a_y);
-    ax[s] = a_x, ay[s] = a_y;
     sfx[s] = sfy[s] = 0;
     double v_x = vx[s], v_y = vy[s];
     v_x += half * a_x;  // the second half kick of this step ...
