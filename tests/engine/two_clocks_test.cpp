@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -139,6 +140,30 @@ TEST(TwoClocks, NoContactIsMissedBetweenRebuildsAtHighSpeed) {
   }
   EXPECT_GT(sim.rebuilds(), 100);
   EXPECT_LT(worst, 6e-3);
+}
+
+// The skin decides only when the bins and lists are rebuilt, and so the order of the sums:
+// at 0.1 m and at 0.4 m a fast crowd follows the same trajectory but for round-off (grown
+// by the chaos of the contacts), exact and held alike. A contact list that reached too
+// short misses contacts: reaching d + skin/2 instead of d + skin moved agents by 0.3 m here.
+TEST(TwoClocks, TheSkinChangesTheTrajectoryOnlyByRoundOff) {
+  for (const int k : {1, 20}) {
+    SimulationParams p = crowd(12, 3);
+    p.arena.v0 = 2.0;
+    ParticleState end[2];
+    for (int a = 0; a < 2; ++a) {
+      p.skin = a == 0 ? 0.1 : 0.4;
+      Simulation sim = start(p, k);
+      sim.advance(1000);
+      EXPECT_GE(sim.rebuilds(), 5) << "skin " << p.skin << ", k = " << k;
+      end[a] = sim.state();
+    }
+    double worst = 0;
+    for (std::size_t i = 0; i < end[0].n_agents; ++i)
+      worst = std::max(worst, (end[0].r[i] - end[1].r[i]).norm());
+    EXPECT_GT(worst, 0.0) << "k = " << k << ": the sums' order should differ";
+    EXPECT_LT(worst, 1e-6) << "k = " << k;  // 4e-9 (k = 1) and 7e-9 m (k = 20) measured
+  }
 }
 
 TEST(TwoClocks, ThreadCountDoesNotChangeTheResult) {
