@@ -39,6 +39,14 @@ std::array<double, 4> agent_sums(const ParticleState& s) {
   return sum;
 }
 
+// The largest distance between an agent's positions in two states of the same crowd.
+double largest_distance(const ParticleState& a, const ParticleState& b) {
+  double largest = 0;
+  for (std::size_t i = 0; i < a.n_agents; ++i)
+    largest = std::max(largest, (a.r[i] - b.r[i]).norm());
+  return largest;
+}
+
 Simulation start(const SimulationParams& p, int k, int threads = 1) {
   return Simulation(p.model, p.time_step(), sweep::engine::initial_state(p), threads, p.skin, k);
 }
@@ -150,17 +158,15 @@ TEST(TwoClocks, TheSkinChangesTheTrajectoryOnlyByRoundOff) {
   for (const int k : {1, 20}) {
     SimulationParams p = crowd(12, 3);
     p.arena.v0 = 2.0;
-    ParticleState end[2];
-    for (int a = 0; a < 2; ++a) {
-      p.skin = a == 0 ? 0.1 : 0.4;
+    std::vector<ParticleState> end;
+    for (const double skin : {0.1, 0.4}) {
+      p.skin = skin;
       Simulation sim = start(p, k);
       sim.advance(1000);
-      EXPECT_GE(sim.rebuilds(), 5) << "skin " << p.skin << ", k = " << k;
-      end[a] = sim.state();
+      EXPECT_GE(sim.rebuilds(), 5) << "skin " << skin << ", k = " << k;
+      end.push_back(sim.state());
     }
-    double worst = 0;
-    for (std::size_t i = 0; i < end[0].n_agents; ++i)
-      worst = std::max(worst, (end[0].r[i] - end[1].r[i]).norm());
+    const double worst = largest_distance(end[0], end[1]);
     EXPECT_GT(worst, 0.0) << "k = " << k << ": the sums' order should differ";
     EXPECT_LT(worst, 1e-6) << "k = " << k;  // 4e-9 (k = 1) and 7e-9 m (k = 20) measured
   }
@@ -296,9 +302,7 @@ TEST(TwoClocks, AShortHoldIsASmallPerturbationOfTheExactRun) {
   Simulation exact = start(p, 1), held = start(p, 10);
   exact.advance(200);
   held.advance(200);
-  const ParticleState a = exact.state(), b = held.state();
-  double worst = 0;
-  for (std::size_t i = 0; i < a.n_agents; ++i) worst = std::max(worst, (a.r[i] - b.r[i]).norm());
+  const double worst = largest_distance(exact.state(), held.state());
   EXPECT_GT(worst, 0.0) << "k = 10 is not the exact engine";
   EXPECT_LT(worst, 1e-3 * p.model.d);
 }
