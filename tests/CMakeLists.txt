@@ -28,6 +28,7 @@ sweep_test_binary(engine_tests
   engine/slurry_test.cpp
   engine/grain_contacts_test.cpp
   engine/slurry_walls_test.cpp
+  engine/slurry_two_clocks_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE sweep_engine)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

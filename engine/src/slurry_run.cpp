@@ -159,6 +159,11 @@ void validate(const SlurryControl& c, const ModelParams& model) {
           "must be >= min_turns = " + format_parameter_value(s.min_turns));
   require(c.measurement_turns >= 1, "measurement_turns", c.measurement_turns,
           "must be >= 1 (a window of at least one full turn)");
+  require(c.crowd_interval >= 1 && c.crowd_interval <= kMaxCrowdInterval, "crowd_interval",
+          c.crowd_interval, "must be in [1, " + std::to_string(kMaxCrowdInterval) + "]");
+  require(c.crowd_interval == 1 || !model.grain_contacts(), "crowd_interval", c.crowd_interval,
+          "must be 1 with damped or frictional grains (restitution < 1, friction or "
+          "wall_friction > 0): the grain contact law runs in the exact engine only");
   require(c.delta_blocks >= 1 && c.delta_blocks <= 1000, "delta_blocks", c.delta_blocks,
           "must be in [1, 1000]");
 }
@@ -192,7 +197,8 @@ struct SlurryRun::Impl {
         omega(m.wall_omega),
         turn(turn_time(s, m)),
         steps_per_sample(std::max(1L, std::lround(sample_interval(c, s, m) / time_step(c, m)))),
-        simulation(m, time_step(c, m), std::move(initial), threads, scenario_skin(m)) {
+        simulation(m, time_step(c, m), std::move(initial), threads, scenario_skin(m),
+                   c.crowd_interval) {
     measure_samples = std::max(1L, std::lround(window_length() / sample_time()));
     if (equilibration_length() <= 0 && !(is_drum() && control.steady_state)) begin_window(false);
   }
@@ -257,7 +263,7 @@ struct SlurryRun::Impl {
     ParticleState next = simulation.state();
     if (!feed_and_drain(next, model, *dam)) return;
     simulation = Simulation(model, simulation.dt(), std::move(next), simulation.threads(),
-                            scenario_skin(model));
+                            scenario_skin(model), control.crowd_interval);
   }
 
   SlurrySample measure(const ParticleState& state) const {

@@ -236,6 +236,7 @@ TEST(SlurryControlTable, EveryEntryRejectsAValueOutOfItsRangeWithItsJsonPath) {
       {"delta_blocks", 2000},
       {"depth_bins", 1},
       {"frame_interval", -0.5},
+      {"crowd_interval", 0},
   };
   std::size_t checked = 0;
   for (const SlurryControlParameter& p : slurry_control_table()) {

@@ -9,6 +9,7 @@
 #include "expect_message.hpp"
 #include "scratch_dir.hpp"
 #include "sweep/orchestrator/config/content_hash.hpp"
+#include "sweep/orchestrator/config/parameter_table.hpp"
 #include "sweep/orchestrator/studies/grid_study.hpp"
 #include "sweep/orchestrator/studies/study_kinds.hpp"
 
@@ -155,6 +156,55 @@ TEST(SlurryConfig, FrictionAndRestitutionAreSlurryKeysOffByDefault) {
     EXPECT_NE(std::string(error.what()).find("/model/friction: unknown key"), std::string::npos)
         << error.what();
   }
+}
+
+// The second clock is opt-in for slurries: run.crowd_interval 1 (the exact engine) by
+// default and out of the canonical JSON there, so that exact runs keep their ids; refused
+// with the grain contact law, which runs in the exact engine only.
+TEST(SlurryConfig, CrowdIntervalIsOptInAndLeftOutAtOne) {
+  const auto column = [](const RunConfig& config) {
+    for (const Parameter& p : parameter_table())
+      if (p.name == "crowd_interval") return p.column(config);
+    ADD_FAILURE() << "no crowd_interval column";
+    return ColumnValue{};
+  };
+  const RunConfig plain = parse_run_config(json::parse(kDrum), "d.json");
+  EXPECT_EQ(plain.slurry()->control.crowd_interval, 1);
+  EXPECT_FALSE(canonical_json(plain).at("run").contains("crowd_interval"));
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(column(plain))) << "NULL: exact";
+  json one = json::parse(kDrum);
+  one["run"]["crowd_interval"] = 1;
+  const std::string id = run_identity(plain, "", std::nullopt);
+  EXPECT_EQ(run_identity(parse_run_config(one, "one.json"), "", std::nullopt), id);
+  for (const char* base : {kDrum, kDam}) {
+    json held = json::parse(base);
+    held["run"]["crowd_interval"] = 20;
+    const RunConfig config = parse_run_config(held, "k.json");
+    EXPECT_EQ(config.slurry()->control.crowd_interval, 20);
+    const json canonical = canonical_json(config);
+    EXPECT_EQ(canonical.at("run").at("crowd_interval"), 20);
+    EXPECT_EQ(canonical_json(parse_canonical_config(canonical, "again")), canonical);
+    EXPECT_EQ(std::get<std::int64_t>(column(config)), 20);
+  }
+  json held = json::parse(kDrum);
+  held["run"]["crowd_interval"] = 20;
+  EXPECT_NE(run_identity(parse_run_config(held, "k.json"), "", std::nullopt), id);
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"crowd_interval": 0}})"),
+                 "/run/crowd_interval: = 0: must be a whole number in [1, 100000]");
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"crowd_interval": 20}, "model": {"friction": 0.3}})"),
+                 "/run/crowd_interval: crowd_interval = 20: must be 1 with damped or frictional "
+                 "grains");
+  EXPECT_MESSAGE(
+      error_of(kDrum, R"({"run": {"crowd_interval": 20}, "model": {"restitution": 0.5}})"),
+      "/run/crowd_interval: crowd_interval = 20: must be 1 with damped or frictional grains");
+  EXPECT_EQ(error_of(kDrum, R"({"run": {"crowd_interval": 1}, "model": {"friction": 0.3}})"), "");
+  // A study's runs take it from its run block, and so does --set run.crowd_interval=20.
+  json grid = json::parse(kDrumGrid);
+  grid["run"]["crowd_interval"] = 20;
+  const RunGraph graph = parse_study(grid, "s.json")->expand({});
+  ASSERT_GT(graph.run_count(), 0u);
+  for (const RunNode& node : graph.nodes())
+    EXPECT_EQ(node.config.slurry()->control.crowd_interval, 20);
 }
 
 TEST(SlurryConfig, TheScenarioTypeSaysTheKind) {

@@ -150,6 +150,10 @@ std::map<std::string, Block> build() {
       {"depth_bins", within(2, false, 10000, false, "bins of the drum's depth profiles")},
       {"surface_bins", within(2, false, 10000, false, "bins of the dam's free-surface profile")},
       {"frame_interval", at_least(0, "time between stored trajectory frames")},
+      {"crowd_interval",
+       within(1, false, engine::kMaxCrowdInterval, false,
+              "steps between refreshes of the fluid velocity v_c (docs/model.md, \"Two clocks\"); "
+              "1 with damped or frictional grains")},
       {"delta_blocks",
        within(1, false, 1000, false, "blocks of the window for the error of delta")},
       {"samples_per_turn",

@@ -201,8 +201,10 @@ std::vector<Parameter> build_table() {
       return s.crowd_interval == 1 ? json() : json(s.crowd_interval);
     };
     ci->column = [](const RunConfig& c) -> ColumnValue {
-      if (c.is_slurry()) return std::monostate{};
-      return std::int64_t{c.sim.crowd_interval};
+      if (!c.is_slurry()) return std::int64_t{c.sim.crowd_interval};
+      const int interval = c.slurry()->control.crowd_interval;  // NULL: the exact engine
+      if (interval == 1) return std::monostate{};
+      return std::int64_t{interval};
     };
   }
   return t;
@@ -352,6 +354,18 @@ std::vector<SlurryControlParameter> build_slurry_control_table() {
         1);
   whole(add(slurry_field(&SlurryControl::depth_bins), "depth_bins", "bins", "in [2, 10000]", drum),
         1);
+  // The second clock, opt-in for slurries: left out at 1 so that exact runs keep their ids.
+  {
+    SlurryControlParameter* k =
+        add(slurry_field(&SlurryControl::crowd_interval), "crowd_interval", "steps",
+            "a whole number in [1, " + std::to_string(engine::kMaxCrowdInterval) + "]");
+    whole(k, 1);
+    k->max_whole = engine::kMaxCrowdInterval;
+    k->canonical = [](const RunConfig& c) {
+      const int interval = c.slurry()->control.crowd_interval;
+      return interval == 1 ? json() : json(interval);
+    };
+  }
   // Frames change no result; left out at 0 so that runs without them keep their ids.
   add(slurry_field(&SlurryControl::frame_interval), "frame_interval", "s", ">= 0 s (0: no frames)")
       ->canonical = [](const RunConfig& c) {

@@ -286,6 +286,9 @@ struct SlurryControl {
   double measurement_turns = 1;  ///< drum: the window, at least one full turn
   int samples_per_turn = 200;    ///< drum
   int delta_blocks = 10;         ///< drum: blocks of the window for the errors of V_s, delta
+  /// Steps between refreshes of v_c, the fluid's velocity (docs/model.md "Two clocks"):
+  /// 1, the exact engine, by default; > 1 only without the grain contact law.
+  int crowd_interval = 1;
 };
 void validate(const SlurryControl& control, const ModelParams& model);
 
