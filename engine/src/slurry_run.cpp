@@ -164,6 +164,18 @@ void validate(const SlurryControl& c, const ModelParams& model) {
   require(c.crowd_interval == 1 || !model.grain_contacts(), "crowd_interval", c.crowd_interval,
           "must be 1 with damped or frictional grains (restitution < 1, friction or "
           "wall_friction > 0): the grain contact law runs in the exact engine only");
+  // The hold's bias grows with the hold over the fluid's relaxation time m/(Cv d): measured
+  // on the drum at 0.055 within the seeds' spread, at 0.14 10% off, at 0.55 another bed.
+  const double relaxation = model.m / (model.Cv * model.d), dt = time_step(c, model);
+  const double hold = c.crowd_interval * dt, longest = kMaxHoldOverRelaxation * relaxation;
+  if (c.crowd_interval > 1 && hold > longest) {  // relaxation is finite then (Cv > 0)
+    const double most = std::clamp(std::floor(longest / dt), 1.0, 1.0 * kMaxCrowdInterval);
+    require(false, "crowd_interval", c.crowd_interval,
+            "must hold v_c for at most " + format_parameter_value(kMaxHoldOverRelaxation) +
+                " of the fluid's relaxation time m/(Cv d) = " + format_parameter_value(relaxation) +
+                " s, so at most " + std::to_string(static_cast<int>(most)) +
+                " here (k dt = " + format_parameter_value(hold) + " s)");
+  }
   require(c.delta_blocks >= 1 && c.delta_blocks <= 1000, "delta_blocks", c.delta_blocks,
           "must be in [1, 1000]");
 }

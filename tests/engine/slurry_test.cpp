@@ -10,6 +10,7 @@
 #include <functional>
 #include <numbers>
 
+#include "small_slurries.hpp"
 #include "sweep/engine/simulation.hpp"
 #include "sweep/engine/state_io.hpp"
 
@@ -565,26 +566,6 @@ TEST(SlurryRun, DrumMeasuresAFullTurnOnceTheBedIsSteady) {
   EXPECT_FALSE(b.converged);
   EXPECT_EQ(b.steady_time, -1);
   EXPECT_NEAR(b.measure_start, control.steady.max_turns * turn, 0.05 * turn);
-}
-
-// A small incline (2 cm layer, 10 cm release and run, 5 cm runout) and a control that
-// measures from the release on, every 0.02 s over 10 surface bins.
-InclineDamParams small_dam() {
-  InclineDamParams dam;
-  dam.flow_height = 0.02;
-  dam.release_length = 0.1;
-  dam.run_length = 0.1;
-  dam.runout_length = 0.05;
-  return dam;
-}
-
-SlurryControl dam_control(double measurement_time) {
-  SlurryControl control;
-  control.equilibration_time = 0;
-  control.measurement_time = measurement_time;
-  control.sample_interval = 0.02;
-  control.surface_bins = 10;
-  return control;
 }
 
 TEST(SlurryRun, DamRunFlowsAndResumesBitIdentically) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "small_slurries.hpp"
 #include "sweep/engine/errors.hpp"
 #include "sweep/engine/slurry.hpp"
 
@@ -92,18 +93,10 @@ TEST(SlurryTwoClocks, DrumHoldsTheFluidVelocityAndResumesBitIdentically) {
 
 TEST(SlurryTwoClocks, FedDamResumesBitIdentically) {
   const ModelParams model = slurry_model();
-  InclineDamParams dam;
-  dam.flow_height = 0.02;
-  dam.release_length = 0.1;
-  dam.run_length = 0.1;
-  dam.runout_length = 0.05;
+  InclineDamParams dam = small_dam();
   dam.H_over_h = 0.5;
   dam.feed_length = 0.04;  // topped up after every sample: the simulation is built anew
-  SlurryControl control;
-  control.equilibration_time = 0;
-  control.measurement_time = 0.4;
-  control.sample_interval = 0.02;
-  control.surface_bins = 10;
+  SlurryControl control = dam_control(0.4);
   control.crowd_interval = kInterval;
   const SlurryResult whole = run_whole(model, dam, control);
   EXPECT_GT(whole.series.back().front, dam.release_length);
@@ -125,6 +118,25 @@ TEST(SlurryTwoClocks, RefusedWithTheGrainContactLaw) {
   }
   EXPECT_NO_THROW(SlurryRun(model, small_drum(), drum_control(1)));
   EXPECT_THROW(SlurryRun(slurry_model(), small_drum(), drum_control(0)), ParameterError);
+}
+
+// The hold is at most a tenth of the fluid's relaxation time m/(Cv d): at Cv 20 Pa s that is
+// 1.64 ms, 36 steps of 45 us, so k = 3 runs and 4 is refused with the largest k allowed.
+TEST(SlurryTwoClocks, TheHoldIsAtMostATenthOfTheFluidsRelaxationTime) {
+  ModelParams model = slurry_model();
+  model.Cv = 20;
+  const SlurryControl allowed = drum_control(3), beyond = drum_control(4);
+  validate(allowed, model);
+  try {
+    validate(beyond, model);
+    ADD_FAILURE() << "a hold of 0.11 relaxation times was taken";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.parameter(), "crowd_interval");
+    EXPECT_NE(std::string(error.what()).find("so at most 3 here"), std::string::npos)
+        << error.what();
+  }
+  model.Cv = 0;  // no fluid: nothing to hold
+  validate(drum_control(kInterval), model);
 }
 
 }  // namespace

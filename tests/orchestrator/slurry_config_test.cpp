@@ -198,6 +198,10 @@ TEST(SlurryConfig, CrowdIntervalIsOptInAndLeftOutAtOne) {
       error_of(kDrum, R"({"run": {"crowd_interval": 20}, "model": {"restitution": 0.5}})"),
       "/run/crowd_interval: crowd_interval = 20: must be 1 with damped or frictional grains");
   EXPECT_EQ(error_of(kDrum, R"({"run": {"crowd_interval": 1}, "model": {"friction": 0.3}})"), "");
+  // At most a tenth of the fluid's relaxation time m/(Cv d), 1.6 ms at 20 Pa s.
+  EXPECT_MESSAGE(error_of(kDrum, R"({"run": {"crowd_interval": 20}, "model": {"Cv": 20}})"),
+                 "/run/crowd_interval: crowd_interval = 20: must hold v_c for at most 0.1 of the "
+                 "fluid's relaxation time m/(Cv d) = 0.00163625 s, so at most 3 here");
   // A study's runs take it from its run block, and so does --set run.crowd_interval=20.
   json grid = json::parse(kDrumGrid);
   grid["run"]["crowd_interval"] = 20;

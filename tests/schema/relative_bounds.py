@@ -13,7 +13,7 @@ import json
 import math
 import sys
 
-NAMES = {"pi": math.pi, "floor": math.floor, "sqrt": math.sqrt, "__builtins__": {}}
+NAMES = {"pi": math.pi, "floor": math.floor, "sqrt": math.sqrt, "max": max, "__builtins__": {}}
 # Keys whose value is not used when another is given: block -> {key: the other}.
 IGNORED = {"model": {"density": "N", "R": "R_over_d", "h": "h_over_d"},
            "drum": {"fill": "N", "packing": "N"}}

@@ -4,7 +4,10 @@
 #include <numbers>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "sweep/engine/parameters.hpp"
+#include "sweep/engine/slurry.hpp"
 
 namespace sweep::orchestrator {
 namespace {
@@ -72,6 +75,12 @@ void add_relative_bounds(std::map<std::string, Block>& b) {
   add("slurry_run", "measurement_time", {{"minimum", "sample_interval"}});
   add("slurry_run", "window_turns", {{"minimum", "4 / samples_per_turn"}});
   add("slurry_run", "max_turns", {{"minimum", "min_turns"}});
+  // The hold k dt at most kMaxHoldOverRelaxation of m/(Cv d); k = 1 always (slurry_run.cpp).
+  add("slurry_run", "crowd_interval",
+      {{"maximum", std::to_string(engine::kMaxCrowdInterval) +
+                       " if model.Cv == 0 else max(1, floor(" +
+                       nlohmann::json(engine::kMaxHoldOverRelaxation).dump() +
+                       " * model.m / (model.Cv * model.d) / time_step))"}});
   add("drum", "D", {{"minimum", "10 * model.d"}});
   add("drum", "fill",
       {{"minimum", "0.5 * model.d**2 / (packing * D**2)"},

@@ -287,9 +287,14 @@ struct SlurryControl {
   int samples_per_turn = 200;    ///< drum
   int delta_blocks = 10;         ///< drum: blocks of the window for the errors of V_s, delta
   /// Steps between refreshes of v_c, the fluid's velocity (docs/model.md "Two clocks"):
-  /// 1, the exact engine, by default; > 1 only without the grain contact law.
+  /// 1, the exact engine, by default; > 1 only without the grain contact law, and for at
+  /// most kMaxHoldOverRelaxation of the fluid's relaxation time m/(Cv d).
   int crowd_interval = 1;
 };
+
+/// The longest hold of v_c a slurry run takes, over the fluid's relaxation time m/(Cv d)
+/// (docs/slurry-results.md "Slurries on the second clock").
+inline constexpr double kMaxHoldOverRelaxation = 0.1;
 void validate(const SlurryControl& control, const ModelParams& model);
 
 /// Seconds between samples: the dam's sample_interval, a drum's turn / samples_per_turn
