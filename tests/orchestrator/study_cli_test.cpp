@@ -123,6 +123,24 @@ TEST(StudyCli, DryRunLearnsHowLateRunsMeetTheSteadyState) {
   EXPECT_NE(f.out.find(expected), std::string::npos) << f.out;
 }
 
+// Runs on different second clocks cost different time per agent-step: the dry run times
+// each clock at each size, and names the clock of each rate only when there are several.
+TEST(StudyCli, DryRunTimesEachSecondClock) {
+  ScratchDir dir;
+  const std::string both = dir.write("clocks.json", R"({
+    "name": "clocks", "kind": "grid", "model": {"R_over_d": 4},
+    "run": {"steady_state": false, "equilibration_time": 1, "measurement_time": 1},
+    "axes": {"crowd_interval": [1, 20]}
+  })");
+  Finished f = sweep(dir, {"run", both, "--db", dir.file("sweep.db"), "--dry-run"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.out.find("(crowd_interval 1), "), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("(crowd_interval 20) agent-steps/s per thread"), std::string::npos) << f.out;
+  f = sweep(dir, {"run", dir.write("cli.json", kStudy), "--db", dir.file("sweep.db"), "--dry-run"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_EQ(f.out.find("(crowd_interval"), std::string::npos) << f.out;
+}
+
 TEST(StudyCli, DryRunRunStatusQueryAndRerun) {
   ScratchDir dir;
   const std::string study = dir.write("cli.json", kStudy);

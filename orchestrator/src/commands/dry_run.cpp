@@ -10,7 +10,9 @@
 #include <optional>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sweep/orchestrator/config/text_format.hpp"
@@ -64,22 +66,25 @@ void print_summary(const Study& study, const RunGraph& graph, std::ostream& out)
   if (order.size() > shown) out << "  ... and " << order.size() - shown << " more branches\n";
 }
 
-// The engine's speed per system size, with `concurrent` runs at once: a run's cost is its
-// agent-steps over the rate measured at its own size, and at the threads it holds.
+// The engine's speed per second clock and system size, with `concurrent` runs at once: a
+// run's cost is its agent-steps over the rate measured at its own clock and size, and at the
+// threads it holds.
 struct MeasuredRates {
+  using Key = std::pair<int, int>;  ///< (crowd_interval, N)
   int concurrent = 1;
-  std::map<int, double> rate;   ///< agent-steps/s per thread, `concurrent` runs at once, by N
-  std::map<int, double> alone;  ///< agent-steps/s of one run alone on `concurrent` threads
+  std::map<Key, double> rate;   ///< agent-steps/s per thread, `concurrent` runs at once
+  std::map<Key, double> alone;  ///< agent-steps/s of one run alone on `concurrent` threads
 
-  /// Seconds per agent-step at `n` agents on `threads` threads: the rates of the nearest
-  /// timed size; between one thread and all `concurrent`, the speed taken as linear in the
-  /// threads (measured at both ends).
-  double seconds_per_step(int n, int threads) const {
-    auto it = rate.lower_bound(n);
-    if (it == rate.end()) --it;
-    if (it != rate.begin() && it->first != n) {
+  /// Seconds per agent-step at `n` agents on clock `k` and `threads` threads: the rates of
+  /// the nearest timed size of that clock; between one thread and all `concurrent`, the
+  /// speed taken as linear in the threads (measured at both ends).
+  double seconds_per_step(int k, int n, int threads) const {
+    const auto first = rate.lower_bound({k, 0}), last = rate.lower_bound({k + 1, 0});
+    auto it = rate.lower_bound({k, n});
+    if (it == last) --it;
+    if (it != first && it->first.second != n) {
       const auto below = std::prev(it);
-      if (n - below->first < it->first - n) it = below;
+      if (n - below->first.second < it->first.second - n) it = below;
     }
     const auto lone = alone.find(it->first);
     if (threads <= 1 || concurrent <= 1 || lone == alone.end()) return 1.0 / it->second;
@@ -88,30 +93,35 @@ struct MeasuredRates {
     const double share = std::min(1.0, (threads - 1.0) / (concurrent - 1.0));
     return 1.0 / (it->second + share * (all - it->second));
   }
+  /// More than one clock among the timed runs (the printout names each rate's).
+  bool several_clocks() const { return rate.begin()->first.first != rate.rbegin()->first.first; }
 };
 
-// At most 8 sizes are timed (0.3 s each, and as long again for a run alone on every
-// thread); the others take the nearest timed size's rates. Throws what the engine throws
-// while timing.
+// Per clock at most 8 sizes are timed (0.3 s each, and as long again for a run alone on
+// every thread); the others take the nearest timed size's rates. Throws what the engine
+// throws while timing.
 MeasuredRates measure_rates(const std::vector<const RunConfig*>& configs, int jobs) {
   MeasuredRates rates;
   rates.concurrent =
       std::max(1, std::min(jobs, static_cast<int>(std::thread::hardware_concurrency())));
-  std::map<int, const RunConfig*> sizes;
-  for (const RunConfig* config : configs) sizes.try_emplace(config->particle_count(), config);
-  const std::size_t stride = (sizes.size() + 7) / 8;
-  std::size_t k = 0;
-  for (const auto& [n, config] : sizes)
-    if (k++ % stride == 0 || n == sizes.rbegin()->first) {
-      try {
-        rates.rate[n] = measure_throughput(*config, rates.concurrent);
-        if (rates.concurrent > 1)
-          rates.alone[n] = measure_lone_throughput(*config, rates.concurrent);
-      } catch (const std::exception& error) {
-        throw std::runtime_error("timing a run of " + std::to_string(n) +
-                                 " particles: " + error.what());
+  std::map<int, std::map<int, const RunConfig*>> clocks;  // clock -> size -> a config
+  for (const RunConfig* config : configs)
+    clocks[config->crowd_interval()].try_emplace(config->particle_count(), config);
+  for (const auto& [k, sizes] : clocks) {
+    const std::size_t stride = (sizes.size() + 7) / 8;
+    std::size_t i = 0;
+    for (const auto& [n, config] : sizes)
+      if (i++ % stride == 0 || n == sizes.rbegin()->first) {
+        try {
+          rates.rate[{k, n}] = measure_throughput(*config, rates.concurrent);
+          if (rates.concurrent > 1)
+            rates.alone[{k, n}] = measure_lone_throughput(*config, rates.concurrent);
+        } catch (const std::exception& error) {
+          throw std::runtime_error("timing a run of " + std::to_string(n) +
+                                   " particles: " + error.what());
+        }
       }
-    }
+  }
   return rates;
 }
 
@@ -162,6 +172,7 @@ struct StudyEstimate {
 struct PlannedRun {
   double first_chance = 0, steps = 0, steps_most = 0;
   int agents = 0;
+  int clock = 1;  ///< its crowd_interval
 };
 
 PlannedRun plan(const RunConfig& config, const SteadyStateFactor& steady) {
@@ -170,7 +181,8 @@ PlannedRun plan(const RunConfig& config, const SteadyStateFactor& steady) {
   return {.first_chance = cost.expected_particle_steps(),
           .steps = cost.expected_particle_steps() * (waits ? steady.factor : 1.0),
           .steps_most = cost.max_particle_steps(),
-          .agents = config.particle_count()};
+          .agents = config.particle_count(),
+          .clock = config.crowd_interval()};
 }
 
 // The graph's runs, then the dynamic ones: in `rounds` (refinement), chains of that many
@@ -221,8 +233,8 @@ StudyEstimate estimate(const RunGraph& graph, const Study::DynamicEstimate& dyna
   StudyEstimate e;
   for (const PlannedRun& run : planned) {
     e.total.steps += run.first_chance, e.total.steps_most += run.steps_most;
-    e.seconds += run.steps * rates.seconds_per_step(run.agents, 1);
-    e.seconds_most += run.steps_most * rates.seconds_per_step(run.agents, 1);
+    e.seconds += run.steps * rates.seconds_per_step(run.clock, run.agents, 1);
+    e.seconds_most += run.steps_most * rates.seconds_per_step(run.clock, run.agents, 1);
   }
   // Locally, more jobs than CPUs share them: the runs at once are the CPUs, and the thread
   // pool lends idle ones; MPI worker slots hold one run each, on other machines' CPUs.
@@ -232,7 +244,8 @@ StudyEstimate estimate(const RunGraph& graph, const Study::DynamicEstimate& dyna
   for (bool most : {false, true}) {
     const RunSeconds seconds = [&](std::size_t i, int threads) {
       const PlannedRun& run = planned[i];
-      return (most ? run.steps_most : run.steps) * rates.seconds_per_step(run.agents, threads);
+      return (most ? run.steps_most : run.steps) *
+             rates.seconds_per_step(run.clock, run.agents, threads);
     };
     (most ? e.wall_most : e.wall) = simulate_schedule(runs, options, seconds);
     if (most) continue;
@@ -250,10 +263,15 @@ void print_estimate(const StudyEstimate& e, const MeasuredRates& rates,
   out << "cost: " << format_scientific(e.total.steps)
       << " agent-steps at the first chance of every steady state ("
       << format_scientific(e.total.steps_most) << " if no run meets the rule before its cap)\n";
+  // Each rate's clock, where the study has more than one.
+  const auto clock_of = [&rates](const MeasuredRates::Key& key) {
+    return rates.several_clocks() ? " (crowd_interval " + std::to_string(key.first) + ")"
+                                  : std::string();
+  };
   out << "engine: ";
   for (auto it = rates.rate.begin(); it != rates.rate.end(); ++it)
     out << (it == rates.rate.begin() ? "" : ", ") << format_scientific(it->second)
-        << " at N = " << it->first;
+        << " at N = " << it->first.second << clock_of(it->first);
   out << " agent-steps/s per thread, " << rates.concurrent << " run"
       << (rates.concurrent == 1 ? "" : "s") << " at a time (measured now)\n";
   if (!rates.alone.empty()) {
@@ -263,7 +281,7 @@ void print_estimate(const StudyEstimate& e, const MeasuredRates& rates,
       char ratio[32];
       std::snprintf(ratio, sizeof ratio, " (%.2fx)", it->second / rates.rate.at(it->first));
       out << (it == rates.alone.begin() ? "" : ", ") << format_scientific(it->second) << ratio
-          << " at N = " << it->first;
+          << " at N = " << it->first.second << clock_of(it->first);
     }
     out << " agent-steps/s, x a thread's of runs side by side, taken as >= 1x (measured now)\n";
   }

@@ -82,9 +82,7 @@ double timed_rate(const RunConfig& config, int copies, int threads, double secon
   } else {
     initial = crowd_timing_state(config);
   }
-  // Each run on its own second clock (a slurry's is 1, the exact engine, unless it asks).
-  const int crowd_interval =
-      config.slurry() ? config.slurry()->control.crowd_interval : config.sim.crowd_interval;
+  const int crowd_interval = config.crowd_interval();  // a slurry's 1 unless it asks
   copies = std::max(1, copies);
   std::vector<double> rates(static_cast<std::size_t>(copies), 0.0);
   // What a copy threw (a blow-up, bad_alloc), rethrown here: nothing may leave a thread.

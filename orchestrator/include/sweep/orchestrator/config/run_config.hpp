@@ -59,6 +59,10 @@ struct RunConfig {
 
   /// Particles simulated: the arena's agents, or the slurry's grains (slurry_grain_count).
   int particle_count() const;
+  /// Steps between refreshes of v_c (the second clock): a crowd's, or a slurry run's.
+  int crowd_interval() const {
+    return slurry() ? slurry()->control.crowd_interval : sim.crowd_interval;
+  }
   /// The arena's or the drum's radius [m]; none on the incline.
   std::optional<double> radius() const;
   /// Seed of the initial state (the arena's or the scenario's).
