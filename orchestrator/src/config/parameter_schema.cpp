@@ -1,10 +1,9 @@
 #include "sweep/orchestrator/config/parameter_schema.hpp"
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "sweep/engine/parameters.hpp"
 #include "sweep/engine/slurry.hpp"
