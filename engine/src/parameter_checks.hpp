@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sweep/engine/errors.hpp"
+#include "sweep/engine/parameters.hpp"
 
 namespace sweep::engine {
 
@@ -26,6 +27,12 @@ inline constexpr double kBytesPerParticle = 500;
 
 inline void require(bool ok, const std::string& name, double value, const std::string& allowed) {
   if (!ok) throw ParameterError(name, value, allowed);
+}
+
+/// The second clock's range, crowd or slurry: steps between refreshes of v_c.
+inline void require_crowd_interval(int steps) {
+  require(steps >= 1 && steps <= kMaxCrowdInterval, "crowd_interval", steps,
+          "must be an integer in [1, " + std::to_string(kMaxCrowdInterval) + "] steps");
 }
 
 }  // namespace sweep::engine

@@ -84,9 +84,7 @@ void validate(const SimulationParams& p) {
           "must be <= t_contact/10 = " + format_parameter_value(t_contact / 10) +
               " s (t_contact = pi sqrt(m/(2 kn)) = " + format_parameter_value(t_contact) + " s)");
   require(p.skin > 0 && p.skin <= p.model.h, "skin", p.skin, "must be in (0, h] m");
-  require(p.crowd_interval >= 1 && p.crowd_interval <= kMaxCrowdInterval, "crowd_interval",
-          p.crowd_interval,
-          "must be an integer in [1, " + std::to_string(kMaxCrowdInterval) + "] steps");
+  require_crowd_interval(p.crowd_interval);
 }
 
 }  // namespace sweep::engine

@@ -159,8 +159,7 @@ void validate(const SlurryControl& c, const ModelParams& model) {
           "must be >= min_turns = " + format_parameter_value(s.min_turns));
   require(c.measurement_turns >= 1, "measurement_turns", c.measurement_turns,
           "must be >= 1 (a window of at least one full turn)");
-  require(c.crowd_interval >= 1 && c.crowd_interval <= kMaxCrowdInterval, "crowd_interval",
-          c.crowd_interval, "must be in [1, " + std::to_string(kMaxCrowdInterval) + "]");
+  require_crowd_interval(c.crowd_interval);
   require(c.crowd_interval == 1 || !model.grain_contacts(), "crowd_interval", c.crowd_interval,
           "must be 1 with damped or frictional grains (restitution < 1, friction or "
           "wall_friction > 0): the grain contact law runs in the exact engine only");
@@ -170,11 +169,12 @@ void validate(const SlurryControl& c, const ModelParams& model) {
   const double hold = c.crowd_interval * dt, longest = kMaxHoldOverRelaxation * relaxation;
   if (c.crowd_interval > 1 && hold > longest) {  // relaxation is finite then (Cv > 0)
     const double most = std::clamp(std::floor(longest / dt), 1.0, 1.0 * kMaxCrowdInterval);
-    require(false, "crowd_interval", c.crowd_interval,
-            "must hold v_c for at most " + format_parameter_value(kMaxHoldOverRelaxation) +
-                " of the fluid's relaxation time m/(Cv d) = " + format_parameter_value(relaxation) +
-                " s, so at most " + std::to_string(static_cast<int>(most)) +
-                " here (k dt = " + format_parameter_value(hold) + " s)");
+    throw ParameterError(
+        "crowd_interval", c.crowd_interval,
+        "must hold v_c for at most " + format_parameter_value(kMaxHoldOverRelaxation) +
+            " of the fluid's relaxation time m/(Cv d) = " + format_parameter_value(relaxation) +
+            " s, so at most " + std::to_string(static_cast<int>(most)) +
+            " here (k dt = " + format_parameter_value(hold) + " s)");
   }
   require(c.delta_blocks >= 1 && c.delta_blocks <= 1000, "delta_blocks", c.delta_blocks,
           "must be in [1, 1000]");

@@ -201,10 +201,9 @@ std::vector<Parameter> build_table() {
       return s.crowd_interval == 1 ? json() : json(s.crowd_interval);
     };
     ci->column = [](const RunConfig& c) -> ColumnValue {
-      if (!c.is_slurry()) return std::int64_t{c.sim.crowd_interval};
-      const int interval = c.slurry()->control.crowd_interval;  // NULL: the exact engine
-      if (interval == 1) return std::monostate{};
-      return std::int64_t{interval};
+      // NULL for a slurry on the exact engine (slurry runs had no second clock before).
+      if (c.is_slurry() && c.crowd_interval() == 1) return std::monostate{};
+      return std::int64_t{c.crowd_interval()};
     };
   }
   return t;
